@@ -1,0 +1,45 @@
+# binpick default simulated cell. Base frame: the UR5's base, z up, metres.
+# Every field is required; `binpick config show` prints the effective values.
+
+# Object library (index.yaml inside), relative to this file.
+objects: ../scenes/objects
+
+seeds:
+  scenes: 1        # for scene specs that give no seed
+  scanner: 2       # base of the depth-noise stream
+
+table:
+  top_z: 0.0
+  centre_xy: [0.35, 0.0]
+  size: [1.4, 1.2]
+  thickness: 0.05
+
+bin:
+  pose: { xyz: [0.5, 0.0, 0.0], rpy_deg: [0, 0, 0] }   # centre of the outer bottom face
+  inner_size: [0.40, 0.30, 0.15]
+  wall_thickness: 0.01
+  floor_thickness: 0.01
+
+# A PhoXi-M-like structured-light scanner 1 m above the bin, looking straight down.
+scanner:
+  pose: { xyz: [0.5, 0.0, 1.0], rpy_deg: [180, 0, 0] }  # optical frame: z forward, x right, y down
+  resolution: [1032, 772]
+  fov_deg: 46.0               # horizontal; about 0.85 x 0.63 m at 1 m
+  range: [0.5, 1.3]
+  depth_noise_sigma: 0.0005
+  projector_offset: [0.25, 0.0, 0.0]
+  grazing_limit_deg: 80.0
+
+drop_zone:
+  centre: [0.0, 0.5, 0.1]
+  size: [0.3, 0.3, 0.2]
+
+physics:
+  time_step: 0.005
+  friction: 0.7
+  restitution: 0.05
+  rest_linear_speed: 0.005
+  rest_angular_speed: 0.05
+  rest_time: 0.2
+  settle_time_cap: 5.0
+  drop_height: 0.05

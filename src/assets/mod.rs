@@ -1,0 +1,6 @@
+//! The object library: metadata index, surface meshes for scanning and annotation, and
+//! convex pieces for physics. `import` builds it from the real meshes of PyPI packages.
+
+pub mod library;
+
+pub use library::{AssetError, LIBRARY_VERSION, ObjectInfo, ObjectLibrary, ObjectModel, Split};

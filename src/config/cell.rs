@@ -1,0 +1,324 @@
+//! `CellConfig`: the cell's static layout (table, bin, scanner, drop zone), physics and seeds.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::{ConfigFile, Invalid, in_range, positive, resolve};
+use crate::geometry::{CameraIntrinsics, PoseSpec};
+
+/// The whole cell. All poses are in the robot base frame (z up, metres).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CellConfig {
+    /// Object library folder (`index.yaml` inside), relative to this file.
+    pub objects: PathBuf,
+    pub seeds: SeedConfig,
+    pub table: TableConfig,
+    pub bin: BinConfig,
+    pub scanner: ScannerConfig,
+    pub drop_zone: DropZoneConfig,
+    pub physics: PhysicsConfig,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeedConfig {
+    /// Seed for scenes whose spec gives none.
+    pub scenes: u64,
+    /// Base seed of the scanner's noise; each capture mixes in the scene seed and its index.
+    pub scanner: u64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableConfig {
+    /// Height of the table top (the robot stands on it).
+    pub top_z: f64,
+    /// Centre of the table top in x, y.
+    pub centre_xy: [f64; 2],
+    /// Extent in x, y.
+    pub size: [f64; 2],
+    pub thickness: f64,
+}
+
+/// An open box. Its frame has the origin at the centre of the outer bottom face, z up.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BinConfig {
+    pub pose: PoseSpec,
+    /// Inner length (x), width (y) and depth (z).
+    pub inner_size: [f64; 3],
+    pub wall_thickness: f64,
+    pub floor_thickness: f64,
+}
+
+impl BinConfig {
+    pub fn isometry(&self) -> Isometry3<f64> {
+        self.pose.isometry()
+    }
+
+    /// The inner cavity as (min, max) corners in the bin frame.
+    pub fn inner_box(&self) -> (Point3<f64>, Point3<f64>) {
+        let [x, y, z] = self.inner_size;
+        let f = self.floor_thickness;
+        (Point3::new(-x / 2.0, -y / 2.0, f), Point3::new(x / 2.0, y / 2.0, f + z))
+    }
+
+    /// The eight corners of the inner cavity in the base frame.
+    pub fn inner_corners(&self) -> Vec<Point3<f64>> {
+        let (lo, hi) = self.inner_box();
+        let pose = self.isometry();
+        (0..8)
+            .map(|i| {
+                let pick = |bit, a: f64, b: f64| if i & bit != 0 { b } else { a };
+                pose * Point3::new(pick(1, lo.x, hi.x), pick(2, lo.y, hi.y), pick(4, lo.z, hi.z))
+            })
+            .collect()
+    }
+
+    /// Whether a base-frame point lies in the cavity, grown by `margin` on every side but the top,
+    /// and up to `above_rim` over the rim.
+    pub fn contains(&self, p: &Point3<f64>, margin: f64, above_rim: f64) -> bool {
+        let local = self.isometry().inverse_transform_point(p);
+        let (lo, hi) = self.inner_box();
+        local.x.abs() <= hi.x + margin
+            && local.y.abs() <= hi.y + margin
+            && local.z >= lo.z - margin
+            && local.z <= hi.z + above_rim
+    }
+
+    /// Half extents and centres (bin frame) of the floor and the four walls, as boxes.
+    pub fn slabs(&self) -> Vec<(Vector3<f64>, Point3<f64>)> {
+        let [x, y, z] = self.inner_size;
+        let (t, f) = (self.wall_thickness, self.floor_thickness);
+        let (ox, oy, h) = (x / 2.0 + t, y / 2.0 + t, f + z);
+        vec![
+            (Vector3::new(ox, oy, f / 2.0), Point3::new(0.0, 0.0, f / 2.0)),
+            (Vector3::new(t / 2.0, oy, h / 2.0), Point3::new(x / 2.0 + t / 2.0, 0.0, h / 2.0)),
+            (Vector3::new(t / 2.0, oy, h / 2.0), Point3::new(-x / 2.0 - t / 2.0, 0.0, h / 2.0)),
+            (Vector3::new(x / 2.0, t / 2.0, h / 2.0), Point3::new(0.0, y / 2.0 + t / 2.0, h / 2.0)),
+            (Vector3::new(x / 2.0, t / 2.0, h / 2.0), Point3::new(0.0, -y / 2.0 - t / 2.0, h / 2.0)),
+        ]
+    }
+}
+
+/// A structured-light scanner: a pinhole camera plus a projector beside it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScannerConfig {
+    /// Pose of the camera's optical frame (z forward, x right, y down).
+    pub pose: PoseSpec,
+    /// Image width and height in pixels.
+    pub resolution: [u32; 2],
+    /// Horizontal field of view (square pixels, centred principal point); or give `intrinsics`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fov_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intrinsics: Option<CameraIntrinsics>,
+    /// Nearest and farthest measurable distance along the ray.
+    pub range: [f64; 2],
+    /// Standard deviation of the Gaussian depth noise along each ray.
+    pub depth_noise_sigma: f64,
+    /// Projector position in the camera's optical frame.
+    pub projector_offset: [f64; 3],
+    /// Points whose surface is seen more obliquely than this (angle between ray and normal) drop out.
+    pub grazing_limit_deg: f64,
+}
+
+impl ScannerConfig {
+    pub fn camera(&self) -> CameraIntrinsics {
+        self.intrinsics.unwrap_or_else(|| {
+            CameraIntrinsics::from_fov(self.resolution[0], self.resolution[1], self.fov_deg.unwrap_or(50.0))
+        })
+    }
+
+    pub fn isometry(&self) -> Isometry3<f64> {
+        self.pose.isometry()
+    }
+
+    /// Projector position in the base frame.
+    pub fn projector_position(&self) -> Point3<f64> {
+        self.isometry() * Point3::from(self.projector_offset)
+    }
+}
+
+/// Where carried objects are released: an axis-aligned box in the base frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DropZoneConfig {
+    pub centre: [f64; 3],
+    pub size: [f64; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhysicsConfig {
+    /// Simulation time step in seconds.
+    pub time_step: f64,
+    /// Coulomb friction coefficient of every contact.
+    pub friction: f64,
+    pub restitution: f64,
+    /// Settling stops when every object is slower than these for `rest_time` seconds...
+    pub rest_linear_speed: f64,
+    pub rest_angular_speed: f64,
+    pub rest_time: f64,
+    /// ...or after this much simulated time.
+    pub settle_time_cap: f64,
+    /// Height above the bin rim from which pile objects are dropped.
+    pub drop_height: f64,
+}
+
+impl ConfigFile for CellConfig {
+    fn resolve_paths(&mut self, base: &Path) {
+        resolve(base, &mut self.objects);
+    }
+
+    fn validate(&self) -> Result<(), Invalid> {
+        let t = &self.table;
+        positive("table.size", &t.size)?;
+        positive("table.thickness", &[t.thickness])?;
+        finite("table.top_z", &[t.top_z])?;
+        finite("table.centre_xy", &t.centre_xy)?;
+        let b = &self.bin;
+        finite_pose("bin.pose", &b.pose)?;
+        positive("bin.inner_size", &b.inner_size)?;
+        positive("bin.wall_thickness", &[b.wall_thickness])?;
+        positive("bin.floor_thickness", &[b.floor_thickness])?;
+        if (b.pose.xyz[2] - t.top_z).abs() > 1e-3 {
+            return Err(Invalid::new(
+                "bin.pose.xyz",
+                b.pose.xyz,
+                format!("the bin must stand on the table top (z = {})", t.top_z),
+            ));
+        }
+        self.validate_scanner()?;
+        let d = &self.drop_zone;
+        finite("drop_zone.centre", &d.centre)?;
+        positive("drop_zone.size", &d.size)?;
+        if b.contains(&Point3::from(d.centre), b.wall_thickness, 0.5) {
+            return Err(Invalid::new("drop_zone.centre", d.centre, "lies over the bin"));
+        }
+        let p = &self.physics;
+        in_range("physics.time_step", p.time_step, 1e-4, 0.05)?;
+        in_range("physics.friction", p.friction, 0.0, 5.0)?;
+        in_range("physics.restitution", p.restitution, 0.0, 1.0)?;
+        positive("physics.rest_linear_speed", &[p.rest_linear_speed])?;
+        positive("physics.rest_angular_speed", &[p.rest_angular_speed])?;
+        positive("physics.rest_time", &[p.rest_time])?;
+        positive("physics.settle_time_cap", &[p.settle_time_cap])?;
+        positive("physics.drop_height", &[p.drop_height])?;
+        Ok(())
+    }
+}
+
+impl CellConfig {
+    fn validate_scanner(&self) -> Result<(), Invalid> {
+        let s = &self.scanner;
+        finite_pose("scanner.pose", &s.pose)?;
+        let [w, h] = s.resolution;
+        if w == 0 || h == 0 || w > 8192 || h > 8192 {
+            return Err(Invalid::new("scanner.resolution", s.resolution, "each side must be 1..=8192 pixels"));
+        }
+        match (s.fov_deg, s.intrinsics) {
+            (Some(_), Some(_)) => {
+                return Err(Invalid::new("scanner.fov_deg", s.fov_deg, "give fov_deg or intrinsics, not both"));
+            }
+            (None, None) => return Err(Invalid::new("scanner.fov_deg", s.fov_deg, "give fov_deg or intrinsics")),
+            (Some(f), None) => in_range("scanner.fov_deg", f, 1.0, 170.0)?,
+            (None, Some(k)) => positive("scanner.intrinsics", &[k.fx, k.fy])?,
+        }
+        let [near, far] = s.range;
+        if !(near.is_finite() && far.is_finite() && 0.0 < near && near < far) {
+            return Err(Invalid::new("scanner.range", s.range, "must be 0 < near < far"));
+        }
+        in_range("scanner.depth_noise_sigma", s.depth_noise_sigma, 0.0, 0.01)?;
+        finite("scanner.projector_offset", &s.projector_offset)?;
+        in_range("scanner.grazing_limit_deg", s.grazing_limit_deg, 1.0, 90.0)?;
+        // Every corner of the bin cavity must be inside the image and the working range.
+        let camera = s.camera();
+        let to_camera = s.isometry().inverse();
+        for corner in self.bin.inner_corners() {
+            let p = to_camera * corner;
+            match camera.project(&p) {
+                Some((u, v)) if (0.0..w as f64).contains(&u) && (0.0..h as f64).contains(&v) => {}
+                _ => {
+                    return Err(Invalid::new(
+                        "scanner.pose",
+                        s.pose,
+                        format!("bin corner {corner:.3} is outside the camera's view"),
+                    ));
+                }
+            }
+            let distance = p.coords.norm();
+            if !(near..=far).contains(&distance) {
+                return Err(Invalid::new(
+                    "scanner.range",
+                    s.range,
+                    format!("bin corner {corner:.3} is {distance:.3} m from the camera, outside the working range"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn finite(field: &str, values: &[f64]) -> Result<(), Invalid> {
+    if values.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(Invalid::new(field, values, "must be finite")) }
+}
+
+fn finite_pose(field: &str, pose: &PoseSpec) -> Result<(), Invalid> {
+    if pose.is_finite() { Ok(()) } else { Err(Invalid::new(field, pose, "must be finite")) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{ConfigError, DEFAULT_SIM_YAML, load_cell, parse};
+
+    fn parse_sim(text: &str) -> Result<CellConfig, ConfigError> {
+        parse(text, Path::new("test/sim.yaml"), Path::new("test"))
+    }
+
+    #[test]
+    fn embedded_default_is_valid_and_resolves_paths() {
+        let cell = load_cell(None).unwrap();
+        assert!(cell.objects.is_absolute() || cell.objects.starts_with("config"));
+        assert!(cell.objects.ends_with("scenes/objects") || cell.objects.ends_with("../scenes/objects"));
+    }
+
+    #[test]
+    fn unknown_field_is_rejected_with_file_and_name() {
+        let text = DEFAULT_SIM_YAML.replace("wall_thickness:", "wall_thicknes:");
+        let message = parse_sim(&text).unwrap_err().to_string();
+        assert!(message.contains("test/sim.yaml") && message.contains("wall_thicknes"), "{message}");
+    }
+
+    #[test]
+    fn invalid_values_name_field_and_value() {
+        let text = DEFAULT_SIM_YAML.replace("depth_noise_sigma: 0.0005", "depth_noise_sigma: -0.5");
+        let message = parse_sim(&text).unwrap_err().to_string();
+        assert!(message.contains("scanner.depth_noise_sigma") && message.contains("-0.5"), "{message}");
+    }
+
+    #[test]
+    fn bin_outside_view_is_rejected() {
+        let mut cell = load_cell(None).unwrap();
+        cell.scanner.pose.xyz[0] += 1.0;
+        let err = cell.validate().unwrap_err();
+        assert_eq!(err.field, "scanner.pose", "{err:?}");
+        let mut cell = load_cell(None).unwrap();
+        cell.scanner.range = [0.2, 0.5];
+        assert_eq!(cell.validate().unwrap_err().field, "scanner.range");
+    }
+
+    #[test]
+    fn bin_contains_its_cavity_only() {
+        let cell = load_cell(None).unwrap();
+        let centre = cell.bin.isometry() * Point3::new(0.0, 0.0, 0.05);
+        assert!(cell.bin.contains(&centre, 0.0, 0.0));
+        let outside = cell.bin.isometry() * Point3::new(cell.bin.inner_size[0], 0.0, 0.05);
+        assert!(!cell.bin.contains(&outside, 0.0, 0.0));
+    }
+}

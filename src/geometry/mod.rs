@@ -1,0 +1,12 @@
+//! Geometry shared by every module: poses, point clouds, triangle meshes, PLY files.
+
+pub mod camera;
+pub mod cloud;
+pub mod mesh;
+pub mod ply;
+pub mod pose;
+
+pub use camera::CameraIntrinsics;
+pub use cloud::{BACKGROUND, PointCloud};
+pub use mesh::TriMesh;
+pub use pose::PoseSpec;

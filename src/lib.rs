@@ -1,0 +1,8 @@
+//! binpick: closed-loop robot bin picking — simulated cell, grasp prediction, UR5 planning.
+
+pub mod assets;
+pub mod config;
+pub mod geometry;
+pub mod render;
+pub mod scene;
+pub mod sim;

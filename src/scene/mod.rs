@@ -1,0 +1,1 @@
+//! Scene specs (YAML) and their generation: seeded piles and packed layouts in the bin.
