@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
@@ -17,6 +17,49 @@ enum Command {
     /// Check or print cell configuration.
     #[command(subcommand)]
     Config(ConfigCommand),
+    /// Generate one scene (drop objects into the bin, settle) and print or save its poses.
+    Scene {
+        #[command(flatten)]
+        pick: ScenePick,
+        /// Write the settled scene as YAML here instead of printing it.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// Which cell and which scene of which scene set.
+#[derive(clap::Args)]
+struct ScenePick {
+    /// Cell config (default: the embedded config/sim.yaml).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Scene set YAML (default: scenes/paper-novel.yaml).
+    #[arg(long)]
+    scenes: Option<PathBuf>,
+    /// Scene name within the set (default: its first scene).
+    #[arg(long)]
+    name: Option<String>,
+}
+
+impl ScenePick {
+    fn generate(&self) -> Result<(binpick::config::CellConfig, binpick::scene::Scene)> {
+        let cell = binpick::config::load_cell(self.config.as_deref())?;
+        let set_path = self.scenes.clone().unwrap_or_else(|| binpick::config::project_file("scenes/paper-novel.yaml"));
+        let set = binpick::scene::SceneSet::load(&set_path)?;
+        let spec = set.find(self.name.as_deref(), cell.seeds.scenes).with_context(|| {
+            format!("{}: no scene named `{}`", set_path.display(), self.name.as_deref().unwrap_or_default())
+        })?;
+        let library = binpick::assets::ObjectLibrary::load(&cell.objects)?;
+        let scene = binpick::scene::generate(&cell, &library, &spec)?;
+        tracing::info!(
+            scene = %spec.name,
+            objects = scene.state.objects.len(),
+            lost = scene.state.lost.len(),
+            sim_time = scene.state.settle.sim_time,
+            "scene settled"
+        );
+        Ok((cell, scene))
+    }
 }
 
 #[derive(Subcommand)]
@@ -53,6 +96,14 @@ fn run(cli: Cli) -> Result<()> {
         Command::Config(ConfigCommand::Show { config }) => {
             let cell = binpick::config::load_cell(config.as_deref())?;
             print!("{}", yaml_serde::to_string(&cell)?);
+        }
+        Command::Scene { pick, out } => {
+            let (_, scene) = pick.generate()?;
+            let yaml = yaml_serde::to_string(&scene.state)?;
+            match out {
+                Some(path) => std::fs::write(&path, yaml).with_context(|| format!("writing {}", path.display()))?,
+                None => print!("{yaml}"),
+            }
         }
     }
     Ok(())

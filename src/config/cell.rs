@@ -285,7 +285,8 @@ mod tests {
     fn embedded_default_is_valid_and_resolves_paths() {
         let cell = load_cell(None).unwrap();
         assert!(cell.objects.is_absolute() || cell.objects.starts_with("config"));
-        assert!(cell.objects.ends_with("scenes/objects") || cell.objects.ends_with("../scenes/objects"));
+        assert!(cell.objects.ends_with("scenes/objects"), "{}", cell.objects.display());
+        assert!(!cell.objects.components().any(|c| c == std::path::Component::ParentDir));
     }
 
     #[test]

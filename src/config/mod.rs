@@ -14,8 +14,8 @@ pub const DEFAULT_SIM_YAML: &str = include_str!("../../config/sim.yaml");
 
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
-    #[error("{path}: cannot read: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: cannot read: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
     #[error("{path}: {message}")]
     Parse { path: PathBuf, message: String },
     #[error("{path}: {field} = {value}: {reason}")]
@@ -45,7 +45,7 @@ pub trait ConfigFile: DeserializeOwned {
 
 /// Reads, parses, resolves and validates a YAML config file.
 pub fn load<T: ConfigFile>(path: &Path) -> Result<T, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io { path: path.into(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|error| ConfigError::Io { path: path.into(), error })?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     parse(&text, path, &base)
 }
@@ -64,11 +64,16 @@ pub fn parse<T: ConfigFile>(text: &str, origin: &Path, base: &Path) -> Result<T,
     Ok(value)
 }
 
-/// Folder that relative paths of embedded defaults resolve against: the source checkout's
-/// `config/` (where the binary was built), else `./config`.
+/// A shipped file or folder (`config/...`, `scenes/...`) for defaults: in the source checkout
+/// the binary was built from when that still exists, else relative to the working directory.
+pub fn project_file(relative: &str) -> PathBuf {
+    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
+    if built.exists() { built } else { PathBuf::from(relative) }
+}
+
+/// Folder that relative paths of the embedded cell config resolve against.
 pub fn embedded_base() -> PathBuf {
-    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("config");
-    if built.is_dir() { built } else { PathBuf::from("config") }
+    project_file("config")
 }
 
 /// The cell config from `path`, or the embedded default when `path` is `None`.
@@ -79,10 +84,19 @@ pub fn load_cell(path: Option<&Path>) -> Result<CellConfig, ConfigError> {
     }
 }
 
-/// Joins `path` to `base` unless it is already absolute.
+/// Joins `path` to `base` unless it is already absolute, folding `..` lexically.
 pub fn resolve(base: &Path, path: &mut PathBuf) {
     if path.is_relative() {
-        *path = base.join(&*path);
+        let mut joined = PathBuf::new();
+        for part in base.join(&*path).components() {
+            match part {
+                std::path::Component::ParentDir if joined.file_name().is_some() => {
+                    joined.pop();
+                }
+                other => joined.push(other),
+            }
+        }
+        *path = joined;
     }
 }
 

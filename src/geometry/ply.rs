@@ -12,8 +12,8 @@ use super::{PointCloud, TriMesh};
 
 #[derive(Debug, thiserror::Error)]
 pub enum PlyError {
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
     #[error("{path}: {message}")]
     Format { path: PathBuf, message: String },
 }
@@ -150,7 +150,7 @@ impl PlyData {
 }
 
 fn read_ply(path: &Path) -> Result<PlyData, PlyError> {
-    let bytes = std::fs::read(path).map_err(|source| PlyError::Io { path: path.into(), source })?;
+    let bytes = std::fs::read(path).map_err(|error| PlyError::Io { path: path.into(), error })?;
     let err = |message: String| PlyError::Format { path: path.into(), message };
     let header_end = find_header_end(&bytes).ok_or_else(|| err("no `end_header` line: not a PLY file".into()))?;
     let header = std::str::from_utf8(&bytes[..header_end]).map_err(|_| err("header is not ASCII text".into()))?;
@@ -417,7 +417,7 @@ fn write_f32s(w: &mut impl Write, values: &[f32]) -> std::io::Result<()> {
 
 /// Writes through a temporary file renamed into place, so a crash never leaves half a file.
 fn write_with(path: &Path, body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> Result<(), PlyError> {
-    let io = |source| PlyError::Io { path: path.into(), source };
+    let io = |error| PlyError::Io { path: path.into(), error };
     let tmp = path.with_extension("ply.tmp");
     let mut w = BufWriter::new(File::create(&tmp).map_err(io)?);
     body(&mut w).map_err(io)?;

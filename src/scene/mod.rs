@@ -1,1 +1,7 @@
 //! Scene specs (YAML) and their generation: seeded piles and packed layouts in the bin.
+
+pub mod generate;
+pub mod spec;
+
+pub use generate::{LostObject, PlacedObject, PoseRecord, Scene, SceneError, SceneState, generate};
+pub use spec::{GeneratorSpec, Layout, SampleRule, SceneSet, SceneSpec};

@@ -1,0 +1,156 @@
+//! `CellWorld`: the rapier world of the simulated cell — fixed table and bin, dynamic objects
+//! built from their convex pieces — with settling until everything is at rest.
+
+use nalgebra::{Isometry3, Point3};
+use rapier3d::prelude::*;
+
+use super::convert::{point_to_rapier, pose_from_rapier, pose_to_rapier, vector_from_rapier};
+use crate::assets::ObjectModel;
+use crate::config::{CellConfig, PhysicsConfig};
+
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    #[error("object `{id}`: convex piece {piece} has no solid hull ({points} points)")]
+    BadPiece { id: String, piece: usize, points: usize },
+    #[error("no object with label {0} in the world")]
+    UnknownLabel(u32),
+}
+
+/// One dynamic object in the world. `label` is its scene instance index + 1 (cloud labels).
+#[derive(Debug, Clone)]
+pub struct SimObject {
+    pub label: u32,
+    pub id: String,
+    body: RigidBodyHandle,
+}
+
+/// How a settle ended.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SettleStats {
+    pub steps: u32,
+    pub sim_time: f64,
+    /// False when the time cap ended it before everything came to rest.
+    pub at_rest: bool,
+}
+
+pub struct CellWorld {
+    world: PhysicsWorld,
+    physics: PhysicsConfig,
+    objects: Vec<SimObject>,
+}
+
+impl CellWorld {
+    /// A world holding the table and the bin, with gravity along -z.
+    pub fn new(cell: &CellConfig) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt = cell.physics.time_step as f32;
+        let p = cell.physics;
+        let t = &cell.table;
+        let table_centre = Isometry3::translation(t.centre_xy[0], t.centre_xy[1], t.top_z - t.thickness / 2.0);
+        let table = ColliderBuilder::cuboid(t.size[0] as f32 / 2.0, t.size[1] as f32 / 2.0, t.thickness as f32 / 2.0)
+            .position(pose_to_rapier(&table_centre))
+            .friction(p.friction as f32)
+            .restitution(p.restitution as f32);
+        world.insert_collider(table, None);
+        let bin_pose = cell.bin.isometry();
+        for (half, centre) in cell.bin.slabs() {
+            let h = half.cast::<f32>();
+            let slab = ColliderBuilder::cuboid(h.x, h.y, h.z)
+                .position(pose_to_rapier(&(bin_pose * Isometry3::translation(centre.x, centre.y, centre.z))))
+                .friction(p.friction as f32)
+                .restitution(p.restitution as f32);
+            world.insert_collider(slab, None);
+        }
+        Self { world, physics: p, objects: Vec::new() }
+    }
+
+    pub fn objects(&self) -> &[SimObject] {
+        &self.objects
+    }
+
+    /// Adds a dynamic object at `pose` (its centre of mass) and returns its label.
+    pub fn add_object(&mut self, model: &ObjectModel, pose: &Isometry3<f64>) -> Result<u32, SimError> {
+        let mut shapes = Vec::with_capacity(model.convex_pieces.len());
+        for (piece, points) in model.convex_pieces.iter().enumerate() {
+            let pts: Vec<Vector> = points.iter().map(point_to_rapier).collect();
+            let hull = SharedShape::convex_hull(&pts).ok_or_else(|| SimError::BadPiece {
+                id: model.info.id.clone(),
+                piece,
+                points: pts.len(),
+            })?;
+            shapes.push((Pose::IDENTITY, hull));
+        }
+        let body = RigidBodyBuilder::dynamic().pose(pose_to_rapier(pose)).ccd_enabled(true);
+        let collider = ColliderBuilder::compound(shapes)
+            .mass(model.info.mass as f32)
+            .friction(self.physics.friction as f32)
+            .restitution(self.physics.restitution as f32);
+        let (body, _) = self.world.insert(body, collider);
+        let label = self.objects.last().map_or(1, |o| o.label + 1);
+        self.objects.push(SimObject { label, id: model.info.id.clone(), body });
+        Ok(label)
+    }
+
+    fn handle(&self, label: u32) -> Result<RigidBodyHandle, SimError> {
+        self.objects.iter().find(|o| o.label == label).map(|o| o.body).ok_or(SimError::UnknownLabel(label))
+    }
+
+    /// Removes an object from the world (picked, or lost out of the bin).
+    pub fn remove_object(&mut self, label: u32) -> Result<(), SimError> {
+        let body = self.handle(label)?;
+        self.world.remove_body(body);
+        self.objects.retain(|o| o.label != label);
+        Ok(())
+    }
+
+    /// Moves an object to `pose` at rest.
+    pub fn set_object_pose(&mut self, label: u32, pose: &Isometry3<f64>) -> Result<(), SimError> {
+        let handle = self.handle(label)?;
+        let body = &mut self.world.bodies[handle];
+        body.set_position(pose_to_rapier(pose), true);
+        body.set_linvel(Vector::ZERO, true);
+        body.set_angvel(Vector::ZERO, true);
+        Ok(())
+    }
+
+    /// Pose of an object's centre-of-mass frame.
+    pub fn object_pose(&self, label: u32) -> Result<Isometry3<f64>, SimError> {
+        Ok(pose_from_rapier(self.world.bodies[self.handle(label)?].position()))
+    }
+
+    pub fn object_position(&self, label: u32) -> Result<Point3<f64>, SimError> {
+        Ok(self.object_pose(label)?.translation.vector.into())
+    }
+
+    pub fn step(&mut self) {
+        self.world.step();
+    }
+
+    /// Steps until every object has been slower than the rest thresholds for `rest_time`,
+    /// or sleeps, or the time cap passes.
+    pub fn settle(&mut self) -> SettleStats {
+        let p = self.physics;
+        let dt = p.time_step;
+        let max_steps = (p.settle_time_cap / dt).ceil() as u32;
+        let rest_steps = (p.rest_time / dt).ceil() as u32;
+        let mut calm_steps = 0;
+        for step in 1..=max_steps {
+            self.world.step();
+            calm_steps = if self.all_calm() { calm_steps + 1 } else { 0 };
+            if calm_steps >= rest_steps {
+                return SettleStats { steps: step, sim_time: step as f64 * dt, at_rest: true };
+            }
+        }
+        SettleStats { steps: max_steps, sim_time: max_steps as f64 * dt, at_rest: false }
+    }
+
+    fn all_calm(&self) -> bool {
+        self.objects.iter().all(|o| {
+            let body = &self.world.bodies[o.body];
+            body.is_sleeping()
+                || (vector_from_rapier(body.linvel()).norm() < self.physics.rest_linear_speed
+                    && vector_from_rapier(body.angvel()).norm() < self.physics.rest_angular_speed)
+        })
+    }
+}
