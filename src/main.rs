@@ -1,8 +1,11 @@
 //! The `binpick` command line: parses arguments, loads config, calls the library.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use binpick::assets::ObjectLibrary;
+use binpick::config::CellConfig;
+use binpick::scene::{Scene, SceneSet};
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
@@ -17,13 +20,16 @@ enum Command {
     /// Check or print cell configuration.
     #[command(subcommand)]
     Config(ConfigCommand),
-    /// Generate one scene (drop objects into the bin, settle) and print or save its poses.
+    /// Generate a scene (drop objects into the bin, settle) and print or save its poses.
     Scene {
         #[command(flatten)]
         pick: ScenePick,
-        /// Write the settled scene as YAML here instead of printing it.
+        /// Write the settled scene as YAML here instead of printing it (a folder with --all).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Generate every scene of the set, one YAML file each, into the --out folder.
+        #[arg(long, requires = "out", conflicts_with = "name")]
+        all: bool,
     },
 }
 
@@ -42,14 +48,38 @@ struct ScenePick {
 }
 
 impl ScenePick {
-    fn generate(&self) -> Result<(binpick::config::CellConfig, binpick::scene::Scene)> {
+    fn load(&self) -> Result<(CellConfig, ObjectLibrary, PathBuf, SceneSet)> {
         let cell = binpick::config::load_cell(self.config.as_deref())?;
+        let library = ObjectLibrary::load(&cell.objects)?;
         let set_path = self.scenes.clone().unwrap_or_else(|| binpick::config::project_file("scenes/paper-novel.yaml"));
-        let set = binpick::scene::SceneSet::load(&set_path)?;
+        let set = SceneSet::load(&set_path)?;
+        Ok((cell, library, set_path, set))
+    }
+
+    /// Every scene of the set into `dir/<name>.yaml`, with a progress bar.
+    fn generate_all(&self, dir: &Path) -> Result<()> {
+        let (cell, library, _, set) = self.load()?;
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let specs = set.expand(cell.seeds.scenes);
+        let bar = indicatif::ProgressBar::new(specs.len() as u64).with_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes {elapsed} (eta {eta}) {msg}")?,
+        );
+        for spec in &specs {
+            bar.set_message(spec.name.clone());
+            let scene = binpick::scene::generate(&cell, &library, spec)?;
+            let path = dir.join(format!("{}.yaml", spec.name));
+            std::fs::write(&path, yaml_serde::to_string(&scene.state)?).with_context(|| format!("writing {}", path.display()))?;
+            bar.inc(1);
+        }
+        bar.finish_with_message(format!("written to {}", dir.display()));
+        Ok(())
+    }
+
+    fn generate(&self) -> Result<(CellConfig, Scene)> {
+        let (cell, library, set_path, set) = self.load()?;
         let spec = set.find(self.name.as_deref(), cell.seeds.scenes).with_context(|| {
             format!("{}: no scene named `{}`", set_path.display(), self.name.as_deref().unwrap_or_default())
         })?;
-        let library = binpick::assets::ObjectLibrary::load(&cell.objects)?;
         let scene = binpick::scene::generate(&cell, &library, &spec)?;
         tracing::info!(
             scene = %spec.name,
@@ -97,7 +127,8 @@ fn run(cli: Cli) -> Result<()> {
             let cell = binpick::config::load_cell(config.as_deref())?;
             print!("{}", yaml_serde::to_string(&cell)?);
         }
-        Command::Scene { pick, out } => {
+        Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
+        Command::Scene { pick, out, .. } => {
             let (_, scene) = pick.generate()?;
             let yaml = yaml_serde::to_string(&scene.state)?;
             match out {
