@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use binpick::assets::ObjectLibrary;
 use binpick::config::CellConfig;
+use binpick::geometry::ply::Unit;
+use binpick::render::{ColourBy, render_cloud_png};
 use binpick::scene::{Scene, SceneSet};
+use binpick::sim::SimScanner;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
@@ -31,6 +34,40 @@ enum Command {
         #[arg(long, requires = "out", conflicts_with = "name")]
         all: bool,
     },
+    /// Generate a scene and scan it with the simulated scanner: scene.yaml, cloud.ply, cloud.png.
+    /// (The main job until `binpick trials` lands.)
+    Scan {
+        #[command(flatten)]
+        pick: ScenePick,
+        /// Output folder.
+        #[arg(long, default_value = "runs/scan")]
+        out: PathBuf,
+    },
+    /// Draw a PLY point cloud as a PNG: a top and an oblique view.
+    Render {
+        /// PLY file (binpick's, or a scanner's organised cloud).
+        cloud: PathBuf,
+        /// PNG to write (default: the cloud's path with .png).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t)]
+        colour: ColourBy,
+        /// Length unit of the PLY coordinates.
+        #[arg(long, value_enum, default_value_t)]
+        unit: Unit,
+        /// Picture width and height in pixels.
+        #[arg(long, num_args = 2, default_values_t = [1600, 700])]
+        size: Vec<u32>,
+    },
+    /// Build or maintain the object library.
+    #[command(subcommand)]
+    Assets(AssetsCommand),
+}
+
+#[derive(Subcommand)]
+enum AssetsCommand {
+    /// Import YCB and pybullet meshes into an object library (see scripts/import-assets.sh).
+    Import(binpick::assets::import::ImportOptions),
 }
 
 /// Which cell and which scene of which scene set.
@@ -45,6 +82,9 @@ struct ScenePick {
     /// Scene name within the set (default: its first scene).
     #[arg(long)]
     name: Option<String>,
+    /// Use this seed instead of the scene's own.
+    #[arg(long)]
+    seed: Option<u64>,
 }
 
 impl ScenePick {
@@ -61,14 +101,15 @@ impl ScenePick {
         let (cell, library, _, set) = self.load()?;
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let specs = set.expand(cell.seeds.scenes);
-        let bar = indicatif::ProgressBar::new(specs.len() as u64).with_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes {elapsed} (eta {eta}) {msg}")?,
-        );
+        let bar = indicatif::ProgressBar::new(specs.len() as u64).with_style(indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} scenes {elapsed} (eta {eta}) {msg}",
+        )?);
         for spec in &specs {
             bar.set_message(spec.name.clone());
             let scene = binpick::scene::generate(&cell, &library, spec)?;
             let path = dir.join(format!("{}.yaml", spec.name));
-            std::fs::write(&path, yaml_serde::to_string(&scene.state)?).with_context(|| format!("writing {}", path.display()))?;
+            std::fs::write(&path, yaml_serde::to_string(&scene.state)?)
+                .with_context(|| format!("writing {}", path.display()))?;
             bar.inc(1);
         }
         bar.finish_with_message(format!("written to {}", dir.display()));
@@ -77,9 +118,10 @@ impl ScenePick {
 
     fn generate(&self) -> Result<(CellConfig, Scene)> {
         let (cell, library, set_path, set) = self.load()?;
-        let spec = set.find(self.name.as_deref(), cell.seeds.scenes).with_context(|| {
+        let mut spec = set.find(self.name.as_deref(), cell.seeds.scenes).with_context(|| {
             format!("{}: no scene named `{}`", set_path.display(), self.name.as_deref().unwrap_or_default())
         })?;
+        spec.seed = self.seed.or(spec.seed);
         let scene = binpick::scene::generate(&cell, &library, &spec)?;
         tracing::info!(
             scene = %spec.name,
@@ -117,6 +159,34 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// Settles a scene, scans it and writes the scene, the cloud and its picture.
+fn scan(pick: &ScenePick, out: &Path) -> Result<()> {
+    let (cell, scene) = pick.generate()?;
+    let started = std::time::Instant::now();
+    let scanner = SimScanner::new(&cell);
+    let cloud = scanner.capture(&scene.scan_objects()?, scene.capture_seed(&cell, 0))?;
+    tracing::info!(points = cloud.len(), ms = started.elapsed().as_millis() as u64, "scanned");
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let scene_path = out.join("scene.yaml");
+    std::fs::write(&scene_path, yaml_serde::to_string(&scene.state)?)
+        .with_context(|| format!("writing {}", scene_path.display()))?;
+    binpick::geometry::ply::write_cloud(&out.join("cloud.ply"), &cloud)?;
+    render_cloud_png(&out.join("cloud.png"), &cloud, ColourBy::Auto, [1600, 700])?;
+    let labels = cloud.labels.as_deref().unwrap_or_default();
+    println!(
+        "scene {} ({} objects, settled in {:.2} s simulated):",
+        scene.state.name,
+        scene.state.objects.len(),
+        scene.state.settle.sim_time
+    );
+    for o in &scene.state.objects {
+        println!("  label {:>2}  {:<28} {:>7} points", o.label, o.id, labels.iter().filter(|&&l| l == o.label).count());
+    }
+    println!("{} points -> {}/{{scene.yaml, cloud.ply, cloud.png}}", cloud.len(), out.display());
+    println!("(binpick trials, the pick loop, is not built yet: this is the scene + scan step of it)");
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Config(ConfigCommand::Check { file }) => {
@@ -128,6 +198,13 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", yaml_serde::to_string(&cell)?);
         }
         Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
+        Command::Scan { pick, out } => scan(&pick, &out)?,
+        Command::Render { cloud, out, colour, unit, size } => {
+            let points = binpick::geometry::ply::read_cloud(&cloud, unit)?;
+            let out = out.unwrap_or_else(|| cloud.with_extension("png"));
+            render_cloud_png(&out, &points, colour, [size[0], size[1]])?;
+            println!("{} points -> {}", points.len(), out.display());
+        }
         Command::Scene { pick, out, .. } => {
             let (_, scene) = pick.generate()?;
             let yaml = yaml_serde::to_string(&scene.state)?;
@@ -136,6 +213,7 @@ fn run(cli: Cli) -> Result<()> {
                 None => print!("{yaml}"),
             }
         }
+        Command::Assets(AssetsCommand::Import(options)) => print!("{}", binpick::assets::import::run(&options)?),
     }
     Ok(())
 }

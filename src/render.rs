@@ -1,6 +1,32 @@
 //! Pictures of point clouds: per-point colours (by object label or height) and PNG views.
 
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Rotation3, Vector3};
+
 use crate::geometry::{BACKGROUND, PointCloud};
+
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error("{path}: the cloud has no finite points to draw")]
+    EmptyCloud { path: PathBuf },
+    #[error("{path}: the cloud's normals or labels do not match its {points} points")]
+    InconsistentCloud { path: PathBuf, points: usize },
+    #[error("{path}: image size {width} x {height} is outside {MIN_WIDTH}..={MAX_SIDE} x {MIN_HEIGHT}..={MAX_SIDE}")]
+    BadSize { path: PathBuf, width: u32, height: u32 },
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {source}")]
+    Png { path: PathBuf, source: png::EncodingError },
+}
+
+const MIN_WIDTH: u32 = 32;
+const MIN_HEIGHT: u32 = 16;
+const MAX_SIDE: u32 = 16384;
+const PAPER: [u8; 3] = [246, 246, 243];
+const RULE: [u8; 3] = [200, 200, 200];
 
 /// How points are coloured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -50,4 +76,104 @@ pub fn point_colours(cloud: &PointCloud, by: ColourBy) -> Vec<[u8; 3]> {
             cloud.points.iter().map(|p| ramp_colour((p.z - lo.z) / span)).collect()
         }
     }
+}
+
+/// Writes a `width x height` PNG of `cloud` with two panels side by side: a top view
+/// (orthographic, looking down -z, +y up) and an oblique view (orthographic, 45 degrees
+/// down from the -y side, turned 30 degrees about z). Points are z-buffered splats shaded
+/// by their normals when the cloud has them; each panel fits the cloud's extent. The file
+/// appears complete or not at all (temporary file + rename).
+pub fn render_cloud_png(path: &Path, cloud: &PointCloud, by: ColourBy, size: [u32; 2]) -> Result<(), RenderError> {
+    let [width, height] = size;
+    if !(MIN_WIDTH..=MAX_SIDE).contains(&width) || !(MIN_HEIGHT..=MAX_SIDE).contains(&height) {
+        return Err(RenderError::BadSize { path: path.into(), width, height });
+    }
+    if !cloud.channels_consistent() {
+        return Err(RenderError::InconsistentCloud { path: path.into(), points: cloud.len() });
+    }
+    if !cloud.points.iter().any(|p| p.coords.iter().all(|c| c.is_finite())) {
+        return Err(RenderError::EmptyCloud { path: path.into() });
+    }
+    let mut image = vec![PAPER; (width * height) as usize];
+    let colours = point_colours(cloud, by);
+    let left = width / 2;
+    let top = Rotation3::identity();
+    let oblique = Rotation3::from_axis_angle(&Vector3::x_axis(), -std::f32::consts::FRAC_PI_4)
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), -std::f32::consts::FRAC_PI_6);
+    draw_panel(&mut image, width, [0, left, height], cloud, &colours, &top);
+    draw_panel(&mut image, width, [left, width - left, height], cloud, &colours, &oblique);
+    for y in 0..height {
+        image[(y * width + left) as usize] = RULE;
+    }
+    write_png(path, width, height, &image.concat())
+}
+
+/// Splats the cloud, rotated into view (screen x right, y up, z towards the viewer), into
+/// the panel `[x0, width, height]` of an image `stride` pixels wide.
+fn draw_panel(
+    image: &mut [[u8; 3]],
+    stride: u32,
+    [x0, width, height]: [u32; 3],
+    cloud: &PointCloud,
+    colours: &[[u8; 3]],
+    view: &Rotation3<f32>,
+) {
+    let finite = |p: &Vector3<f32>| p.iter().all(|c| c.is_finite());
+    let viewed: Vec<Vector3<f32>> = cloud.points.iter().map(|p| view * p.coords).collect();
+    let (mut lo, mut hi) = (Vector3::repeat(f32::INFINITY), Vector3::repeat(f32::NEG_INFINITY));
+    for p in viewed.iter().filter(|p| finite(p)) {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let margin = 0.05 * width.min(height) as f32 + 2.0;
+    let span = (hi - lo).sup(&Vector3::repeat(1e-6));
+    let scale = ((width as f32 - 2.0 * margin) / span.x).min((height as f32 - 2.0 * margin) / span.y).max(1e-6);
+    let centre = (lo + hi) / 2.0;
+    // Sparse clouds get 2 px splats so surfaces read as surfaces.
+    let count = viewed.len().max(1) as f32;
+    let splat = if span.x * span.y * scale * scale / count > 2.0 { 2 } else { 1 };
+    let mut depth = vec![f32::NEG_INFINITY; (width * height) as usize];
+    for (i, p) in viewed.iter().enumerate() {
+        if !finite(p) {
+            continue;
+        }
+        let u = (width as f32 / 2.0 + (p.x - centre.x) * scale) as i64;
+        let v = (height as f32 / 2.0 - (p.y - centre.y) * scale) as i64;
+        // Normal shading, and a depth cue so equal colours at different depths stay apart.
+        let lambert = cloud.normals.as_ref().map_or(1.0, |n| 0.55 + 0.45 * (view * n[i]).z.abs().min(1.0));
+        let shade = lambert * (0.7 + 0.3 * (p.z - lo.z) / span.z);
+        let colour = colours.get(i).copied().unwrap_or(RULE).map(|c| (c as f32 * shade) as u8);
+        for y in v..v + splat {
+            for x in u..u + splat {
+                if x < 0 || y < 0 || x >= width as i64 || y >= height as i64 {
+                    continue;
+                }
+                let k = (y as u32 * width + x as u32) as usize;
+                if p.z > depth[k] {
+                    depth[k] = p.z;
+                    image[(y as u32 * stride + x0 + x as u32) as usize] = colour;
+                }
+            }
+        }
+    }
+}
+
+fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), RenderError> {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp");
+    let temporary = path.with_file_name(name);
+    let io = |source| RenderError::Io { path: path.into(), source };
+    let encode = || -> Result<(), png::EncodingError> {
+        let mut encoder = png::Encoder::new(BufWriter::new(File::create(&temporary)?), width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(rgb)?;
+        writer.finish()
+    };
+    if let Err(source) = encode() {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(RenderError::Png { path: path.into(), source });
+    }
+    std::fs::rename(&temporary, path).map_err(io)
 }

@@ -24,7 +24,11 @@ fn config_check_names_file_field_and_value() {
     let (_, yaml, _) = binpick(&["config", "show"]);
     let cases = [
         ("syntax.yaml", "bin: [unclosed\n".to_string(), vec!["syntax.yaml", "line"]),
-        ("negative.yaml", yaml.replace("wall_thickness: 0.01", "wall_thickness: -0.01"), vec!["bin.wall_thickness", "-0.01"]),
+        (
+            "negative.yaml",
+            yaml.replace("wall_thickness: 0.01", "wall_thickness: -0.01"),
+            vec!["bin.wall_thickness", "-0.01"],
+        ),
         ("typo.yaml", yaml.replace("friction:", "fricton:"), vec!["fricton"]),
         ("nan.yaml", yaml.replace("time_step: 0.005", "time_step: .nan"), vec!["physics.time_step", "NaN"]),
     ];

@@ -22,7 +22,8 @@ fn paper_novel_scenes_settle_in_the_bin_and_repeat_exactly() {
             assert!(cell.bin.contains(&p, 0.0, 0.15), "{}: {} rests at {p}", spec.name, o.id);
         }
         let again = generate(&cell, &library, spec).unwrap();
-        let poses = |s: &binpick::scene::Scene| s.state.objects.iter().map(|o| (o.id.clone(), o.pose)).collect::<Vec<_>>();
+        let poses =
+            |s: &binpick::scene::Scene| s.state.objects.iter().map(|o| (o.id.clone(), o.pose)).collect::<Vec<_>>();
         assert_eq!(poses(&scene), poses(&again), "{}: same seed, different poses", spec.name);
     }
 }

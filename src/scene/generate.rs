@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::spec::{Layout, SceneSpec};
 use crate::assets::{AssetError, ObjectLibrary, ObjectModel, Split};
 use crate::config::CellConfig;
-use crate::sim::{CellWorld, SettleStats, SimError};
+use crate::sim::{CellWorld, ScanObject, SettleStats, SimError};
 
 /// How many times an object that left the bin is dropped again before it is removed.
 const MAX_REDROPS: u32 = 2;
@@ -92,9 +92,28 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Each object's surface mesh at its settled pose, for the scanner.
-    pub fn meshes(&self) -> Vec<(&ObjectModel, Isometry3<f64>, u32)> {
-        self.state.objects.iter().map(|o| (&*self.models[&o.label], o.pose.isometry(), o.label)).collect()
+    /// Each object's surface mesh at its current pose, for the scanner.
+    pub fn scan_objects(&self) -> Result<Vec<ScanObject<'_>>, SimError> {
+        self.world
+            .objects()
+            .iter()
+            .map(|o| {
+                Ok(ScanObject {
+                    mesh: &self.models[&o.label].mesh,
+                    pose: self.world.object_pose(o.label)?,
+                    label: o.label,
+                })
+            })
+            .collect()
+    }
+
+    /// Seed of the scanner noise of capture `index` of this scene: the cell's scanner seed
+    /// mixed with the scene seed, so scenes and captures get unrelated noise.
+    pub fn capture_seed(&self, cell: &CellConfig, index: u64) -> u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(cell.seeds.scanner);
+        rng.set_stream(self.state.seed);
+        rng.set_word_pos(u128::from(index) * 2);
+        rng.random()
     }
 }
 
@@ -110,7 +129,9 @@ pub fn generate(cell: &CellConfig, library: &ObjectLibrary, spec: &SceneSpec) ->
         let model = Arc::new(library.model(id)?);
         let pose = match spec.layout {
             Layout::Pile => dropper.pile_pose(&model, &mut rng),
-            Layout::Packed => dropper.packed_pose(&model, &mut rng).unwrap_or_else(|| dropper.pile_pose(&model, &mut rng)),
+            Layout::Packed => {
+                dropper.packed_pose(&model, &mut rng).unwrap_or_else(|| dropper.pile_pose(&model, &mut rng))
+            }
         };
         let label = world.add_object(&model, &pose)?;
         models.insert(label, model);
@@ -209,14 +230,20 @@ impl Dropper {
 
     /// Starts the drop column above everything now in the world.
     fn restart_above(&mut self, world: &CellWorld) {
-        let top = world.objects().iter().filter_map(|o| world.object_position(o.label).ok()).map(|p| p.z).fold(0.0, f64::max);
+        let top =
+            world.objects().iter().filter_map(|o| world.object_position(o.label).ok()).map(|p| p.z).fold(0.0, f64::max);
         self.next_drop_z = self.rim_drop_z.max(self.bin.inverse_transform_point(&Point3::new(0.0, 0.0, top)).z + 0.1);
     }
 
     /// A random orientation over the bin, above the previous drop so bodies start apart.
     fn pile_pose(&mut self, model: &ObjectModel, rng: &mut ChaCha8Rng) -> Isometry3<f64> {
         let radius = bounding_radius(model);
-        let q = Quaternion::new(rng.sample(StandardNormal), rng.sample(StandardNormal), rng.sample(StandardNormal), rng.sample(StandardNormal));
+        let q = Quaternion::new(
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+            rng.sample(StandardNormal),
+        );
         let rotation = UnitQuaternion::from_quaternion(q);
         let x = uniform_within(rng, self.half_inner.x, radius);
         let y = uniform_within(rng, self.half_inner.y, radius);

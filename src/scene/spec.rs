@@ -82,7 +82,11 @@ impl ConfigFile for SceneSet {
                     return Err(Invalid::new(format!("scenes[{i}]"), &s.name, "give either `objects` or `sample`"));
                 }
                 (ids, None) if ids.len() > MAX_OBJECTS => {
-                    return Err(Invalid::new(format!("scenes[{i}].objects"), ids, format!("at most {MAX_OBJECTS} ids")));
+                    return Err(Invalid::new(
+                        format!("scenes[{i}].objects"),
+                        ids,
+                        format!("at most {MAX_OBJECTS} ids"),
+                    ));
                 }
                 (_, Some(rule)) => check_count(&format!("scenes[{i}].sample.count"), rule)?,
                 _ => {}
@@ -105,7 +109,11 @@ impl ConfigFile for SceneSet {
 fn check_count(field: &str, rule: &SampleRule) -> Result<(), Invalid> {
     let [lo, hi] = rule.count;
     if lo == 0 || lo > hi || hi > MAX_OBJECTS {
-        return Err(Invalid::new(field, rule.count, format!("must be [min, max] with 1 <= min <= max <= {MAX_OBJECTS}")));
+        return Err(Invalid::new(
+            field,
+            rule.count,
+            format!("must be [min, max] with 1 <= min <= max <= {MAX_OBJECTS}"),
+        ));
     }
     Ok(())
 }
@@ -126,8 +134,12 @@ impl SceneSet {
 
     /// Every scene of the set, generators expanded, seeds filled in (`default_seed` where absent).
     pub fn expand(&self, default_seed: u64) -> Vec<SceneSpec> {
-        let mut out: Vec<SceneSpec> =
-            self.scenes.iter().cloned().map(|s| SceneSpec { seed: Some(s.seed.unwrap_or(default_seed)), ..s }).collect();
+        let mut out: Vec<SceneSpec> = self
+            .scenes
+            .iter()
+            .cloned()
+            .map(|s| SceneSpec { seed: Some(s.seed.unwrap_or(default_seed)), ..s })
+            .collect();
         for g in &self.generate {
             out.extend((0..g.count).map(|i| SceneSpec {
                 name: format!("{}-{:03}", g.prefix, i),

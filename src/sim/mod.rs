@@ -1,6 +1,9 @@
 //! The simulated cell: the rapier world of table, bin and objects, and the simulated scanner.
 
+mod bvh;
 mod convert;
+pub mod scanner;
 pub mod world;
 
+pub use scanner::{ScanError, ScanObject, SimScanner};
 pub use world::{CellWorld, SettleStats, SimError, SimObject};
