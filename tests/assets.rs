@@ -10,6 +10,7 @@ use binpick::assets::meshio::SourceMesh;
 use binpick::assets::meshops;
 use binpick::assets::{ObjectLibrary, Split};
 use binpick::geometry::TriMesh;
+use binpick::geometry::shapes::{cuboid, torus_soup};
 use nalgebra::Point3;
 
 fn params() -> ProcessParams {
@@ -37,28 +38,6 @@ fn l_prism(leg: f32, arm: f32, height: f32, origin: [f32; 3]) -> TriMesh {
         mesh.triangles.push([i, j + 6, i + 6]);
     }
     mesh
-}
-
-/// A torus (tube radius `r` around a circle of radius `big_r` in the xy plane) with
-/// `2 u v` triangles, as an STL-like soup.
-fn torus_soup(big_r: f32, r: f32, u: u32, v: u32) -> TriMesh {
-    use std::f32::consts::TAU;
-    let point = |i: u32, j: u32| {
-        let (a, b) = (TAU * (i % u) as f32 / u as f32, TAU * (j % v) as f32 / v as f32);
-        Point3::new((big_r + r * b.cos()) * a.cos(), (big_r + r * b.cos()) * a.sin(), r * b.sin())
-    };
-    let mut soup = TriMesh::default();
-    for i in 0..u {
-        for j in 0..v {
-            let quad = [point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j + 1)];
-            for corners in [[quad[0], quad[1], quad[2]], [quad[0], quad[2], quad[3]]] {
-                let base = soup.vertices.len() as u32;
-                soup.vertices.extend(corners);
-                soup.triangles.push([base, base + 1, base + 2]);
-            }
-        }
-    }
-    soup
 }
 
 fn soup(mesh: TriMesh) -> SourceMesh {
@@ -171,30 +150,6 @@ fn write_procedural(root: &Path, number: u32, pieces: &[TriMesh]) {
     .unwrap();
 }
 
-fn block(half: [f32; 3], centre: [f32; 3]) -> TriMesh {
-    // Same layout as the crate's test box: outward faces.
-    let mut vertices = Vec::new();
-    for i in 0..8 {
-        let s = |bit: usize| if i & bit != 0 { 1.0 } else { -1.0 };
-        vertices.push(Point3::new(centre[0] + s(1) * half[0], centre[1] + s(2) * half[1], centre[2] + s(4) * half[2]));
-    }
-    let triangles = vec![
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ];
-    TriMesh::new(vertices, triangles)
-}
-
 fn options(ycb: &Path, pybullet: &Path, out: &Path) -> ImportOptions {
     ImportOptions {
         ycb: Some(ycb.into()),
@@ -235,7 +190,7 @@ fn import_of_a_small_source_tree_writes_a_library_that_loads() {
         write_binary_stl(&ycb.join(format!("{name}.stl")), &mesh);
     }
     // In source units: x 0.015 gives 6 cm pieces.
-    let two_blocks = [block([2.0, 1.0, 1.0], [0.0; 3]), block([1.0; 3], [3.0, 0.0, 0.0])];
+    let two_blocks = [cuboid([2.0, 1.0, 1.0], [0.0; 3]), cuboid([1.0; 3], [3.0, 0.0, 0.0])];
     write_procedural(&pybullet, 0, &two_blocks);
     let mut broken = two_blocks.clone();
     broken[1].vertices[2].x = f32::NAN;

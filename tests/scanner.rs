@@ -4,6 +4,7 @@
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use binpick::config::{CellConfig, load_cell};
+use binpick::geometry::shapes::{cuboid, ellipsoid};
 use binpick::geometry::{BACKGROUND, PointCloud, TriMesh};
 use binpick::render::{ColourBy, RenderError, render_cloud_png};
 use binpick::sim::{ScanError, ScanObject, SimScanner};
@@ -15,54 +16,6 @@ fn cell() -> CellConfig {
     cell
 }
 
-fn box_mesh(half: [f32; 3]) -> TriMesh {
-    let vertices = (0..8)
-        .map(|i| {
-            let s = |bit: usize, h: f32| if i & bit != 0 { h } else { -h };
-            Point3::new(s(1, half[0]), s(2, half[1]), s(4, half[2]))
-        })
-        .collect();
-    let triangles = vec![
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ];
-    TriMesh::new(vertices, triangles)
-}
-
-/// A UV ellipsoid, 2 * 24 * 15 triangles.
-fn ellipsoid(radii: [f32; 3]) -> TriMesh {
-    let (slices, stacks) = (24u32, 16u32);
-    let mut vertices = vec![Point3::new(0.0, 0.0, radii[2]), Point3::new(0.0, 0.0, -radii[2])];
-    for i in 1..stacks {
-        let (s, c) = (std::f32::consts::PI * i as f32 / stacks as f32).sin_cos();
-        for j in 0..slices {
-            let phi = std::f32::consts::TAU * j as f32 / slices as f32;
-            vertices.push(Point3::new(radii[0] * s * phi.cos(), radii[1] * s * phi.sin(), radii[2] * c));
-        }
-    }
-    let ring = |i: u32, j: u32| 2 + (i - 1) * slices + j % slices;
-    let mut triangles = Vec::new();
-    for j in 0..slices {
-        triangles.push([0, ring(1, j), ring(1, j + 1)]);
-        triangles.push([1, ring(stacks - 1, j + 1), ring(stacks - 1, j)]);
-        for i in 1..stacks - 1 {
-            triangles.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
-            triangles.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
-        }
-    }
-    TriMesh::new(vertices, triangles)
-}
-
 fn pose(xyz: [f64; 3], scaled_axis: [f64; 3]) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::new(xyz[0], xyz[1], xyz[2]),
@@ -72,7 +25,7 @@ fn pose(xyz: [f64; 3], scaled_axis: [f64; 3]) -> Isometry3<f64> {
 
 /// Four objects in the bin (floor top at z = 0.01), one tilted and one on another.
 fn meshes() -> [TriMesh; 3] {
-    [box_mesh([0.04, 0.03, 0.02]), ellipsoid([0.04, 0.03, 0.025]), box_mesh([0.02, 0.02, 0.06])]
+    [cuboid([0.04, 0.03, 0.02], [0.0; 3]), ellipsoid([0.04, 0.03, 0.025], 24, 16), cuboid([0.02, 0.02, 0.06], [0.0; 3])]
 }
 
 fn objects(m: &[TriMesh; 3]) -> Vec<ScanObject<'_>> {
@@ -203,7 +156,7 @@ fn points_come_in_row_major_pixel_order() {
 fn normals_are_unit_and_face_the_camera() {
     let m = meshes();
     // Inward-wound triangles as well: normals follow the camera, not the winding.
-    let mut inside_out = box_mesh([0.03, 0.02, 0.02]);
+    let mut inside_out = cuboid([0.03, 0.02, 0.02], [0.0; 3]);
     inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
     let mut scene = objects(&m);
     scene.push(ScanObject { mesh: &inside_out, pose: pose([0.6, 0.08, 0.03], [0.0, 0.0, 0.3]), label: 5 });
@@ -234,7 +187,7 @@ fn projector_shadow_removes_points_the_camera_sees() {
     let cell = cell();
     let scanner = SimScanner::new(&cell);
     let half = [0.03f32, 0.03, 0.1];
-    let tower = box_mesh(half);
+    let tower = cuboid(half, [0.0; 3]);
     let occluder = [ScanObject { mesh: &tower, pose: pose([0.5, 0.0, 0.11], [0.0; 3]), label: 1 }];
     let centre = Vector3::new(0.5, 0.0, 0.11);
     let grown = |m: f64| {
@@ -295,7 +248,7 @@ fn working_range_clips_near_and_far() {
     let mut cell = cell();
     cell.scanner.depth_noise_sigma = 0.0;
     let camera = camera_origin(&cell);
-    let tower = box_mesh([0.03, 0.03, 0.12]);
+    let tower = cuboid([0.03, 0.03, 0.12], [0.0; 3]);
     // Top at z = 0.25, 0.75 m from the camera.
     let objects = [ScanObject { mesh: &tower, pose: pose([0.5, 0.0, 0.13], [0.0; 3]), label: 1 }];
     let in_footprint = |p: &Point3<f32>| (p.x - 0.5).abs() < 0.025 && p.y.abs() < 0.025;
@@ -335,7 +288,7 @@ fn grazing_views_drop_out() {
 #[test]
 fn bad_objects_are_errors() {
     let scanner = SimScanner::new(&cell());
-    let mut mesh = box_mesh([0.02; 3]);
+    let mut mesh = cuboid([0.02; 3], [0.0; 3]);
     let background = [ScanObject { mesh: &mesh, pose: pose([0.5, 0.0, 0.05], [0.0; 3]), label: BACKGROUND }];
     assert!(matches!(scanner.capture(&background, 1), Err(ScanError::BadObject { index: 0, .. })));
     mesh.triangles.push([0, 1, 42]);

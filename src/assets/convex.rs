@@ -199,11 +199,11 @@ fn finish(pieces: Vec<Result<TriMesh, String>>) -> Result<Decomposition, String>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::mesh::tests::box_mesh;
+    use crate::geometry::shapes::cuboid;
 
     #[test]
     fn hull_of_a_cube_with_inner_points_is_the_cube() {
-        let cube = box_mesh([0.5; 3], [0.0; 3]);
+        let cube = cuboid([0.5; 3], [0.0; 3]);
         let mut points = cube.vertices.clone();
         points.extend([Point3::new(0.1, 0.2, -0.3), Point3::origin()]);
         let h = hull(&points).unwrap();
@@ -214,7 +214,7 @@ mod tests {
 
     #[test]
     fn groups_become_one_hull_each_and_pack_with_piece_indices() {
-        let (a, b) = (box_mesh([0.1; 3], [0.0; 3]), box_mesh([0.05; 3], [1.0, 0.0, 0.0]));
+        let (a, b) = (cuboid([0.1; 3], [0.0; 3]), cuboid([0.05; 3], [1.0, 0.0, 0.0]));
         let mut mesh = a.clone();
         mesh.vertices.extend(&b.vertices);
         mesh.triangles.extend(b.triangles.iter().map(|t| t.map(|i| i + 8)));

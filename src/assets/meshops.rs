@@ -130,7 +130,7 @@ pub fn compact(mesh: &TriMesh) -> TriMesh {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::geometry::mesh::tests::box_mesh;
+    use crate::geometry::shapes::cuboid;
 
     /// A closed UV sphere with `rings * segments * 2 - 2 * segments` triangles, as a soup.
     pub(crate) fn sphere_soup(radius: f32, rings: u32, segments: u32) -> TriMesh {
@@ -177,7 +177,7 @@ pub(crate) mod tests {
 
     #[test]
     fn inside_out_meshes_are_flipped() {
-        let mut mesh = box_mesh([0.1, 0.2, 0.3], [0.0; 3]);
+        let mut mesh = cuboid([0.1, 0.2, 0.3], [0.0; 3]);
         mesh.triangles.iter_mut().for_each(|t| t.swap(0, 1));
         assert!(mesh.signed_volume() < 0.0);
         orient_outward(&mut mesh);
@@ -187,7 +187,7 @@ pub(crate) mod tests {
 
     #[test]
     fn principal_widths_of_a_rotated_box() {
-        let mut mesh = box_mesh([0.01, 0.04, 0.1], [0.0; 3]);
+        let mut mesh = cuboid([0.01, 0.04, 0.1], [0.0; 3]);
         let rotation = nalgebra::Rotation3::from_euler_angles(0.4, -0.7, 1.1);
         mesh.vertices.iter_mut().for_each(|v| *v = rotation * *v);
         let widths = principal_widths(&mesh);

@@ -87,40 +87,14 @@ impl TriMesh {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
+    use crate::geometry::shapes::cuboid;
 
     /// An axis-aligned box mesh with outward faces.
-    pub(crate) fn box_mesh(half: [f32; 3], centre: [f32; 3]) -> TriMesh {
-        let mut vertices = Vec::new();
-        for i in 0..8 {
-            let s = |bit: usize| if i & bit != 0 { 1.0 } else { -1.0 };
-            vertices.push(Point3::new(
-                centre[0] + s(1) * half[0],
-                centre[1] + s(2) * half[1],
-                centre[2] + s(4) * half[2],
-            ));
-        }
-        let triangles = vec![
-            [0, 2, 1],
-            [1, 2, 3],
-            [4, 5, 6],
-            [5, 7, 6], // -z, +z
-            [0, 1, 4],
-            [1, 5, 4],
-            [2, 6, 3],
-            [3, 6, 7], // -y, +y
-            [0, 4, 2],
-            [2, 4, 6],
-            [1, 3, 5],
-            [3, 7, 5], // -x, +x
-        ];
-        TriMesh::new(vertices, triangles)
-    }
-
     #[test]
     fn box_volume_centroid_and_area() {
-        let mesh = box_mesh([0.1, 0.2, 0.3], [1.0, -2.0, 0.5]);
+        let mesh = cuboid([0.1, 0.2, 0.3], [1.0, -2.0, 0.5]);
         assert!((mesh.signed_volume() - 0.2 * 0.4 * 0.6).abs() < 1e-6);
         let c = mesh.solid_centroid();
         assert!((c - Point3::new(1.0, -2.0, 0.5)).norm() < 1e-5, "{c}");
@@ -130,7 +104,7 @@ pub(crate) mod tests {
 
     #[test]
     fn defects_are_named() {
-        let mut mesh = box_mesh([1.0; 3], [0.0; 3]);
+        let mut mesh = cuboid([1.0; 3], [0.0; 3]);
         mesh.triangles.push([0, 1, 99]);
         assert!(mesh.defect().unwrap().contains("99"));
         mesh.triangles.pop();

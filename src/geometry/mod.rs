@@ -5,6 +5,7 @@ pub mod cloud;
 pub mod mesh;
 pub mod ply;
 pub mod pose;
+pub mod shapes;
 
 pub use camera::CameraIntrinsics;
 pub use cloud::{BACKGROUND, PointCloud};

@@ -428,7 +428,7 @@ fn write_with(path: &Path, body: impl FnOnce(&mut BufWriter<File>) -> std::io::R
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::mesh::tests::box_mesh;
+    use crate::geometry::shapes::cuboid;
 
     fn sample_cloud() -> PointCloud {
         PointCloud {
@@ -450,7 +450,7 @@ mod tests {
     fn mesh_round_trip_keeps_pieces() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("m.ply");
-        let mesh = box_mesh([0.1, 0.2, 0.3], [0.0; 3]);
+        let mesh = cuboid([0.1, 0.2, 0.3], [0.0; 3]);
         let pieces: Vec<u16> = (0..8).map(|i| i % 2).collect();
         write_mesh(&path, &mesh, Some(&pieces)).unwrap();
         let (back, back_pieces) = read_mesh(&path).unwrap();

@@ -286,7 +286,7 @@ pub(crate) mod tests {
     use super::*;
     use crate::assets::{LIBRARY_VERSION, ObjectInfo, library::LibraryIndex};
     use crate::config::load_cell;
-    use crate::geometry::{mesh::tests::box_mesh, ply};
+    use crate::geometry::{ply, shapes::cuboid};
 
     /// A library of `n` boxes of assorted sizes (split `novel`) in a temporary folder.
     pub(crate) fn box_library(n: usize) -> (tempfile::TempDir, ObjectLibrary) {
@@ -295,7 +295,7 @@ pub(crate) mod tests {
         let mut objects = Vec::new();
         for i in 0..n {
             let half = [0.02 + 0.01 * (i % 3) as f32, 0.03, 0.015 + 0.01 * (i % 2) as f32];
-            let mesh = box_mesh(half, [0.0; 3]);
+            let mesh = cuboid(half, [0.0; 3]);
             let id = format!("box-{i}");
             let file = format!("mesh/{id}.ply");
             ply::write_mesh(&dir.path().join(&file), &mesh, Some(&[0; 8])).unwrap();
