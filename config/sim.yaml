@@ -38,6 +38,7 @@ physics:
   time_step: 0.005
   friction: 0.7
   restitution: 0.05
+  angular_damping: 1.0       # stands in for rolling resistance (rapier has none)
   rest_linear_speed: 0.005
   rest_angular_speed: 0.05
   rest_time: 0.2

@@ -160,6 +160,9 @@ pub struct PhysicsConfig {
     /// Coulomb friction coefficient of every contact.
     pub friction: f64,
     pub restitution: f64,
+    /// Damping of every object's spin (1/s): stands in for the rolling resistance rapier
+    /// lacks, without which round objects roll forever on a flat floor.
+    pub angular_damping: f64,
     /// Settling stops when every object is slower than these for `rest_time` seconds...
     pub rest_linear_speed: f64,
     pub rest_angular_speed: f64,
@@ -204,6 +207,7 @@ impl ConfigFile for CellConfig {
         in_range("physics.time_step", p.time_step, 1e-4, 0.05)?;
         in_range("physics.friction", p.friction, 0.0, 5.0)?;
         in_range("physics.restitution", p.restitution, 0.0, 1.0)?;
+        in_range("physics.angular_damping", p.angular_damping, 0.0, 100.0)?;
         positive("physics.rest_linear_speed", &[p.rest_linear_speed])?;
         positive("physics.rest_angular_speed", &[p.rest_angular_speed])?;
         positive("physics.rest_time", &[p.rest_time])?;

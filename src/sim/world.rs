@@ -31,6 +31,8 @@ pub struct SettleStats {
     pub sim_time: f64,
     /// False when the time cap ended it before everything came to rest.
     pub at_rest: bool,
+    /// Fastest object at the end: (linear m/s, angular rad/s).
+    pub residual_speed: [f64; 2],
 }
 
 pub struct CellWorld {
@@ -45,6 +47,10 @@ impl CellWorld {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt = cell.physics.time_step as f32;
+        // Merged (clustered) and recycled contact manifolds keep compound objects of a few
+        // convex pieces jittering for seconds in a pile; exact manifolds let them rest.
+        world.integration_parameters.contact_clustering = false;
+        world.integration_parameters.contact_recycling = false;
         let p = cell.physics;
         let t = &cell.table;
         let table_centre = Isometry3::translation(t.centre_xy[0], t.centre_xy[1], t.top_z - t.thickness / 2.0);
@@ -81,7 +87,10 @@ impl CellWorld {
             })?;
             shapes.push((Pose::IDENTITY, hull));
         }
-        let body = RigidBodyBuilder::dynamic().pose(pose_to_rapier(pose)).ccd_enabled(true);
+        let body = RigidBodyBuilder::dynamic()
+            .pose(pose_to_rapier(pose))
+            .ccd_enabled(true)
+            .angular_damping(self.physics.angular_damping as f32);
         let collider = ColliderBuilder::compound(shapes)
             .mass(model.info.mass as f32)
             .friction(self.physics.friction as f32)
@@ -137,20 +146,27 @@ impl CellWorld {
         let mut calm_steps = 0;
         for step in 1..=max_steps {
             self.world.step();
-            calm_steps = if self.all_calm() { calm_steps + 1 } else { 0 };
+            let [linear, angular] = self.fastest();
+            let calm = linear < p.rest_linear_speed && angular < p.rest_angular_speed;
+            calm_steps = if calm { calm_steps + 1 } else { 0 };
             if calm_steps >= rest_steps {
-                return SettleStats { steps: step, sim_time: step as f64 * dt, at_rest: true };
+                return SettleStats { steps: step, sim_time: step as f64 * dt, at_rest: true, residual_speed: [linear, angular] };
             }
         }
-        SettleStats { steps: max_steps, sim_time: max_steps as f64 * dt, at_rest: false }
+        for o in &self.objects {
+            let body = &self.world.bodies[o.body];
+            let (linear, angular) = (vector_from_rapier(body.linvel()).norm(), vector_from_rapier(body.angvel()).norm());
+            if linear >= p.rest_linear_speed || angular >= p.rest_angular_speed {
+                tracing::debug!(id = %o.id, linear, angular, z = body.translation().z, "still moving at the settle time cap");
+            }
+        }
+        SettleStats { steps: max_steps, sim_time: max_steps as f64 * dt, at_rest: false, residual_speed: self.fastest() }
     }
 
-    fn all_calm(&self) -> bool {
-        self.objects.iter().all(|o| {
-            let body = &self.world.bodies[o.body];
-            body.is_sleeping()
-                || (vector_from_rapier(body.linvel()).norm() < self.physics.rest_linear_speed
-                    && vector_from_rapier(body.angvel()).norm() < self.physics.rest_angular_speed)
+    /// Largest linear and angular speed over the awake objects.
+    fn fastest(&self) -> [f64; 2] {
+        self.objects.iter().map(|o| &self.world.bodies[o.body]).filter(|b| !b.is_sleeping()).fold([0.0, 0.0], |[l, a], b| {
+            [l.max(vector_from_rapier(b.linvel()).norm()), a.max(vector_from_rapier(b.angvel()).norm())]
         })
     }
 }
