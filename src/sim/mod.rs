@@ -1,7 +1,7 @@
 //! The simulated cell: the rapier world of table, bin and objects, and the simulated scanner.
 
-mod bvh;
 mod convert;
+mod frustum_grid;
 pub mod scanner;
 pub mod world;
 

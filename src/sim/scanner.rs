@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
 
-use super::bvh::{Bvh, Ray, reciprocal};
+use super::frustum_grid::{FrustumGrid, Ray, View};
 use crate::config::CellConfig;
 use crate::geometry::{BACKGROUND, PointCloud, TriMesh};
 
@@ -88,11 +88,8 @@ const NO_FACE: u16 = u16::MAX;
 pub struct SimScanner {
     width: u32,
     height: u32,
-    /// Pinhole parameters as (1/fx, 1/fy, cx, cy).
-    pinhole: [f32; 4],
-    /// Camera optical frame to base frame.
-    rotation: Matrix3<f32>,
-    origin: Vector3<f32>,
+    /// The camera's pinhole, optical frame and centre.
+    camera: View,
     projector: Vector3<f32>,
     near: f32,
     far: f32,
@@ -140,9 +137,11 @@ impl SimScanner {
         let mut scanner = Self {
             width: s.resolution[0],
             height: s.resolution[1],
-            pinhole: [1.0 / k.fx, 1.0 / k.fy, k.cx, k.cy].map(|v| v as f32),
-            rotation: pose.rotation.to_rotation_matrix().into_inner(),
-            origin: pose.translation.vector,
+            camera: View::new(
+                pose.rotation.to_rotation_matrix().into_inner(),
+                pose.translation.vector,
+                [1.0 / k.fx, 1.0 / k.fy, k.cx, k.cy].map(|v| v as f32),
+            ),
             projector: s.projector_position().coords.cast::<f32>(),
             near: s.range[0] as f32,
             far: s.range[1] as f32,
@@ -164,9 +163,11 @@ impl SimScanner {
     /// order with camera-facing unit normals and labels; the noise is a function of `seed`
     /// alone, whatever the thread count.
     pub fn capture(&self, objects: &[ScanObject], seed: u64) -> Result<PointCloud, ScanError> {
-        let bvh = Bvh::build(&world_triangles(objects)?);
+        // Shadow rays all end at the projector: a view from there, oriented like the camera.
+        let projector = self.camera.moved_to(self.projector);
+        let grid = FrustumGrid::build(&world_triangles(objects)?, self.camera, self.width, self.height, projector);
         let rows: Vec<Vec<Sample>> =
-            (0..self.height).into_par_iter().map(|row| self.scan_row(&bvh, row, seed)).collect();
+            (0..self.height).into_par_iter().map(|row| self.scan_row(&grid, row, seed)).collect();
         let n = rows.iter().map(Vec::len).sum();
         let (mut points, mut normals, mut labels) =
             (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
@@ -181,12 +182,10 @@ impl SimScanner {
     /// Unit base-frame direction of the ray through the centre of pixel `(col, row)`.
     #[inline]
     fn ray_dir(&self, col: u32, row: u32) -> Vector3<f32> {
-        let [ifx, ify, cx, cy] = self.pinhole;
-        let d = Vector3::new((col as f32 - cx) * ifx, (row as f32 - cy) * ify, 1.0);
-        self.rotation * d.normalize()
+        self.camera.ray_dir(col, row)
     }
 
-    fn scan_row(&self, bvh: &Bvh, row: u32, seed: u64) -> Vec<Sample> {
+    fn scan_row(&self, grid: &FrustumGrid, row: u32, seed: u64) -> Vec<Sample> {
         // One ChaCha stream per row: the same noise whichever thread scans the row.
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(row as u64);
@@ -194,9 +193,10 @@ impl SimScanner {
         let statics = &self.static_pixels[(row * self.width) as usize..][..self.width as usize];
         for (col, sp) in (0..self.width).zip(statics) {
             let dir = self.ray_dir(col, row);
-            let ray = Ray::new(self.origin, dir);
+            let origin = self.camera.origin;
+            let ray = Ray::new(origin, dir);
             // The static hit clips the object search: only nearer triangles matter.
-            let (t, normal, label, static_lit) = match bvh.closest(&ray, 0.0, sp.t) {
+            let (t, normal, label, static_lit) = match grid.closest(col, row, &ray, sp.t) {
                 Some(hit) => {
                     let normal = if hit.normal.dot(&dir) > 0.0 { -hit.normal } else { hit.normal };
                     (hit.t, normal, hit.tag, None)
@@ -207,13 +207,13 @@ impl SimScanner {
             if t < self.near || -normal.dot(&dir) < self.min_cos {
                 continue;
             }
-            let hit = self.origin + dir * t;
+            let hit = origin + dir * t;
             let lit = static_lit.unwrap_or_else(|| self.lit_by_statics(&hit, &normal));
-            if !lit || self.shadowed_by_objects(bvh, &hit) {
+            if !lit || self.shadowed_by_objects(grid, &hit) {
                 continue;
             }
             let noise = truncated_normal(&mut rng);
-            out.push((Point3::from(self.origin + dir * (t + self.sigma * noise)), normal, label));
+            out.push((Point3::from(origin + dir * (t + self.sigma * noise)), normal, label));
         }
         out
     }
@@ -223,7 +223,7 @@ impl SimScanner {
         let mut best = StaticPixel { t: self.far, face: NO_FACE, lit: false };
         let mut box_index = 0;
         for frame in &self.statics {
-            let origin = frame.to_local * self.origin + frame.offset;
+            let origin = frame.to_local * self.camera.origin + frame.offset;
             let local_dir = frame.to_local * dir;
             let inv = reciprocal(&local_dir);
             for (lo, hi) in &frame.boxes {
@@ -241,7 +241,7 @@ impl SimScanner {
             }
         }
         if best.face != NO_FACE {
-            let hit = self.origin + dir * best.t;
+            let hit = self.camera.origin + dir * best.t;
             best.lit = self.lit_by_statics(&hit, &self.face_normals[best.face as usize]);
         }
         best
@@ -265,9 +265,9 @@ impl SimScanner {
         })
     }
 
-    fn shadowed_by_objects(&self, bvh: &Bvh, point: &Vector3<f32>) -> bool {
+    fn shadowed_by_objects(&self, grid: &FrustumGrid, point: &Vector3<f32>) -> bool {
         let (ray, distance) = self.shadow_ray(point);
-        bvh.occluded(&ray, SHADOW_OFFSET, distance)
+        grid.occluded(&ray, SHADOW_OFFSET, distance)
     }
 
     /// The ray from `point` to the projector, and its length.
@@ -277,6 +277,13 @@ impl SimScanner {
         (Ray::new(*point, to_projector / distance), distance)
     }
 }
+
+/// Component-wise 1 / v for slab tests, zeros replaced by a tiny value of the same sign: an
+/// infinite reciprocal times a zero offset would make NaN for a ray in a box's face plane.
+fn reciprocal(v: &Vector3<f32>) -> Vector3<f32> {
+    v.map(|c| 1.0 / if c.abs() < 1e-30 { 1e-30f32.copysign(c) } else { c })
+}
+
 /// The objects' triangles in the base frame, tagged with their labels.
 fn world_triangles(objects: &[ScanObject]) -> Result<Vec<Tagged>, ScanError> {
     let mut triangles = Vec::with_capacity(objects.iter().map(|o| o.mesh.triangles.len()).sum());

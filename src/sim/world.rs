@@ -150,23 +150,40 @@ impl CellWorld {
             let calm = linear < p.rest_linear_speed && angular < p.rest_angular_speed;
             calm_steps = if calm { calm_steps + 1 } else { 0 };
             if calm_steps >= rest_steps {
-                return SettleStats { steps: step, sim_time: step as f64 * dt, at_rest: true, residual_speed: [linear, angular] };
+                return SettleStats {
+                    steps: step,
+                    sim_time: step as f64 * dt,
+                    at_rest: true,
+                    residual_speed: [linear, angular],
+                };
             }
         }
         for o in &self.objects {
-            let body = &self.world.bodies[o.body];
-            let (linear, angular) = (vector_from_rapier(body.linvel()).norm(), vector_from_rapier(body.angvel()).norm());
+            let [linear, angular] = speeds(&self.world.bodies[o.body]);
             if linear >= p.rest_linear_speed || angular >= p.rest_angular_speed {
-                tracing::debug!(id = %o.id, linear, angular, z = body.translation().z, "still moving at the settle time cap");
+                tracing::debug!(id = %o.id, linear, angular, "still moving at the settle time cap");
             }
         }
-        SettleStats { steps: max_steps, sim_time: max_steps as f64 * dt, at_rest: false, residual_speed: self.fastest() }
+        SettleStats {
+            steps: max_steps,
+            sim_time: max_steps as f64 * dt,
+            at_rest: false,
+            residual_speed: self.fastest(),
+        }
     }
 
     /// Largest linear and angular speed over the awake objects.
     fn fastest(&self) -> [f64; 2] {
-        self.objects.iter().map(|o| &self.world.bodies[o.body]).filter(|b| !b.is_sleeping()).fold([0.0, 0.0], |[l, a], b| {
-            [l.max(vector_from_rapier(b.linvel()).norm()), a.max(vector_from_rapier(b.angvel()).norm())]
-        })
+        self.objects
+            .iter()
+            .map(|o| &self.world.bodies[o.body])
+            .filter(|b| !b.is_sleeping())
+            .map(speeds)
+            .fold([0.0, 0.0], |[l, a], [bl, ba]| [l.max(bl), a.max(ba)])
     }
+}
+
+/// A body's linear (m/s) and angular (rad/s) speed.
+fn speeds(body: &RigidBody) -> [f64; 2] {
+    [vector_from_rapier(body.linvel()).norm(), vector_from_rapier(body.angvel()).norm()]
 }
