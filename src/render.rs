@@ -16,10 +16,10 @@ pub enum RenderError {
     InconsistentCloud { path: PathBuf, points: usize },
     #[error("{path}: image size {width} x {height} is outside {MIN_WIDTH}..={MAX_SIDE} x {MIN_HEIGHT}..={MAX_SIDE}")]
     BadSize { path: PathBuf, width: u32, height: u32 },
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
-    #[error("{path}: {source}")]
-    Png { path: PathBuf, source: png::EncodingError },
+    #[error("{path}: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
+    #[error("{path}: {error}")]
+    Png { path: PathBuf, error: png::EncodingError },
 }
 
 const MIN_WIDTH: u32 = 32;
@@ -162,7 +162,7 @@ fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), Ren
     let mut name = path.file_name().unwrap_or_default().to_os_string();
     name.push(".tmp");
     let temporary = path.with_file_name(name);
-    let io = |source| RenderError::Io { path: path.into(), source };
+    let io = |error| RenderError::Io { path: path.into(), error };
     let encode = || -> Result<(), png::EncodingError> {
         let mut encoder = png::Encoder::new(BufWriter::new(File::create(&temporary)?), width, height);
         encoder.set_color(png::ColorType::Rgb);
@@ -171,9 +171,9 @@ fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), Ren
         writer.write_image_data(rgb)?;
         writer.finish()
     };
-    if let Err(source) = encode() {
+    if let Err(error) = encode() {
         let _ = std::fs::remove_file(&temporary);
-        return Err(RenderError::Png { path: path.into(), source });
+        return Err(RenderError::Png { path: path.into(), error });
     }
     std::fs::rename(&temporary, path).map_err(io)
 }

@@ -62,8 +62,8 @@ pub enum ImportError {
     Source { path: PathBuf, message: String },
     #[error("option --{option} = {value}: {reason}")]
     Option { option: &'static str, value: String, reason: String },
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
     #[error(transparent)]
     Ply(#[from] ply::PlyError),
     #[error("{path}: cannot serialise the index: {message}")]
@@ -105,7 +105,7 @@ pub struct SizeLimits {
 
 impl Default for SizeLimits {
     fn default() -> Self {
-        Self { max_min_width: 0.08, min_min_width: 0.004, min_extent: 0.03, min_volume: 1e-6 }
+        Self { max_min_width: 0.083, min_min_width: 0.004, min_extent: 0.03, min_volume: 1e-6 }
     }
 }
 
@@ -466,7 +466,7 @@ fn pybullet_candidates(pybullet_data: &Path, package: &str) -> Result<Vec<Candid
 /// The uniform `scale="s s s"` of the URDF's mesh: these URDFs have one link and one mesh,
 /// so a text search is enough and avoids a URDF parser here.
 fn urdf_mesh_scale(urdf: &Path) -> Result<f32, ImportError> {
-    let text = std::fs::read_to_string(urdf).map_err(|source| ImportError::Io { path: urdf.into(), source })?;
+    let text = std::fs::read_to_string(urdf).map_err(|error| ImportError::Io { path: urdf.into(), error })?;
     let bad = |message: String| ImportError::Source { path: urdf.into(), message };
     let Some(start) = text.find("scale=\"") else { return Ok(1.0) };
     let value = text[start + 7..].split('"').next().unwrap_or("");
@@ -482,7 +482,7 @@ fn urdf_mesh_scale(urdf: &Path) -> Result<f32, ImportError> {
 }
 
 fn list_dir(dir: &Path) -> Result<Vec<PathBuf>, ImportError> {
-    let io = |source| ImportError::Io { path: dir.into(), source };
+    let io = |error| ImportError::Io { path: dir.into(), error };
     std::fs::read_dir(dir).map_err(io)?.map(|e| e.map(|e| e.path()).map_err(io)).collect()
 }
 
@@ -500,7 +500,7 @@ fn write_library(
 ) -> Result<Vec<ObjectInfo>, ImportError> {
     for sub in ["mesh", "convex"] {
         let dir = out.join(sub);
-        std::fs::create_dir_all(&dir).map_err(|source| ImportError::Io { path: dir, source })?;
+        std::fs::create_dir_all(&dir).map_err(|error| ImportError::Io { path: dir, error })?;
     }
     let mut objects = Vec::new();
     for (c, p, split) in accepted {
@@ -533,7 +533,7 @@ fn write_library(
         .map_err(|e| ImportError::Index { path: index_path.clone(), message: e.to_string() })?;
     let text = format!("# Written by `binpick assets import`; sources and licences in ATTRIBUTION.md.\n{yaml}");
     let tmp = index_path.with_extension("yaml.tmp");
-    let io = |source| ImportError::Io { path: index_path.clone(), source };
+    let io = |error| ImportError::Io { path: index_path.clone(), error };
     std::fs::write(&tmp, text).map_err(io)?;
     std::fs::rename(&tmp, &index_path).map_err(io)?;
     remove_orphans(out, &index.objects)?;
@@ -547,7 +547,7 @@ fn remove_orphans(out: &Path, objects: &[ObjectInfo]) -> Result<(), ImportError>
         for path in list_dir(&out.join(sub))? {
             if path.extension().is_some_and(|e| e == "ply") && !wanted.contains(&path) {
                 info!("removing {} (no longer in the index)", path.display());
-                std::fs::remove_file(&path).map_err(|source| ImportError::Io { path: path.clone(), source })?;
+                std::fs::remove_file(&path).map_err(|error| ImportError::Io { path: path.clone(), error })?;
             }
         }
     }

@@ -9,8 +9,8 @@ use crate::geometry::TriMesh;
 
 #[derive(Debug, thiserror::Error)]
 pub enum MeshFileError {
-    #[error("{path}: cannot read: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: cannot read: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
     #[error("{path}:{line}: {message}")]
     Parse { path: PathBuf, line: usize, message: String },
     #[error("{path}: {message}")]
@@ -30,7 +30,7 @@ pub struct SourceMesh {
 
 /// Reads an `.stl` or `.obj` file, scaling coordinates by `scale` (to metres).
 pub fn read(path: &Path, scale: f32) -> Result<SourceMesh, MeshFileError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshFileError::Io { path: path.into(), source })?;
+    let bytes = std::fs::read(path).map_err(|error| MeshFileError::Io { path: path.into(), error })?;
     let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     let mut source = match extension.as_str() {
         "stl" => SourceMesh { mesh: parse_stl(&bytes, path)?, groups: None },
