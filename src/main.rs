@@ -7,7 +7,7 @@ use binpick::assets::ObjectLibrary;
 use binpick::config::CellConfig;
 use binpick::geometry::ply::Unit;
 use binpick::render::{ColourBy, render_cloud_png};
-use binpick::scene::{Scene, SceneSet};
+use binpick::scene::{Scene, SceneSet, SceneState};
 use binpick::sim::SimScanner;
 use clap::{Parser, Subcommand};
 
@@ -39,7 +39,11 @@ enum Command {
     Scan {
         #[command(flatten)]
         pick: ScenePick,
-        /// Output folder.
+        /// Scan this settled scene (a YAML file from `binpick scene --out`) instead of
+        /// generating one from the scene set.
+        #[arg(long, conflicts_with_all = ["scenes", "name", "seed"])]
+        scene: Option<PathBuf>,
+        /// Output folder, or a `.ply` path (the scene YAML and PNG go beside it).
         #[arg(long, default_value = "runs/scan")]
         out: PathBuf,
     },
@@ -88,9 +92,14 @@ struct ScenePick {
 }
 
 impl ScenePick {
-    fn load(&self) -> Result<(CellConfig, ObjectLibrary, PathBuf, SceneSet)> {
+    fn load_cell_and_library(&self) -> Result<(CellConfig, ObjectLibrary)> {
         let cell = binpick::config::load_cell(self.config.as_deref())?;
         let library = ObjectLibrary::load(&cell.objects)?;
+        Ok((cell, library))
+    }
+
+    fn load(&self) -> Result<(CellConfig, ObjectLibrary, PathBuf, SceneSet)> {
+        let (cell, library) = self.load_cell_and_library()?;
         let set_path = self.scenes.clone().unwrap_or_else(|| binpick::config::project_file("scenes/paper-novel.yaml"));
         let set = SceneSet::load(&set_path)?;
         Ok((cell, library, set_path, set))
@@ -159,19 +168,32 @@ fn main() -> std::process::ExitCode {
     }
 }
 
-/// Settles a scene, scans it and writes the scene, the cloud and its picture.
-fn scan(pick: &ScenePick, out: &Path) -> Result<()> {
-    let (cell, scene) = pick.generate()?;
+/// Settles (or restores) a scene, scans it and writes the scene, the cloud and its picture.
+fn scan(pick: &ScenePick, saved: Option<&Path>, out: &Path) -> Result<()> {
+    let (cell, scene) = match saved {
+        Some(path) => {
+            let (cell, library, ..) = pick.load_cell_and_library()?;
+            let state: SceneState = binpick::config::load(path)?;
+            let scene = Scene::restore(&cell, &library, state)?;
+            (cell, scene)
+        }
+        None => pick.generate()?,
+    };
     let started = std::time::Instant::now();
     let scanner = SimScanner::new(&cell);
     let cloud = scanner.capture(&scene.scan_objects()?, scene.capture_seed(&cell, 0))?;
     tracing::info!(points = cloud.len(), ms = started.elapsed().as_millis() as u64, "scanned");
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let scene_path = out.join("scene.yaml");
+    let cloud_path =
+        if out.extension().is_some_and(|e| e == "ply") { out.to_path_buf() } else { out.join("cloud.ply") };
+    if let Some(dir) = cloud_path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let scene_path = cloud_path.with_extension("scene.yaml");
+    let picture_path = cloud_path.with_extension("png");
     std::fs::write(&scene_path, yaml_serde::to_string(&scene.state)?)
         .with_context(|| format!("writing {}", scene_path.display()))?;
-    binpick::geometry::ply::write_cloud(&out.join("cloud.ply"), &cloud)?;
-    render_cloud_png(&out.join("cloud.png"), &cloud, ColourBy::Auto, [1600, 700])?;
+    binpick::geometry::ply::write_cloud(&cloud_path, &cloud)?;
+    render_cloud_png(&picture_path, &cloud, ColourBy::Auto, [1600, 700])?;
     let labels = cloud.labels.as_deref().unwrap_or_default();
     println!(
         "scene {} ({} objects, settled in {:.2} s simulated):",
@@ -182,8 +204,13 @@ fn scan(pick: &ScenePick, out: &Path) -> Result<()> {
     for o in &scene.state.objects {
         println!("  label {:>2}  {:<28} {:>7} points", o.label, o.id, labels.iter().filter(|&&l| l == o.label).count());
     }
-    println!("{} points -> {}/{{scene.yaml, cloud.ply, cloud.png}}", cloud.len(), out.display());
-    println!("(binpick trials, the pick loop, is not built yet: this is the scene + scan step of it)");
+    for path in [&scene_path, &cloud_path, &picture_path] {
+        println!("wrote {}", path.display());
+    }
+    println!(
+        "{} points. (`binpick trials`, the pick loop, is not built yet: this is its scene + scan step.)",
+        cloud.len()
+    );
     Ok(())
 }
 
@@ -198,7 +225,7 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", yaml_serde::to_string(&cell)?);
         }
         Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
-        Command::Scan { pick, out } => scan(&pick, &out)?,
+        Command::Scan { pick, scene, out } => scan(&pick, scene.as_deref(), &out)?,
         Command::Render { cloud, out, colour, unit, size } => {
             let points = binpick::geometry::ply::read_cloud(&cloud, unit)?;
             let out = out.unwrap_or_else(|| cloud.with_extension("png"));

@@ -44,3 +44,23 @@ fn config_check_names_file_field_and_value() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn scanning_a_saved_scene_gives_the_cloud_of_the_generated_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let (ok, _, err) = binpick(&["scene", "--name", "novel-b", "--out", &path("saved.yaml")]);
+    assert!(ok, "{err}");
+    let (ok, out, err) = binpick(&["scan", "--name", "novel-b", "--out", &path("direct.ply")]);
+    assert!(ok && out.contains("direct.png"), "{out}{err}");
+    let (ok, _, err) = binpick(&["scan", "--scene", &path("saved.yaml"), "--out", &path("restored/cloud.ply")]);
+    assert!(ok, "{err}");
+    let read = |p: &str| std::fs::read(p).unwrap();
+    assert!(read(&path("direct.ply")) == read(&path("restored/cloud.ply")), "restored scene scans differently");
+    assert!(dir.path().join("restored/cloud.scene.yaml").is_file() && dir.path().join("restored/cloud.png").is_file());
+    // A saved scene with a broken pose is refused with the file, field and value.
+    let broken = std::fs::read_to_string(path("saved.yaml")).unwrap().replacen("quat_xyzw:\n", "quat_xyzw:\n  - 5.0\n", 1);
+    std::fs::write(path("broken.yaml"), broken).unwrap();
+    let (ok, _, err) = binpick(&["scan", "--scene", &path("broken.yaml")]);
+    assert!(!ok && err.contains("broken.yaml") && err.contains("objects[0]"), "{err}");
+}

@@ -12,7 +12,8 @@ use serde::{Deserialize, Serialize};
 
 use super::spec::{Layout, SceneSpec};
 use crate::assets::{AssetError, ObjectLibrary, ObjectModel, Split};
-use crate::config::CellConfig;
+use crate::config::{CellConfig, ConfigFile, Invalid};
+use crate::geometry::BACKGROUND;
 use crate::sim::{CellWorld, ScanObject, SettleStats, SimError};
 
 /// How many times an object that left the bin is dropped again before it is removed.
@@ -34,6 +35,7 @@ pub enum SceneError {
 
 /// A pose as written to scene files: translation and unit quaternion (x, y, z, w).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PoseRecord {
     pub xyz: [f64; 3],
     pub quat_xyzw: [f64; 4],
@@ -50,15 +52,21 @@ impl From<&Isometry3<f64>> for PoseRecord {
 impl PoseRecord {
     pub fn isometry(&self) -> Isometry3<f64> {
         let [x, y, z, w] = self.quat_xyzw;
-        Isometry3::from_parts(
-            Translation3::new(self.xyz[0], self.xyz[1], self.xyz[2]),
-            UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
-        )
+        let q = Quaternion::new(w, x, y, z);
+        // Quaternions this module wrote are unit to f32 precision: keep them bit for bit, so a
+        // saved scene restores exactly; renormalise anything else.
+        let rotation = if (q.norm() - 1.0).abs() < 1e-6 {
+            UnitQuaternion::new_unchecked(q)
+        } else {
+            UnitQuaternion::from_quaternion(q)
+        };
+        Isometry3::from_parts(Translation3::new(self.xyz[0], self.xyz[1], self.xyz[2]), rotation)
     }
 }
 
 /// An object at rest in the bin. `label` is what the scanner writes on its points.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlacedObject {
     pub label: u32,
     pub id: String,
@@ -67,6 +75,7 @@ pub struct PlacedObject {
 
 /// An object that would not stay in the bin and was taken out of the scene.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LostObject {
     pub id: String,
     pub reason: String,
@@ -74,6 +83,7 @@ pub struct LostObject {
 
 /// The settled scene as data.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SceneState {
     pub name: String,
     pub seed: u64,
@@ -114,6 +124,42 @@ impl Scene {
         rng.set_stream(self.state.seed);
         rng.set_word_pos(u128::from(index) * 2);
         rng.random()
+    }
+}
+
+impl ConfigFile for SceneState {
+    fn validate(&self) -> Result<(), Invalid> {
+        let mut labels = std::collections::HashSet::new();
+        for (i, o) in self.objects.iter().enumerate() {
+            if o.label == BACKGROUND || !labels.insert(o.label) {
+                return Err(Invalid::new(format!("objects[{i}].label"), o.label, "must be 1 or more and unique"));
+            }
+            let PoseRecord { xyz, quat_xyzw } = o.pose;
+            let norm = quat_xyzw.iter().map(|q| q * q).sum::<f64>().sqrt();
+            if !xyz.iter().all(|v| v.is_finite()) || !((norm - 1.0).abs() < 1e-3) {
+                return Err(Invalid::new(
+                    format!("objects[{i}].pose"),
+                    o.pose,
+                    "needs finite xyz and a unit quaternion",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Scene {
+    /// Rebuilds a settled scene from its saved state (`binpick scene --out`): the same
+    /// objects, labels and poses, without settling again.
+    pub fn restore(cell: &CellConfig, library: &ObjectLibrary, state: SceneState) -> Result<Self, SceneError> {
+        let mut world = CellWorld::new(cell);
+        let mut models = HashMap::new();
+        for o in &state.objects {
+            let model = Arc::new(library.model(&o.id)?);
+            world.insert_object(o.label, &model, &o.pose.isometry())?;
+            models.insert(o.label, model);
+        }
+        Ok(Scene { state, world, models })
     }
 }
 

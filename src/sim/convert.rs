@@ -8,7 +8,7 @@ pub fn pose_to_rapier(iso: &Isometry3<f64>) -> Pose {
     let q = iso.rotation.quaternion();
     Pose::from_parts(
         Vector::new(t.x as f32, t.y as f32, t.z as f32),
-        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize(),
+        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
     )
 }
 
@@ -17,7 +17,8 @@ pub fn pose_from_rapier(pose: &Pose) -> Isometry3<f64> {
     let q = pose.rotation;
     Isometry3::from_parts(
         Translation3::new(t.x as f64, t.y as f64, t.z as f64),
-        UnitQuaternion::from_quaternion(Quaternion::new(q.w as f64, q.x as f64, q.y as f64, q.z as f64)),
+        // rapier keeps it unit in f32; renormalising in f64 would break exact round trips.
+        UnitQuaternion::new_unchecked(Quaternion::new(q.w as f64, q.x as f64, q.y as f64, q.z as f64)),
     )
 }
 

@@ -7,6 +7,7 @@ use rapier3d::prelude::*;
 use super::convert::{point_to_rapier, pose_from_rapier, pose_to_rapier, vector_from_rapier};
 use crate::assets::ObjectModel;
 use crate::config::{CellConfig, PhysicsConfig};
+use crate::geometry::BACKGROUND;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
@@ -14,6 +15,8 @@ pub enum SimError {
     BadPiece { id: String, piece: usize, points: usize },
     #[error("no object with label {0} in the world")]
     UnknownLabel(u32),
+    #[error("label {0} is the background's or already taken")]
+    LabelTaken(u32),
 }
 
 /// One dynamic object in the world. `label` is its scene instance index + 1 (cloud labels).
@@ -26,6 +29,7 @@ pub struct SimObject {
 
 /// How a settle ended.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SettleStats {
     pub steps: u32,
     pub sim_time: f64,
@@ -75,8 +79,18 @@ impl CellWorld {
         &self.objects
     }
 
-    /// Adds a dynamic object at `pose` (its centre of mass) and returns its label.
+    /// Adds a dynamic object at `pose` (its centre of mass) under the next free label.
     pub fn add_object(&mut self, model: &ObjectModel, pose: &Isometry3<f64>) -> Result<u32, SimError> {
+        let label = self.objects.iter().map(|o| o.label).max().unwrap_or(0) + 1;
+        self.insert_object(label, model, pose)?;
+        Ok(label)
+    }
+
+    /// Adds a dynamic object at `pose` (its centre of mass) under `label` (1 or more, unused).
+    pub fn insert_object(&mut self, label: u32, model: &ObjectModel, pose: &Isometry3<f64>) -> Result<(), SimError> {
+        if label == BACKGROUND || self.objects.iter().any(|o| o.label == label) {
+            return Err(SimError::LabelTaken(label));
+        }
         let mut shapes = Vec::with_capacity(model.convex_pieces.len());
         for (piece, points) in model.convex_pieces.iter().enumerate() {
             let pts: Vec<Vector> = points.iter().map(point_to_rapier).collect();
@@ -96,9 +110,8 @@ impl CellWorld {
             .friction(self.physics.friction as f32)
             .restitution(self.physics.restitution as f32);
         let (body, _) = self.world.insert(body, collider);
-        let label = self.objects.last().map_or(1, |o| o.label + 1);
         self.objects.push(SimObject { label, id: model.info.id.clone(), body });
-        Ok(label)
+        Ok(())
     }
 
     fn handle(&self, label: u32) -> Result<RigidBodyHandle, SimError> {
