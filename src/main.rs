@@ -30,11 +30,12 @@ enum Command {
         /// Write the settled scene as YAML here instead of printing it (a folder with --all).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Generate every scene of the set, one YAML file each, into the --out folder.
+        /// Generate every scene of the set, one YAML file each, into the --out folder
+        /// (scenes whose file exists are kept: an interrupted run resumes).
         #[arg(long, requires = "out", conflicts_with = "name")]
         all: bool,
     },
-    /// Generate a scene and scan it with the simulated scanner: scene.yaml, cloud.ply, cloud.png.
+    /// Generate a scene and scan it with the simulated scanner: cloud.ply, cloud.scene.yaml, cloud.png.
     /// (The main job until `binpick trials` lands.)
     Scan {
         #[command(flatten)]
@@ -105,7 +106,7 @@ impl ScenePick {
         Ok((cell, library, set_path, set))
     }
 
-    /// Every scene of the set into `dir/<name>.yaml`, with a progress bar.
+    /// Every scene of the set into `dir/<name>.yaml`, with a progress bar, skipping done ones.
     fn generate_all(&self, dir: &Path) -> Result<()> {
         let (cell, library, _, set) = self.load()?;
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -115,10 +116,15 @@ impl ScenePick {
         )?);
         for spec in &specs {
             bar.set_message(spec.name.clone());
-            let scene = binpick::scene::generate(&cell, &library, spec)?;
             let path = dir.join(format!("{}.yaml", spec.name));
-            std::fs::write(&path, yaml_serde::to_string(&scene.state)?)
-                .with_context(|| format!("writing {}", path.display()))?;
+            if !path.exists() {
+                let scene = binpick::scene::generate(&cell, &library, spec)?;
+                // Written whole, then renamed: a killed run leaves no half file to skip later.
+                let tmp = path.with_extension("yaml.tmp");
+                std::fs::write(&tmp, yaml_serde::to_string(&scene.state)?)
+                    .and_then(|()| std::fs::rename(&tmp, &path))
+                    .with_context(|| format!("writing {}", path.display()))?;
+            }
             bar.inc(1);
         }
         bar.finish_with_message(format!("written to {}", dir.display()));

@@ -59,7 +59,8 @@ fn scanning_a_saved_scene_gives_the_cloud_of_the_generated_one() {
     assert!(read(&path("direct.ply")) == read(&path("restored/cloud.ply")), "restored scene scans differently");
     assert!(dir.path().join("restored/cloud.scene.yaml").is_file() && dir.path().join("restored/cloud.png").is_file());
     // A saved scene with a broken pose is refused with the file, field and value.
-    let broken = std::fs::read_to_string(path("saved.yaml")).unwrap().replacen("quat_xyzw:\n", "quat_xyzw:\n  - 5.0\n", 1);
+    let broken =
+        std::fs::read_to_string(path("saved.yaml")).unwrap().replacen("quat_xyzw:\n", "quat_xyzw:\n  - 5.0\n", 1);
     std::fs::write(path("broken.yaml"), broken).unwrap();
     let (ok, _, err) = binpick(&["scan", "--scene", &path("broken.yaml")]);
     assert!(!ok && err.contains("broken.yaml") && err.contains("objects[0]"), "{err}");
