@@ -136,7 +136,8 @@ impl ConfigFile for SceneState {
             }
             let PoseRecord { xyz, quat_xyzw } = o.pose;
             let norm = quat_xyzw.iter().map(|q| q * q).sum::<f64>().sqrt();
-            if !xyz.iter().all(|v| v.is_finite()) || !((norm - 1.0).abs() < 1e-3) {
+            let unit = (norm - 1.0).abs() < 1e-3; // false for NaN too
+            if !xyz.iter().all(|v| v.is_finite()) || !unit {
                 return Err(Invalid::new(
                     format!("objects[{i}].pose"),
                     o.pose,
