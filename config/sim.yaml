@@ -44,3 +44,12 @@ physics:
   rest_time: 0.2
   settle_time_cap: 5.0
   drop_height: 0.05
+
+# The UR5 with a Robotiq 2F-85. The base frame above is the robot's base frame.
+robot:
+  urdf: ../robots/ur5/ur5.urdf
+  flange_to_tcp: { xyz: [0.0, 0.0, 0.15], rpy_deg: [0, 0, 0] }   # 2F-85: pads' centre 15 cm out
+  home_deg: [0, -90, 90, -90, -90, 0]
+  max_velocity_deg: [180, 180, 180, 180, 180, 180]          # the UR5's joint speed limit
+  max_acceleration_deg: [300, 300, 300, 300, 300, 300]      # conservative, for a loaded arm
+  max_jerk_deg: [3000, 3000, 3000, 3000, 3000, 3000]

@@ -4,5 +4,6 @@ pub mod assets;
 pub mod config;
 pub mod geometry;
 pub mod render;
+pub mod robot;
 pub mod scene;
 pub mod sim;

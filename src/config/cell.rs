@@ -20,6 +20,25 @@ pub struct CellConfig {
     pub scanner: ScannerConfig,
     pub drop_zone: DropZoneConfig,
     pub physics: PhysicsConfig,
+    pub robot: RobotConfig,
+}
+
+/// The arm. Its base frame is the cell's base frame, so the bin pose places the bin
+/// relative to the robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotConfig {
+    /// UR5 URDF (with collision meshes), relative to this file.
+    pub urdf: PathBuf,
+    /// Pose of the tool centre point (midway between the finger pads) in the flange frame
+    /// (`tool0`, z out of the flange).
+    pub flange_to_tcp: PoseSpec,
+    /// Joint configuration the arm starts in and returns to, degrees.
+    pub home_deg: [f64; 6],
+    /// Per-joint limits of timed trajectories (degrees per s, s^2, s^3).
+    pub max_velocity_deg: [f64; 6],
+    pub max_acceleration_deg: [f64; 6],
+    pub max_jerk_deg: [f64; 6],
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -176,6 +195,7 @@ pub struct PhysicsConfig {
 impl ConfigFile for CellConfig {
     fn resolve_paths(&mut self, base: &Path) {
         resolve(base, &mut self.objects);
+        resolve(base, &mut self.robot.urdf);
     }
 
     fn validate(&self) -> Result<(), Invalid> {
@@ -213,6 +233,14 @@ impl ConfigFile for CellConfig {
         positive("physics.rest_time", &[p.rest_time])?;
         positive("physics.settle_time_cap", &[p.settle_time_cap])?;
         positive("physics.drop_height", &[p.drop_height])?;
+        let r = &self.robot;
+        finite_pose("robot.flange_to_tcp", &r.flange_to_tcp)?;
+        if !r.home_deg.iter().all(|q| q.is_finite() && q.abs() <= 360.0) {
+            return Err(Invalid::new("robot.home_deg", r.home_deg, "each joint must be within +-360 degrees"));
+        }
+        positive("robot.max_velocity_deg", &r.max_velocity_deg)?;
+        positive("robot.max_acceleration_deg", &r.max_acceleration_deg)?;
+        positive("robot.max_jerk_deg", &r.max_jerk_deg)?;
         Ok(())
     }
 }
