@@ -67,12 +67,35 @@ enum Command {
     /// Build or maintain the object library.
     #[command(subcommand)]
     Assets(AssetsCommand),
+    /// Inverse kinematics of the UR5: every joint solution for a tool pose, and the one chosen.
+    Ik {
+        /// Target pose in the base frame: x y z (m) roll pitch yaw (degrees, URDF convention).
+        #[arg(long, num_args = 6, allow_negative_numbers = true, value_names = ["X", "Y", "Z", "ROLL", "PITCH", "YAW"])]
+        pose: Vec<f64>,
+        /// Whether the pose is the tool centre point's or the flange's (`tool0`).
+        #[arg(long, value_enum, default_value_t = IkFrame::Tcp)]
+        frame: IkFrame,
+        /// Joint configuration to stay near, degrees (default: the config's home).
+        #[arg(long, num_args = 6, allow_negative_numbers = true)]
+        near_deg: Option<Vec<f64>>,
+        /// Cell config (default: the embedded config/sim.yaml).
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum IkFrame {
+    Tcp,
+    Flange,
 }
 
 #[derive(Subcommand)]
 enum AssetsCommand {
     /// Import YCB and pybullet meshes into an object library (see scripts/import-assets.sh).
     Import(binpick::assets::import::ImportOptions),
+    /// Convert a robot description package into robots/<robot>/ (see scripts/build-robot.sh).
+    Robot(binpick::robot::description::RobotImportOptions),
 }
 
 /// Which cell and which scene of which scene set.
@@ -162,7 +185,7 @@ enum ConfigCommand {
 
 fn main() -> std::process::ExitCode {
     tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info".into()))
+        .with_env_filter(tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info,k=warn".into()))
         .with_writer(std::io::stderr)
         .init();
     match run(Cli::parse()) {
@@ -220,6 +243,40 @@ fn scan(pick: &ScenePick, saved: Option<&Path>, out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Prints every IK solution for a pose and the one the planner would choose.
+fn ik(pose: &[f64], frame: IkFrame, near_deg: Option<&[f64]>, config: Option<&Path>) -> Result<()> {
+    let cell = binpick::config::load_cell(config)?;
+    let model = binpick::robot::model::RobotModel::from_cell(&cell)?;
+    let ur5 = binpick::robot::ik::Ur5::new(model.joint_range());
+    let target = binpick::geometry::PoseSpec { xyz: [pose[0], pose[1], pose[2]], rpy_deg: [pose[3], pose[4], pose[5]] };
+    let target = target.isometry();
+    let tool0 = match frame {
+        IkFrame::Tcp => target * model.flange_to_tcp().inverse(),
+        IkFrame::Flange => target,
+    };
+    let near: [f64; 6] = match near_deg {
+        Some(q) => std::array::from_fn(|i| q[i].to_radians()),
+        None => cell.robot.home_deg.map(f64::to_radians),
+    };
+    let solutions = ur5.inverse(&tool0, &near);
+    if solutions.is_empty() {
+        let t = tool0.translation.vector;
+        anyhow::bail!(
+            "no joint solution within the limits reaches that pose (tool0 at {:.3}, {:.3}, {:.3} m)",
+            t.x,
+            t.y,
+            t.z
+        );
+    }
+    let best = ur5.best(&tool0, &near);
+    println!("{} solutions (degrees, joints shoulder_pan .. wrist_3):", solutions.len());
+    for q in solutions.as_slice() {
+        let mark = if Some(*q) == best { "  <- chosen (nearest, away from singularities)" } else { "" };
+        println!("  {}{mark}", q.map(|v| format!("{:8.2}", v.to_degrees())).join(" "));
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Config(ConfigCommand::Check { file }) => {
@@ -231,6 +288,7 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", yaml_serde::to_string(&cell)?);
         }
         Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
+        Command::Ik { pose, frame, near_deg, config } => ik(&pose, frame, near_deg.as_deref(), config.as_deref())?,
         Command::Scan { pick, scene, out } => scan(&pick, scene.as_deref(), &out)?,
         Command::Render { cloud, out, colour, unit, size } => {
             let points = binpick::geometry::ply::read_cloud(&cloud, unit)?;
@@ -247,6 +305,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Assets(AssetsCommand::Import(options)) => print!("{}", binpick::assets::import::run(&options)?),
+        Command::Assets(AssetsCommand::Robot(options)) => print!("{}", binpick::robot::description::run(&options)?),
     }
     Ok(())
 }

@@ -65,3 +65,25 @@ fn scanning_a_saved_scene_gives_the_cloud_of_the_generated_one() {
     let (ok, _, err) = binpick(&["scan", "--scene", &path("broken.yaml")]);
     assert!(!ok && err.contains("broken.yaml") && err.contains("objects[0]"), "{err}");
 }
+
+#[test]
+fn ik_lists_solutions_that_reach_the_pose_and_refuses_unreachable_ones() {
+    let (ok, out, err) = binpick(&["ik", "--pose", "0.5", "0.1", "0.3", "180", "0", "30"]);
+    assert!(ok, "{err}");
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().take(6).map(|v| v.parse::<f64>().unwrap().to_radians()).collect())
+        .collect();
+    assert!(!rows.is_empty() && out.matches("chosen").count() == 1, "{out}");
+    let cell = binpick::config::load_cell(None).unwrap();
+    let model = binpick::robot::model::RobotModel::from_cell(&cell).unwrap();
+    let target = binpick::geometry::PoseSpec { xyz: [0.5, 0.1, 0.3], rpy_deg: [180.0, 0.0, 30.0] }.isometry();
+    for q in rows {
+        // Printed to 0.01 degree: the TCP lands within a millimetre.
+        let tcp = model.tcp(&[q[0], q[1], q[2], q[3], q[4], q[5]]);
+        assert!((tcp.translation.vector - target.translation.vector).norm() < 1e-3, "{q:?} -> {tcp}");
+    }
+    let (ok, _, err) = binpick(&["ik", "--pose", "2.0", "0", "0.3", "180", "0", "0"]);
+    assert!(!ok && err.contains("no joint solution"), "{err}");
+}

@@ -4,7 +4,8 @@
 //!
 //! # Frames and units
 //! Radians and metres. `forward` maps joint angles to the pose of the DH flange frame in the
-//! DH base frame; `Ur5::tool0` wraps it in the URDF's `base_link` and `tool0` frames.
+//! DH base frame. These are the URDF's `base` and `tool0` frames (the controller's base and
+//! flange; `tests/kinematics.rs` checks it against the shipped URDF), the frames of the cell.
 
 use std::f64::consts::{PI, TAU};
 
@@ -193,43 +194,29 @@ pub fn solution_cost(q: &[f64; 6], current: &[f64; 6], margins: &SingularityMarg
     travel + depth(q[4].sin().abs(), margins.wrist) + depth(q[2].sin().abs(), margins.elbow)
 }
 
-/// The UR5 in its URDF frames: `base_link` and `tool0`, related to the DH frames by fixed
-/// rotations, with joint limits and the tool centre point.
+/// The UR5 with its joint limits and singularity margins.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ur5 {
     pub dh: DhParams,
-    /// DH base frame in `base_link`.
-    pub base_link_from_dh: Isometry3<f64>,
-    /// `tool0` in the DH flange frame.
-    pub dh_flange_to_tool0: Isometry3<f64>,
     pub limits: JointRange,
     pub margins: SingularityMargins,
 }
 
 impl Ur5 {
-    /// The UR5 of ur_description: `base_link` is the DH base turned half a turn about z, and
-    /// `tool0` is the DH flange frame.
     pub fn new(limits: JointRange) -> Self {
-        Self {
-            dh: UR5,
-            base_link_from_dh: Isometry3::rotation(Vector3::z() * PI),
-            dh_flange_to_tool0: Isometry3::identity(),
-            limits,
-            margins: SingularityMargins::default(),
-        }
+        Self { dh: UR5, limits, margins: SingularityMargins::default() }
     }
 
-    /// Pose of `tool0` in `base_link`.
+    /// Pose of the flange `tool0` in the base frame.
     pub fn tool0(&self, q: &[f64; 6]) -> Isometry3<f64> {
-        self.base_link_from_dh * self.dh.forward(q) * self.dh_flange_to_tool0
+        self.dh.forward(q)
     }
 
-    /// Every solution for a `tool0` pose in `base_link`, each wrapped into the joint limits
-    /// nearest `near` (solutions no wrapping fits are dropped).
+    /// Every solution for a `tool0` pose, each wrapped into the joint limits nearest `near`
+    /// (solutions no wrapping fits are dropped).
     pub fn inverse(&self, tool0: &Isometry3<f64>, near: &[f64; 6]) -> Solutions {
-        let flange = self.base_link_from_dh.inverse() * tool0 * self.dh_flange_to_tool0.inverse();
         let mut out = Solutions::default();
-        for q in self.dh.inverse(&flange, near[5]).as_slice() {
+        for q in self.dh.inverse(tool0, near[5]).as_slice() {
             if let Some(q) = self.limits.nearest_within(q, near) {
                 out.push(q);
             }
