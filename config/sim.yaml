@@ -1,4 +1,4 @@
-# binpick default simulated cell. Base frame: the UR5's base, z up, metres.
+# binpick default simulated cell. Base frame: the UR5 controller's base (the URDF link `base`), z up, metres.
 # Every field is required; `binpick config show` prints the effective values.
 
 # Object library (index.yaml inside), relative to this file.
