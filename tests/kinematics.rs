@@ -54,3 +54,25 @@ fn inverse_kinematics_round_trips_through_the_urdf_within_limits() {
     }
     assert!(total > 3000 * 5, "only {total} solutions over 3000 poses");
 }
+
+#[test]
+fn the_jacobian_solver_refines_a_perturbed_solution() {
+    let (model, _) = model_and_ik();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut converged = 0;
+    for _ in 0..50 {
+        let q = random_within(&model, &mut rng);
+        if q[4].sin().abs() < 0.2 || q[2].sin().abs() < 0.2 {
+            continue; // near a singularity the Jacobian is ill-conditioned
+        }
+        let target = model.flange(&q);
+        let seed: [f64; 6] = std::array::from_fn(|i| q[i] + rng.random_range(-0.05..0.05));
+        let refined = model.solve_numeric(&target, &seed).unwrap_or_else(|e| panic!("{e}"));
+        let (dp, dr) = pose_error(&model.flange(&refined), &target);
+        assert!(dp < 2e-6 && dr < 2e-6, "{dp} m, {dr} rad");
+        converged += 1;
+    }
+    assert!(converged > 20);
+    let unreachable = binpick::geometry::PoseSpec::from_xyz([3.0, 0.0, 0.0]).isometry();
+    assert!(model.solve_numeric(&unreachable, &[0.0, -1.5, 1.5, -1.5, -1.5, 0.0]).is_err());
+}

@@ -35,6 +35,8 @@ pub enum ModelError {
     Joint { path: PathBuf, joint: String, message: String },
     #[error("{path}: link `{link}`: collision {index}: {message}")]
     Collision { path: PathBuf, link: String, index: usize, message: String },
+    #[error("{path}: the Jacobian solver did not reach the pose from {seed:?}: {message}")]
+    NoNumericSolution { path: PathBuf, seed: [f64; DOF], message: String },
     #[error("joint {index} ({joint}) at {value:.4} rad is outside its limits [{lower:.4}, {upper:.4}]")]
     OutOfLimits { index: usize, joint: String, value: f64, lower: f64, upper: f64 },
 }
@@ -218,6 +220,22 @@ impl RobotModel {
         pose * self.flange_tail
     }
 
+    /// `k`'s Jacobian solver started at `seed`: refines an approximate solution, and serves
+    /// chains without a closed form. Succeeds only within 1e-6 m and 1e-6 rad of `tool0`.
+    pub fn solve_numeric(&self, tool0: &Isometry3<f64>, seed: &[f64; DOF]) -> Result<[f64; DOF], ModelError> {
+        let fail = |message: String| ModelError::NoNumericSolution { path: self.path.clone(), seed: *seed, message };
+        let chain = self.chain.lock().unwrap_or_else(PoisonError::into_inner);
+        let end = chain.find_link(FLANGE_LINK).ok_or_else(|| fail(format!("no `{FLANGE_LINK}` link")))?;
+        let arm = k::SerialChain::from_end(end);
+        arm.set_joint_positions_unchecked(seed);
+        arm.update_transforms();
+        use k::InverseKinematicsSolver;
+        let solver = k::JacobianIkSolver::new(1e-6, 1e-6, 0.5, 200);
+        solver.solve(&arm, &to_k(&(self.root_in_base.inverse() * tool0))).map_err(|e| fail(e.to_string()))?;
+        let q = arm.joint_positions();
+        Ok(std::array::from_fn(|i| q[i]))
+    }
+
     /// Pose of the tool centre point at `q`.
     pub fn tcp(&self, q: &[f64; DOF]) -> Isometry3<f64> {
         self.flange(q) * self.flange_to_tcp
@@ -230,6 +248,14 @@ fn from_k(pose: &k::Isometry3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::new(t.x, t.y, t.z),
         UnitQuaternion::new_unchecked(Quaternion::new(q.w, q.i, q.j, q.k)),
+    )
+}
+
+fn to_k(pose: &Isometry3<f64>) -> k::Isometry3<f64> {
+    let (t, q) = (&pose.translation.vector, pose.rotation.quaternion());
+    k::Isometry3::from_parts(
+        k::Translation3::new(t.x, t.y, t.z),
+        k::UnitQuaternion::new_unchecked(k::nalgebra::Quaternion::new(q.w, q.i, q.j, q.k)),
     )
 }
 
