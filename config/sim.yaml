@@ -29,6 +29,7 @@ scanner:
   depth_noise_sigma: 0.0005
   projector_offset: [0.25, 0.0, 0.0]
   grazing_limit_deg: 80.0
+  housing_size: [0.42, 0.08, 0.07]     # PhoXi-M-like body around camera and projector
 
 drop_zone:
   centre: [0.0, 0.5, 0.1]

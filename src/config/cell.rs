@@ -144,6 +144,9 @@ pub struct ScannerConfig {
     pub projector_offset: [f64; 3],
     /// Points whose surface is seen more obliquely than this (angle between ray and normal) drop out.
     pub grazing_limit_deg: f64,
+    /// Size of the scanner's housing, a box in the optical frame spanning camera and projector
+    /// (x along the baseline): an obstacle the arm must avoid.
+    pub housing_size: [f64; 3],
 }
 
 impl ScannerConfig {
@@ -155,6 +158,13 @@ impl ScannerConfig {
 
     pub fn isometry(&self) -> Isometry3<f64> {
         self.pose.isometry()
+    }
+
+    /// The housing as (half extents, pose of its centre) in the base frame: centred between
+    /// camera and projector, aligned with the optical frame.
+    pub fn housing(&self) -> (Vector3<f64>, Isometry3<f64>) {
+        let centre = Vector3::from(self.projector_offset) / 2.0;
+        (Vector3::from(self.housing_size) / 2.0, self.isometry() * Isometry3::translation(centre.x, centre.y, centre.z))
     }
 
     /// Projector position in the base frame.
@@ -268,6 +278,7 @@ impl CellConfig {
         in_range("scanner.depth_noise_sigma", s.depth_noise_sigma, 0.0, 0.01)?;
         finite("scanner.projector_offset", &s.projector_offset)?;
         in_range("scanner.grazing_limit_deg", s.grazing_limit_deg, 1.0, 90.0)?;
+        positive("scanner.housing_size", &s.housing_size)?;
         // Every corner of the bin cavity must be inside the image and the working range.
         let camera = s.camera();
         let to_camera = s.isometry().inverse();
