@@ -3,6 +3,7 @@
 pub mod assets;
 pub mod config;
 pub mod geometry;
+pub mod plot;
 pub mod render;
 pub mod robot;
 pub mod scene;

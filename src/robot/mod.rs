@@ -1,2 +1,6 @@
 //! The UR5: its URDF chain (forward kinematics of every link), analytic inverse
 //! kinematics, and jerk-limited trajectory timing.
+pub mod ik;
+pub mod description;
+pub mod model;
+pub mod timing;

@@ -1,0 +1,354 @@
+//! Line plots as PNG: stacked panels over a shared x axis, one colour per series, vertical
+//! marker lines, ticks labelled with a built-in 5x7 bitmap font (no font files needed).
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    #[error("{path}: plot size {width} x {height} is outside {MIN_SIDE}..={MAX_SIDE} per side")]
+    BadSize { path: PathBuf, width: u32, height: u32 },
+    #[error("{path}: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
+    #[error("{path}: {error}")]
+    Png { path: PathBuf, error: png::EncodingError },
+}
+
+const MIN_SIDE: u32 = 200;
+const MAX_SIDE: u32 = 8192;
+const PAPER: [u8; 3] = [255, 255, 255];
+const FRAME: [u8; 3] = [60, 60, 60];
+const GRID: [u8; 3] = [228, 228, 228];
+const MARKER: [u8; 3] = [150, 150, 150];
+const INK: [u8; 3] = [30, 30, 30];
+/// Pixel size of one font dot: 5x7 glyphs become 10x14, readable at a glance.
+const FONT_SCALE: i64 = 2;
+const CHAR_W: i64 = 6 * FONT_SCALE;
+const CHAR_H: i64 = 7 * FONT_SCALE;
+const LEFT: i64 = 96;
+const RIGHT: i64 = 24;
+const TOP: i64 = 44;
+const GAP: i64 = 44;
+const BOTTOM: i64 = 56;
+
+/// One curve: its colour and its (x, y) points in data units, in x order.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    pub colour: [u8; 3],
+    pub points: Vec<[f64; 2]>,
+}
+
+/// One panel: a title drawn inside its top-left corner and its curves.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    pub title: String,
+    pub series: Vec<Series>,
+}
+
+/// A figure of panels stacked top to bottom over one x axis. The legend (labels of the first
+/// panel's series) runs along the top; `markers` are x positions drawn as dashed lines.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    pub panels: Vec<Panel>,
+    pub x_label: String,
+    pub markers: Vec<f64>,
+}
+
+/// Ten well-separated colours (the tableau palette) for series that need one each.
+pub fn palette(i: usize) -> [u8; 3] {
+    const COLOURS: [[u8; 3]; 10] = [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [127, 127, 127],
+        [188, 189, 34],
+        [23, 190, 207],
+    ];
+    COLOURS[i % COLOURS.len()]
+}
+
+struct Canvas {
+    width: i64,
+    height: i64,
+    rgb: Vec<u8>,
+}
+
+impl Canvas {
+    fn set(&mut self, x: i64, y: i64, c: [u8; 3]) {
+        if (0..self.width).contains(&x) && (0..self.height).contains(&y) {
+            let i = 3 * (y * self.width + x) as usize;
+            self.rgb[i..i + 3].copy_from_slice(&c);
+        }
+    }
+
+    fn hline(&mut self, x0: i64, x1: i64, y: i64, c: [u8; 3]) {
+        (x0..=x1).for_each(|x| self.set(x, y, c));
+    }
+
+    fn vline(&mut self, x: i64, y0: i64, y1: i64, c: [u8; 3], dash: bool) {
+        (y0..=y1).filter(|y| !dash || (y / 4) % 2 == 0).for_each(|y| self.set(x, y, c));
+    }
+
+    /// A 2-pixel-wide Bresenham line clipped to `clip` (x0, y0, x1, y1).
+    fn line(&mut self, a: [i64; 2], b: [i64; 2], c: [u8; 3], clip: [i64; 4]) {
+        let (dx, dy) = ((b[0] - a[0]).abs(), -(b[1] - a[1]).abs());
+        let (sx, sy) = ((b[0] - a[0]).signum(), (b[1] - a[1]).signum());
+        let (mut x, mut y, mut err) = (a[0], a[1], dx + dy);
+        loop {
+            for (ox, oy) in [(0, 0), (1, 0), (0, 1)] {
+                let (px, py) = (x + ox, y + oy);
+                if px >= clip[0] && px <= clip[2] && py >= clip[1] && py <= clip[3] {
+                    self.set(px, py, c);
+                }
+            }
+            if x == b[0] && y == b[1] {
+                break;
+            }
+            let e2 = 2 * err;
+            if e2 >= dy {
+                err += dy;
+                x += sx;
+            }
+            if e2 <= dx {
+                err += dx;
+                y += sy;
+            }
+        }
+    }
+
+    fn text(&mut self, x: i64, y: i64, s: &str, c: [u8; 3]) {
+        for (k, ch) in s.chars().enumerate() {
+            let rows = glyph(ch);
+            for (r, bits) in rows.iter().enumerate() {
+                for col in 0..5 {
+                    if bits & (0x10 >> col) != 0 {
+                        for (ox, oy) in (0..FONT_SCALE).flat_map(|ox| (0..FONT_SCALE).map(move |oy| (ox, oy))) {
+                            self.set(x + k as i64 * CHAR_W + col * FONT_SCALE + ox, y + r as i64 * FONT_SCALE + oy, c);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn text_width(s: &str) -> i64 {
+    s.chars().count() as i64 * CHAR_W
+}
+
+/// Draws `figure` at `size` (width, height) pixels and writes it so the file appears complete or
+/// not at all (temporary file + rename).
+pub fn write_figure_png(path: &Path, figure: &Figure, size: [u32; 2]) -> Result<(), PlotError> {
+    let [width, height] = size;
+    let panels = figure.panels.len().max(1) as i64;
+    if !(MIN_SIDE..=MAX_SIDE).contains(&width) || !(MIN_SIDE..=MAX_SIDE).contains(&height) {
+        return Err(PlotError::BadSize { path: path.to_path_buf(), width, height });
+    }
+    let (w, h) = (width as i64, height as i64);
+    let mut canvas = Canvas { width: w, height: h, rgb: PAPER.repeat((w * h) as usize) };
+
+    let all = || figure.panels.iter().flat_map(|p| &p.series).flat_map(|s| &s.points);
+    let x_range = axis_range(all().map(|p| p[0]).chain(figure.markers.iter().copied()));
+    // The x axis is the wider one: it takes more ticks.
+    let x_ticks = ticks(x_range, 10.0);
+    let panel_h = ((h - TOP - BOTTOM - GAP * (panels - 1)) / panels).max(20);
+    let (x0, x1) = (LEFT, w - RIGHT);
+    let to_px = |x: f64| x0 + ((x - x_range.0) / (x_range.1 - x_range.0) * (x1 - x0) as f64).round() as i64;
+
+    if let Some(first) = figure.panels.first() {
+        let mut x = LEFT;
+        for s in &first.series {
+            canvas.hline(x, x + 24, TOP / 2, s.colour);
+            canvas.hline(x, x + 24, TOP / 2 + 1, s.colour);
+            canvas.text(x + 30, TOP / 2 - CHAR_H / 2, &s.label, INK);
+            x += 30 + text_width(&s.label) + 2 * CHAR_W;
+        }
+    }
+
+    for (k, panel) in figure.panels.iter().enumerate() {
+        let (y0, y1) = (TOP + k as i64 * (panel_h + GAP), TOP + k as i64 * (panel_h + GAP) + panel_h);
+        let y_range = axis_range(panel.series.iter().flat_map(|s| &s.points).map(|p| p[1]));
+        let to_py = |y: f64| y1 - ((y - y_range.0) / (y_range.1 - y_range.0) * (y1 - y0) as f64).round() as i64;
+        for &t in &x_ticks {
+            canvas.vline(to_px(t), y0, y1, GRID, false);
+        }
+        let y_ticks = ticks(y_range, 5.0);
+        for &t in &y_ticks {
+            let py = to_py(t);
+            canvas.hline(x0, x1, py, GRID);
+            canvas.hline(x0 - 6, x0, py, FRAME);
+            let label = tick_label(t, &y_ticks);
+            canvas.text(x0 - 10 - text_width(&label), py - CHAR_H / 2, &label, INK);
+        }
+        for &m in &figure.markers {
+            canvas.vline(to_px(m), y0, y1, MARKER, true);
+        }
+        for s in &panel.series {
+            let px: Vec<[i64; 2]> = s.points.iter().map(|p| [to_px(p[0]), to_py(p[1])]).collect();
+            for pair in px.windows(2) {
+                canvas.line(pair[0], pair[1], s.colour, [x0, y0, x1, y1]);
+            }
+        }
+        canvas.hline(x0, x1, y0, FRAME);
+        canvas.hline(x0, x1, y1, FRAME);
+        canvas.vline(x0, y0, y1, FRAME, false);
+        canvas.vline(x1, y0, y1, FRAME, false);
+        canvas.text(x0 + 8, y0 + 8, &panel.title, INK);
+        if k + 1 == figure.panels.len() {
+            for &t in &x_ticks {
+                let px = to_px(t);
+                canvas.vline(px, y1, y1 + 6, FRAME, false);
+                let label = tick_label(t, &x_ticks);
+                canvas.text(px - text_width(&label) / 2, y1 + 10, &label, INK);
+            }
+            canvas.text((x0 + x1 - text_width(&figure.x_label)) / 2, y1 + 14 + CHAR_H, &figure.x_label, INK);
+        }
+    }
+    write_png(path, width, height, &canvas.rgb)
+}
+
+/// Data range with 5 % headroom; a flat or empty range is widened so it can be drawn.
+fn axis_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if lo > hi {
+        return (0.0, 1.0);
+    }
+    let pad = if hi - lo > 1e-9 { 0.05 * (hi - lo) } else { 1.0 };
+    (lo - pad, hi + pad)
+}
+
+/// About `count` ticks: the step of 1, 2 or 5 times a power of ten nearest to span / `count`.
+fn ticks((lo, hi): (f64, f64), count: f64) -> Vec<f64> {
+    let raw = (hi - lo) / count;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .map(|m| m * magnitude)
+        .into_iter()
+        .min_by(|a, b| (a / raw).ln().abs().total_cmp(&(b / raw).ln().abs()))
+        .unwrap_or(magnitude);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|i| i as f64 * step).collect()
+}
+
+/// As few decimals as tell neighbouring ticks apart.
+fn tick_label(value: f64, all: &[f64]) -> String {
+    let step = if all.len() > 1 { all[1] - all[0] } else { 1.0 };
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    let s = format!("{value:.decimals$}");
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { format!("{:.decimals$}", 0.0) } else { s }
+}
+
+fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), PlotError> {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".tmp");
+    let temporary = PathBuf::from(name);
+    let io = |error| PlotError::Io { path: path.to_path_buf(), error };
+    let encoded = (|| -> Result<(), png::EncodingError> {
+        let mut encoder = png::Encoder::new(BufWriter::new(File::create(&temporary)?), width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header()?;
+        writer.write_image_data(rgb)?;
+        writer.finish()
+    })();
+    if let Err(error) = encoded {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(PlotError::Png { path: path.to_path_buf(), error });
+    }
+    std::fs::rename(&temporary, path).map_err(io)
+}
+
+/// Rows of a 5x7 glyph, top first, bit 4 the leftmost dot. Letters are drawn upper case;
+/// characters without a glyph are left blank.
+fn glyph(c: char) -> [u8; 7] {
+    match c.to_ascii_uppercase() {
+        '0' => [0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E],
+        '1' => [0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E],
+        '2' => [0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F],
+        '3' => [0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E],
+        '4' => [0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02],
+        '5' => [0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E],
+        '6' => [0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E],
+        '7' => [0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08],
+        '8' => [0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E],
+        '9' => [0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C],
+        'A' => [0x0E, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11],
+        'B' => [0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E],
+        'C' => [0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E],
+        'D' => [0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C],
+        'E' => [0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F],
+        'F' => [0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10],
+        'G' => [0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F],
+        'H' => [0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11],
+        'I' => [0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E],
+        'J' => [0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C],
+        'K' => [0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11],
+        'L' => [0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F],
+        'M' => [0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11],
+        'N' => [0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11],
+        'O' => [0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E],
+        'P' => [0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10],
+        'Q' => [0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D],
+        'R' => [0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11],
+        'S' => [0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E],
+        'T' => [0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04],
+        'U' => [0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E],
+        'V' => [0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04],
+        'W' => [0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A],
+        'X' => [0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11],
+        'Y' => [0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04],
+        'Z' => [0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F],
+        '.' => [0, 0, 0, 0, 0, 0x0C, 0x0C],
+        ',' => [0, 0, 0, 0, 0x0C, 0x04, 0x08],
+        ':' => [0, 0x0C, 0x0C, 0, 0x0C, 0x0C, 0],
+        '-' => [0, 0, 0, 0x1F, 0, 0, 0],
+        '+' => [0, 0x04, 0x04, 0x1F, 0x04, 0x04, 0],
+        '=' => [0, 0, 0x1F, 0, 0x1F, 0, 0],
+        '/' => [0, 0x01, 0x02, 0x04, 0x08, 0x10, 0],
+        '[' => [0x0E, 0x08, 0x08, 0x08, 0x08, 0x08, 0x0E],
+        ']' => [0x0E, 0x02, 0x02, 0x02, 0x02, 0x02, 0x0E],
+        '(' => [0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02],
+        ')' => [0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08],
+        _ => [0; 7],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_inside_the_range() {
+        let t = ticks((-0.13, 2.9), 5.0);
+        assert_eq!(t.first().copied(), Some(0.0));
+        assert!(t.iter().all(|v| (-0.13..=2.9).contains(v)), "{t:?}");
+        assert_eq!(t, [0.0, 0.5, 1.0, 1.5, 2.0, 2.5]);
+        assert_eq!(tick_label(0.5, &[0.0, 0.5, 1.0]), "0.5");
+        assert_eq!(tick_label(-1e-17, &[-0.5, 0.0, 0.5]), "0.0");
+    }
+
+    #[test]
+    fn writes_a_png_of_the_requested_size_and_rejects_bad_sizes() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("f.png");
+        let series = Series { label: "J1".into(), colour: palette(0), points: vec![[0.0, 0.0], [1.0, 2.0]] };
+        let figure = Figure {
+            panels: vec![Panel { title: "Q [RAD]".into(), series: vec![series] }],
+            x_label: "T [S]".into(),
+            markers: vec![0.5],
+        };
+        write_figure_png(&path, &figure, [320, 240]).unwrap();
+        let decoder = png::Decoder::new(std::io::BufReader::new(File::open(&path).unwrap()));
+        let info = decoder.read_info().unwrap().info().clone();
+        assert_eq!((info.width, info.height), (320, 240));
+        assert!(matches!(write_figure_png(&path, &figure, [10, 240]), Err(PlotError::BadSize { width: 10, .. })));
+    }
+}
