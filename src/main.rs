@@ -82,6 +82,18 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
+    /// Plan a collision-checked, timed pick from home for one grasp: trajectory.csv (500 Hz) and
+    /// trajectory.png; exits non-zero with the reason when the grasp is rejected.
+    Plan {
+        /// TCP pose at the grasp in the base frame (z = approach): x y z (m) roll pitch yaw (degrees).
+        #[arg(long, num_args = 6, allow_negative_numbers = true, value_names = ["X", "Y", "Z", "ROLL", "PITCH", "YAW"])]
+        grasp: Vec<f64>,
+        /// Cell config (default: the embedded config/sim.yaml).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long, default_value = "runs/plan")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -277,6 +289,36 @@ fn ik(pose: &[f64], frame: IkFrame, near_deg: Option<&[f64]>, config: Option<&Pa
     Ok(())
 }
 
+/// Plans a pick from home for one grasp, writes its trajectory and prints the outcome.
+fn plan(grasp: &[f64], config: Option<&Path>, out: &Path) -> Result<()> {
+    use binpick::robot::plan::PickPlanner;
+    let cell = binpick::config::load_cell(config)?;
+    let planner = PickPlanner::new(&cell)?;
+    let home = cell.robot.home_deg.map(f64::to_radians);
+    let pose =
+        binpick::geometry::PoseSpec { xyz: [grasp[0], grasp[1], grasp[2]], rpy_deg: [grasp[3], grasp[4], grasp[5]] };
+    let plan = planner.plan(&pose.isometry(), &home).map_err(|r| anyhow::anyhow!("grasp rejected: {r}"))?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let (csv, png) = (out.join("trajectory.csv"), out.join("trajectory.png"));
+    plan.trajectory.write_csv(&csv, 500.0)?;
+    plan.trajectory.write_plot_png(&png)?;
+    println!("waypoints (degrees, joints shoulder_pan .. wrist_3; arrival time):");
+    for (i, (q, kind)) in plan.waypoints.iter().zip(&plan.kinds).enumerate() {
+        let stop = if plan.stops.contains(&i) { "  stop" } else { "" };
+        let t = plan.trajectory.boundary_times()[i];
+        let q = q.map(|v| format!("{:8.2}", v.to_degrees())).join(" ");
+        println!("  {t:>7.3} s  {:<44} {q}{stop}", kind.to_string());
+    }
+    println!(
+        "planned in {:.2} ms: {:.3} s total; wrote {} and {}",
+        plan.plan_time.as_secs_f64() * 1e3,
+        plan.trajectory.duration(),
+        csv.display(),
+        png.display()
+    );
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Config(ConfigCommand::Check { file }) => {
@@ -289,6 +331,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
         Command::Ik { pose, frame, near_deg, config } => ik(&pose, frame, near_deg.as_deref(), config.as_deref())?,
+        Command::Plan { grasp, config, out } => plan(&grasp, config.as_deref(), &out)?,
         Command::Scan { pick, scene, out } => scan(&pick, scene.as_deref(), &out)?,
         Command::Render { cloud, out, colour, unit, size } => {
             let points = binpick::geometry::ply::read_cloud(&cloud, unit)?;

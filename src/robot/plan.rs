@@ -1,0 +1,415 @@
+//! Pick planning: from a grasp pose to a collision-checked, jerk-limited pick motion (pre-grasp,
+//! straight approach, grasp, straight lift, drop, return), or the reason the grasp cannot be
+//! executed.
+//!
+//! # Grasp convention
+//! A grasp is the pose of the TCP (the pads' centre) at the grasp in the base frame: its z axis
+//! is the approach direction into the object (GraspNet's x), its y axis the fingers' closing
+//! direction (GraspNet's y); see [`super::collision`] for the gripper model.
+
+use std::time::{Duration, Instant};
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use super::collision::{ArmCollision, CollisionError, Obstacle, SegmentContact};
+use super::ik::{Ur5, solution_cost};
+use super::model::{DOF, ModelError, RobotModel};
+use super::timing::{JointLimits, TimedTrajectory, TimingError, time_path};
+use crate::config::CellConfig;
+
+/// Pre-grasp: the grasp backed off along the approach (m).
+pub const PRE_GRASP_BACKOFF: f64 = 0.10;
+/// Lift after closing, straight up (m).
+pub const LIFT_HEIGHT: f64 = 0.15;
+/// Spacing of the IK poses on straight Cartesian moves (m).
+pub const CARTESIAN_STEP: f64 = 0.01;
+/// Largest joint change (rad) between neighbouring poses of a Cartesian move: more means the
+/// line passes a singularity or the IK changed branch.
+pub const MAX_JOINT_JUMP: f64 = 0.2;
+/// Height of the TCP above the drop zone's top face at the release (m): room for the object
+/// hanging below the fingers.
+pub const DROP_ABOVE: f64 = 0.10;
+/// Largest joint swing (rad) of one timed segment of a joint-space move: longer moves get via
+/// points, as a time-synchronised segment strays further from the straight path the longer it is.
+pub const MAX_SWING: f64 = 2.0;
+/// Midpoints a pick may gain where its timed trajectory strays into the cell.
+pub const MAX_REFINEMENTS: usize = 6;
+/// Controller rate the timed trajectory is verified at (a CB3's 125 Hz).
+pub const VERIFY_RATE_HZ: f64 = 125.0;
+
+#[derive(Debug, thiserror::Error)]
+pub enum PlannerError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Collision(#[from] CollisionError),
+    #[error(transparent)]
+    Timing(#[from] TimingError),
+}
+
+/// What a waypoint of a pick is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WaypointKind {
+    Current,
+    PreGrasp,
+    /// Step `k` of the straight approach (k cm from the pre-grasp).
+    Approach(usize),
+    Grasp,
+    /// Step `k` of the straight lift (k cm above the grasp).
+    Lift(usize),
+    Lifted,
+    Drop,
+    /// Back to the start configuration.
+    Return,
+    /// A midpoint of a joint-space segment, added to keep the timed motion near it.
+    Via,
+}
+
+impl std::fmt::Display for WaypointKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            WaypointKind::Current => write!(f, "current"),
+            WaypointKind::PreGrasp => write!(f, "pre-grasp"),
+            WaypointKind::Approach(k) => write!(f, "approach step {k} ({k} cm past the pre-grasp)"),
+            WaypointKind::Grasp => write!(f, "grasp"),
+            WaypointKind::Lift(k) => write!(f, "lift step {k} ({k} cm above the grasp)"),
+            WaypointKind::Lifted => write!(f, "lifted"),
+            WaypointKind::Drop => write!(f, "drop"),
+            WaypointKind::Return => write!(f, "return"),
+            WaypointKind::Via => write!(f, "via point"),
+        }
+    }
+}
+
+/// Where a collision was found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Location {
+    Waypoint(WaypointKind),
+    /// On the straight joint-space path, at fraction `s` of it.
+    Segment {
+        from: WaypointKind,
+        to: WaypointKind,
+        s: f64,
+    },
+    /// On the timed trajectory at `t` s.
+    Trajectory {
+        t: f64,
+    },
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Location::Waypoint(w) => write!(f, "at the {w} waypoint"),
+            Location::Segment { from, to, s } => write!(f, "on the segment {from} -> {to} ({:.0} % along)", s * 100.0),
+            Location::Trajectory { t } => write!(f, "on the timed trajectory at t = {t:.3} s"),
+        }
+    }
+}
+
+/// Why a grasp cannot be executed.
+#[derive(Debug, thiserror::Error)]
+pub enum Rejection {
+    #[error("no joint solution within the limits reaches the {waypoint} pose")]
+    NoIk { waypoint: WaypointKind },
+    #[error(
+        "{waypoint}: joint {} would jump {jump:.3} rad from the previous step (limit {MAX_JOINT_JUMP} rad): the straight line passes a singularity",
+        .joint + 1
+    )]
+    JointJump { waypoint: WaypointKind, joint: usize, jump: f64 },
+    #[error("{at}: {link} collides with the {obstacle}")]
+    Collision { at: Location, link: String, obstacle: Obstacle },
+    #[error("timed trajectory at t = {t:.3} s: {error}")]
+    OutOfLimits { t: f64, error: ModelError },
+    #[error("timing failed: {0}")]
+    Timing(#[from] TimingError),
+}
+
+/// An executable pick: waypoints, where the arm stops, and the verified timed trajectory.
+#[derive(Debug, Clone)]
+pub struct PickPlan {
+    pub waypoints: Vec<[f64; DOF]>,
+    /// What each waypoint is, in the same order.
+    pub kinds: Vec<WaypointKind>,
+    /// Waypoint indices where the arm stops: the grasp (gripper closes) and the drop (opens).
+    pub stops: Vec<usize>,
+    pub trajectory: TimedTrajectory,
+    /// Wall time spent planning.
+    pub plan_time: Duration,
+}
+
+impl PickPlan {
+    /// The time (s) the trajectory reaches the first waypoint of this kind.
+    pub fn time_of(&self, kind: WaypointKind) -> Option<f64> {
+        let index = self.kinds.iter().position(|&k| k == kind)?;
+        Some(self.trajectory.boundary_times()[index])
+    }
+}
+
+/// The first executable grasp of a list, and why the ones before it were rejected.
+#[derive(Debug)]
+pub struct Picked {
+    pub index: usize,
+    pub plan: PickPlan,
+    pub rejected: Vec<(usize, Rejection)>,
+}
+
+/// Plans picks for one cell: IK, collision checks, timing.
+pub struct PickPlanner {
+    collision: ArmCollision,
+    ur5: Ur5,
+    limits: JointLimits,
+    /// TCP position at the release.
+    drop_point: Vector3<f64>,
+}
+
+impl PickPlanner {
+    /// The cell's robot (at full configured speed), gripper and static obstacles.
+    pub fn new(cell: &CellConfig) -> Result<Self, PlannerError> {
+        let model = RobotModel::from_cell(cell)?;
+        let ur5 = Ur5::new(model.joint_range());
+        let collision = ArmCollision::new(model, cell)?;
+        let limits = JointLimits::from_config(cell, 1.0)?;
+        let d = &cell.drop_zone;
+        let drop_point = Vector3::new(d.centre[0], d.centre[1], d.centre[2] + d.size[2] / 2.0 + DROP_ABOVE);
+        Ok(Self { collision, ur5, limits, drop_point })
+    }
+
+    pub fn collision(&self) -> &ArmCollision {
+        &self.collision
+    }
+
+    pub fn model(&self) -> &RobotModel {
+        self.collision.model()
+    }
+
+    /// The first grasp (in the given order: best score first) that gives an executable plan,
+    /// with the reasons the earlier ones were rejected; every reason when none does.
+    pub fn plan_first(
+        &self,
+        grasps: &[Isometry3<f64>],
+        current: &[f64; DOF],
+    ) -> Result<Picked, Vec<(usize, Rejection)>> {
+        let mut rejected = Vec::new();
+        for (index, grasp) in grasps.iter().enumerate() {
+            match self.plan(grasp, current) {
+                Ok(plan) => return Ok(Picked { index, plan, rejected }),
+                Err(reason) => {
+                    tracing::debug!(grasp = index, %reason, "grasp rejected");
+                    rejected.push((index, reason));
+                }
+            }
+        }
+        Err(rejected)
+    }
+
+    /// Plans the pick of the grasp with TCP pose `grasp_tcp` (see the module's convention),
+    /// starting from and returning to `current`. Every IK solution of the pre-grasp is tried,
+    /// cheapest (see [`solution_cost`]) first; when none works, the reason is the one of the
+    /// solution that got furthest along the pick.
+    pub fn plan(&self, grasp_tcp: &Isometry3<f64>, current: &[f64; DOF]) -> Result<PickPlan, Rejection> {
+        let started = Instant::now();
+        let approach = grasp_tcp.rotation * Vector3::z();
+        let pre_grasp = shifted(grasp_tcp, &(-PRE_GRASP_BACKOFF * approach));
+        let mut candidates = self.ur5.inverse(&self.tool0(&pre_grasp), current).as_slice().to_vec();
+        let cost = |q: &[f64; DOF]| solution_cost(q, current, &self.ur5.margins);
+        candidates.sort_by(|a, b| cost(a).total_cmp(&cost(b)));
+        let mut furthest: Option<(usize, Rejection)> = None;
+        for q_pre in candidates {
+            let mut path = Path { waypoints: vec![*current], kinds: vec![WaypointKind::Current] };
+            match self.plan_through(&mut path, grasp_tcp, &pre_grasp, q_pre) {
+                Ok((stops, trajectory)) => {
+                    let (waypoints, kinds, plan_time) = (path.waypoints, path.kinds, started.elapsed());
+                    return Ok(PickPlan { waypoints, kinds, stops, trajectory, plan_time });
+                }
+                Err(reason) => {
+                    // Timing and verification failures come after every waypoint was reached.
+                    let reached = path.waypoints.len()
+                        + matches!(
+                            reason,
+                            Rejection::Collision { at: Location::Trajectory { .. }, .. }
+                                | Rejection::OutOfLimits { .. }
+                                | Rejection::Timing(_)
+                        ) as usize;
+                    if furthest.as_ref().is_none_or(|(n, _)| reached > *n) {
+                        furthest = Some((reached, reason));
+                    }
+                }
+            }
+        }
+        Err(furthest.map_or(Rejection::NoIk { waypoint: WaypointKind::PreGrasp }, |(_, reason)| reason))
+    }
+
+    /// The pick through the pre-grasp configuration `q_pre`, appended to `path` (which holds
+    /// the start): the stops and the verified trajectory.
+    fn plan_through(
+        &self,
+        path: &mut Path,
+        grasp_tcp: &Isometry3<f64>,
+        pre_grasp: &Isometry3<f64>,
+        q_pre: [f64; DOF],
+    ) -> Result<(Vec<usize>, TimedTrajectory), Rejection> {
+        let current = path.waypoints[0];
+        self.push_joint_move(path, WaypointKind::PreGrasp, q_pre)?;
+        let steps = (PRE_GRASP_BACKOFF / CARTESIAN_STEP).round() as usize;
+        let offset = grasp_tcp.translation.vector - pre_grasp.translation.vector;
+        self.cartesian(path, pre_grasp, &offset, steps, WaypointKind::Approach)?;
+        *path.kinds.last_mut().expect("the approach has steps") = WaypointKind::Grasp;
+        let grasp = path.waypoints.len() - 1;
+
+        let steps = (LIFT_HEIGHT / CARTESIAN_STEP).round() as usize;
+        self.cartesian(path, grasp_tcp, &(LIFT_HEIGHT * Vector3::z()), steps, WaypointKind::Lift)?;
+        *path.kinds.last_mut().expect("the lift has steps") = WaypointKind::Lifted;
+
+        let lifted = *path.waypoints.last().expect("lifted");
+        let q_drop =
+            self.drop_configuration(grasp_tcp, &lifted).ok_or(Rejection::NoIk { waypoint: WaypointKind::Drop })?;
+        self.push_joint_move(path, WaypointKind::Drop, q_drop)?;
+        let drop = path.waypoints.len() - 1;
+        self.push_joint_move(path, WaypointKind::Return, current)?;
+
+        let mut stops = vec![grasp, drop];
+        // A timed segment leaves the straight joint path (within its joint box); where that
+        // hits the cell, the checked path's midpoint becomes a waypoint and it is timed again.
+        for _ in 0..MAX_REFINEMENTS {
+            let trajectory = time_path(&path.waypoints, &self.limits, &stops)?;
+            match self.verify(&trajectory) {
+                Err(Rejection::Collision { at: Location::Trajectory { t }, .. }) => {
+                    let k =
+                        trajectory.boundary_times().partition_point(|&b| b <= t).clamp(1, path.waypoints.len() - 1) - 1;
+                    let (a, b) = (path.waypoints[k], path.waypoints[k + 1]);
+                    path.waypoints.insert(k + 1, std::array::from_fn(|j| (a[j] + b[j]) / 2.0));
+                    path.kinds.insert(k + 1, WaypointKind::Via);
+                    stops.iter_mut().filter(|i| **i > k).for_each(|i| *i += 1);
+                }
+                Err(other) => return Err(other),
+                Ok(()) => return Ok((stops, trajectory)),
+            }
+        }
+        let trajectory = time_path(&path.waypoints, &self.limits, &stops)?;
+        self.verify(&trajectory)?;
+        Ok((stops, trajectory))
+    }
+
+    fn tool0(&self, tcp: &Isometry3<f64>) -> Isometry3<f64> {
+        tcp * self.model().flange_to_tcp().inverse()
+    }
+
+    /// Appends `q` as waypoint `kind` after checking the straight segment to it.
+    fn push_segment(&self, path: &mut Path, kind: WaypointKind, q: [f64; DOF]) -> Result<(), Rejection> {
+        let (from, a) = (*path.kinds.last().expect("a start"), *path.waypoints.last().expect("a start"));
+        if let Some(SegmentContact { s, contact, .. }) = self.collision.first_collision(&a, &q) {
+            let at = match s {
+                s if s <= 0.0 => Location::Waypoint(from),
+                s if s >= 1.0 => Location::Waypoint(kind),
+                s => Location::Segment { from, to: kind, s },
+            };
+            return Err(Rejection::Collision { at, link: contact.link, obstacle: contact.obstacle });
+        }
+        path.waypoints.push(q);
+        path.kinds.push(kind);
+        Ok(())
+    }
+
+    /// A joint-space move to `q` (checked like [`Self::push_segment`]), with via points on the
+    /// straight path every [`MAX_SWING`] rad of the most-moving joint so the timed motion
+    /// stays near the checked path.
+    fn push_joint_move(&self, path: &mut Path, kind: WaypointKind, q: [f64; DOF]) -> Result<(), Rejection> {
+        let a = *path.waypoints.last().expect("a start");
+        self.push_segment(path, kind, q)?;
+        let swing = (0..DOF).map(|j| (q[j] - a[j]).abs()).fold(0.0, f64::max);
+        let parts = (swing / MAX_SWING).ceil().max(1.0) as usize;
+        let end = path.waypoints.len() - 1;
+        for k in 1..parts {
+            let s = k as f64 / parts as f64;
+            path.waypoints.insert(end + k - 1, std::array::from_fn(|j| a[j] + s * (q[j] - a[j])));
+            path.kinds.insert(end + k - 1, WaypointKind::Via);
+        }
+        Ok(())
+    }
+
+    /// A straight TCP move by `offset` from `start` (the pose of the path's last waypoint) in
+    /// `steps` equal steps, each solved by IK nearest the step before.
+    fn cartesian(
+        &self,
+        path: &mut Path,
+        start: &Isometry3<f64>,
+        offset: &Vector3<f64>,
+        steps: usize,
+        kind: fn(usize) -> WaypointKind,
+    ) -> Result<(), Rejection> {
+        for k in 1..=steps {
+            let waypoint = kind(k);
+            let pose = shifted(start, &(offset * (k as f64 / steps as f64)));
+            let previous = *path.waypoints.last().expect("a start");
+            let solutions = self.ur5.inverse(&self.tool0(&pose), &previous);
+            let jump = |q: &[f64; DOF]| {
+                (0..DOF).map(|j| (j, (q[j] - previous[j]).abs())).max_by(|a, b| a.1.total_cmp(&b.1)).expect("6 joints")
+            };
+            let (q, (joint, jump)) = solutions
+                .as_slice()
+                .iter()
+                .map(|q| (*q, jump(q)))
+                .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
+                .ok_or(Rejection::NoIk { waypoint })?;
+            if jump > MAX_JOINT_JUMP {
+                return Err(Rejection::JointJump { waypoint, joint, jump });
+            }
+            self.push_segment(path, waypoint, q)?;
+        }
+        Ok(())
+    }
+
+    /// The release configuration: TCP above the drop zone pointing down, closing axis at the
+    /// grasp's yaw (either sense: the gripper is symmetric, so the one nearer `lifted`).
+    fn drop_configuration(&self, grasp_tcp: &Isometry3<f64>, lifted: &[f64; DOF]) -> Option<[f64; DOF]> {
+        let down = -Vector3::z();
+        let flat = |v: Vector3<f64>| Vector3::new(v.x, v.y, 0.0).try_normalize(1e-6);
+        let closing = flat(grasp_tcp.rotation * Vector3::y())
+            .or_else(|| flat(grasp_tcp.rotation * Vector3::x()).map(|x| down.cross(&x)))
+            .unwrap_or_else(Vector3::y);
+        [closing, -closing]
+            .into_iter()
+            .filter_map(|y| {
+                let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[y.cross(&down), y, down]));
+                let pose = Isometry3::from_parts(
+                    Translation3::from(self.drop_point),
+                    UnitQuaternion::from_rotation_matrix(&rotation),
+                );
+                self.ur5.best(&self.tool0(&pose), lifted)
+            })
+            .min_by(|a, b| {
+                let cost = |q| solution_cost(q, lifted, &self.ur5.margins);
+                cost(a).total_cmp(&cost(b))
+            })
+    }
+
+    /// Checks the trajectory's samples at [`VERIFY_RATE_HZ`] against the joint limits and the
+    /// cell (see [`ArmCollision::first_collision_in`]).
+    fn verify(&self, trajectory: &TimedTrajectory) -> Result<(), Rejection> {
+        let samples = trajectory.sample(VERIFY_RATE_HZ)?;
+        for sample in &samples {
+            self.model().check_limits(&sample.q).map_err(|error| Rejection::OutOfLimits { t: sample.t, error })?;
+        }
+        let configurations: Vec<[f64; DOF]> = samples.iter().map(|s| s.q).collect();
+        match self.collision.first_collision_in(&configurations) {
+            Some((index, contact)) => Err(Rejection::Collision {
+                at: Location::Trajectory { t: samples[index].t },
+                link: contact.link,
+                obstacle: contact.obstacle,
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Waypoints under construction.
+struct Path {
+    waypoints: Vec<[f64; DOF]>,
+    kinds: Vec<WaypointKind>,
+}
+
+/// `pose` moved by `offset` (base frame), same orientation.
+fn shifted(pose: &Isometry3<f64>, offset: &Vector3<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::from(pose.translation.vector + offset), pose.rotation)
+}
