@@ -2,6 +2,7 @@
 
 mod convert;
 mod frustum_grid;
+pub mod arm;
 pub mod scanner;
 pub mod world;
 

@@ -40,7 +40,8 @@ pub struct SettleStats {
 }
 
 pub struct CellWorld {
-    world: PhysicsWorld,
+    /// Shared with the simulated arm, which adds its link bodies.
+    pub(crate) world: PhysicsWorld,
     physics: PhysicsConfig,
     objects: Vec<SimObject>,
 }
@@ -112,6 +113,16 @@ impl CellWorld {
         let (body, _) = self.world.insert(body, collider);
         self.objects.push(SimObject { label, id: model.info.id.clone(), body });
         Ok(())
+    }
+
+    /// Label of the object a rigid body belongs to.
+    pub(crate) fn label_of(&self, body: RigidBodyHandle) -> Option<u32> {
+        self.objects.iter().find(|o| o.body == body).map(|o| o.label)
+    }
+
+    /// Simulated time step, seconds.
+    pub fn time_step(&self) -> f64 {
+        self.physics.time_step
     }
 
     fn handle(&self, label: u32) -> Result<RigidBodyHandle, SimError> {
