@@ -256,10 +256,9 @@ impl ArmCollision {
                     *budget -= (0..DOF).map(|i| (q[i] - p[i]).abs() * piece.reach[i]).sum::<f64>();
                 }
             }
-            if index == 0 || budgets.iter().any(|&b| b < 0.0) {
-                if let Err(contact) = self.piece_clearances(q, &mut budgets) {
-                    return Some((index, contact));
-                }
+            let unproven = index == 0 || budgets.iter().any(|&b| b < 0.0);
+            if unproven && let Err(contact) = self.piece_clearances(q, &mut budgets) {
+                return Some((index, contact));
             }
         }
         None
