@@ -4,6 +4,7 @@ pub mod assets;
 pub mod config;
 pub mod geometry;
 pub mod plot;
+pub mod png_file;
 pub mod render;
 pub mod robot;
 pub mod scene;

@@ -1,18 +1,14 @@
 //! Line plots as PNG: stacked panels over a shared x axis, one colour per series, vertical
 //! marker lines, ticks labelled with a built-in 5x7 bitmap font (no font files needed).
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
     #[error("{path}: plot size {width} x {height} is outside {MIN_SIDE}..={MAX_SIDE} per side")]
     BadSize { path: PathBuf, width: u32, height: u32 },
-    #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
-    #[error("{path}: {error}")]
-    Png { path: PathBuf, error: png::EncodingError },
+    #[error(transparent)]
+    Write(#[from] crate::png_file::PngWriteError),
 }
 
 const MIN_SIDE: u32 = 200;
@@ -210,7 +206,7 @@ pub fn write_figure_png(path: &Path, figure: &Figure, size: [u32; 2]) -> Result<
             canvas.text((x0 + x1 - text_width(&figure.x_label)) / 2, y1 + 14 + CHAR_H, &figure.x_label, INK);
         }
     }
-    write_png(path, width, height, &canvas.rgb)
+    Ok(crate::png_file::write_rgb_png(path, width, height, &canvas.rgb)?)
 }
 
 /// Data range with 5 % headroom; a flat or empty range is widened so it can be drawn.
@@ -244,26 +240,6 @@ fn tick_label(value: f64, all: &[f64]) -> String {
     let decimals = (-step.log10().floor()).max(0.0) as usize;
     let s = format!("{value:.decimals$}");
     if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { format!("{:.decimals$}", 0.0) } else { s }
-}
-
-fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), PlotError> {
-    let mut name = path.as_os_str().to_owned();
-    name.push(".tmp");
-    let temporary = PathBuf::from(name);
-    let io = |error| PlotError::Io { path: path.to_path_buf(), error };
-    let encoded = (|| -> Result<(), png::EncodingError> {
-        let mut encoder = png::Encoder::new(BufWriter::new(File::create(&temporary)?), width, height);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header()?;
-        writer.write_image_data(rgb)?;
-        writer.finish()
-    })();
-    if let Err(error) = encoded {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(PlotError::Png { path: path.to_path_buf(), error });
-    }
-    std::fs::rename(&temporary, path).map_err(io)
 }
 
 /// Rows of a 5x7 glyph, top first, bit 4 the leftmost dot. Letters are drawn upper case;
@@ -346,7 +322,7 @@ mod tests {
             markers: vec![0.5],
         };
         write_figure_png(&path, &figure, [320, 240]).unwrap();
-        let decoder = png::Decoder::new(std::io::BufReader::new(File::open(&path).unwrap()));
+        let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap()));
         let info = decoder.read_info().unwrap().info().clone();
         assert_eq!((info.width, info.height), (320, 240));
         assert!(matches!(write_figure_png(&path, &figure, [10, 240]), Err(PlotError::BadSize { width: 10, .. })));

@@ -1,7 +1,5 @@
 //! Pictures of point clouds: per-point colours (by object label or height) and PNG views.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Rotation3, Vector3};
@@ -16,10 +14,8 @@ pub enum RenderError {
     InconsistentCloud { path: PathBuf, points: usize },
     #[error("{path}: image size {width} x {height} is outside {MIN_WIDTH}..={MAX_SIDE} x {MIN_HEIGHT}..={MAX_SIDE}")]
     BadSize { path: PathBuf, width: u32, height: u32 },
-    #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
-    #[error("{path}: {error}")]
-    Png { path: PathBuf, error: png::EncodingError },
+    #[error(transparent)]
+    Write(#[from] crate::png_file::PngWriteError),
 }
 
 const MIN_WIDTH: u32 = 32;
@@ -105,7 +101,7 @@ pub fn render_cloud_png(path: &Path, cloud: &PointCloud, by: ColourBy, size: [u3
     for y in 0..height {
         image[(y * width + left) as usize] = RULE;
     }
-    write_png(path, width, height, &image.concat())
+    Ok(crate::png_file::write_rgb_png(path, width, height, &image.concat())?)
 }
 
 /// Splats the cloud, rotated into view (screen x right, y up, z towards the viewer), into
@@ -156,24 +152,4 @@ fn draw_panel(
             }
         }
     }
-}
-
-fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), RenderError> {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".tmp");
-    let temporary = path.with_file_name(name);
-    let io = |error| RenderError::Io { path: path.into(), error };
-    let encode = || -> Result<(), png::EncodingError> {
-        let mut encoder = png::Encoder::new(BufWriter::new(File::create(&temporary)?), width, height);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header()?;
-        writer.write_image_data(rgb)?;
-        writer.finish()
-    };
-    if let Err(error) = encode() {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(RenderError::Png { path: path.into(), error });
-    }
-    std::fs::rename(&temporary, path).map_err(io)
 }

@@ -1,8 +1,8 @@
 //! The simulated cell: the rapier world of table, bin and objects, and the simulated scanner.
 
+pub mod arm;
 mod convert;
 mod frustum_grid;
-pub mod arm;
 pub mod scanner;
 pub mod world;
 
