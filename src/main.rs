@@ -91,6 +91,10 @@ enum Command {
         /// Cell config (default: the embedded config/sim.yaml).
         #[arg(long)]
         config: Option<PathBuf>,
+        /// A settled scene (YAML from `binpick scene --out`): the simulated arm then runs the
+        /// plan in it and reports the objects it touches.
+        #[arg(long)]
+        scene: Option<PathBuf>,
         #[arg(long, default_value = "runs/plan")]
         out: PathBuf,
     },
@@ -290,7 +294,7 @@ fn ik(pose: &[f64], frame: IkFrame, near_deg: Option<&[f64]>, config: Option<&Pa
 }
 
 /// Plans a pick from home for one grasp, writes its trajectory and prints the outcome.
-fn plan(grasp: &[f64], config: Option<&Path>, out: &Path) -> Result<()> {
+fn plan(grasp: &[f64], config: Option<&Path>, scene: Option<&Path>, out: &Path) -> Result<()> {
     use binpick::robot::plan::PickPlanner;
     let cell = binpick::config::load_cell(config)?;
     let planner = PickPlanner::new(&cell)?;
@@ -316,6 +320,23 @@ fn plan(grasp: &[f64], config: Option<&Path>, out: &Path) -> Result<()> {
         csv.display(),
         png.display()
     );
+    if let Some(path) = scene {
+        let library = ObjectLibrary::load(&cell.objects)?;
+        let mut scene = Scene::restore(&cell, &library, binpick::config::load(path)?)?;
+        let model = binpick::robot::model::RobotModel::from_cell(&cell)?;
+        let mut arm = binpick::sim::arm::SimArm::attach(&mut scene.world, &model, &home)?;
+        let contacts = arm.follow(&mut scene.world, &model, &plan.trajectory, 0.0, plan.trajectory.duration());
+        println!("simulated in {} (arm links only: the simulated gripper is not built yet):", path.display());
+        if contacts.is_empty() {
+            println!("  the arm touched no object");
+        }
+        let mut touched: Vec<(u32, &str)> = contacts.iter().map(|c| (c.label, c.link.as_str())).collect();
+        touched.dedup();
+        for (label, link) in touched {
+            let id = scene.state.objects.iter().find(|o| o.label == label).map_or("?", |o| o.id.as_str());
+            println!("  {link} touched object {label} ({id})");
+        }
+    }
     Ok(())
 }
 
@@ -331,7 +352,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
         Command::Ik { pose, frame, near_deg, config } => ik(&pose, frame, near_deg.as_deref(), config.as_deref())?,
-        Command::Plan { grasp, config, out } => plan(&grasp, config.as_deref(), &out)?,
+        Command::Plan { grasp, config, scene, out } => plan(&grasp, config.as_deref(), scene.as_deref(), &out)?,
         Command::Scan { pick, scene, out } => scan(&pick, scene.as_deref(), &out)?,
         Command::Render { cloud, out, colour, unit, size } => {
             let points = binpick::geometry::ply::read_cloud(&cloud, unit)?;

@@ -87,3 +87,23 @@ fn ik_lists_solutions_that_reach_the_pose_and_refuses_unreachable_ones() {
     let (ok, _, err) = binpick(&["ik", "--pose", "2.0", "0", "0.3", "180", "0", "0"]);
     assert!(!ok && err.contains("no joint solution"), "{err}");
 }
+
+#[test]
+fn plan_writes_a_trajectory_runs_it_in_a_scene_and_explains_rejections() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let (ok, _, err) = binpick(&["scene", "--name", "novel-a", "--out", &path("scene.yaml")]);
+    assert!(ok, "{err}");
+    let (scene, out_dir) = (path("scene.yaml"), path("plan"));
+    let grasp = ["0.5", "0.0", "0.06", "180", "0", "0"];
+    let args: Vec<&str> =
+        ["plan", "--grasp"].into_iter().chain(grasp).chain(["--scene", &scene, "--out", &out_dir]).collect();
+    let (ok, out, err) = binpick(&args);
+    assert!(ok && out.contains("simulated in"), "{out}{err}");
+    let csv = std::fs::read_to_string(dir.path().join("plan/trajectory.csv")).unwrap();
+    assert!(csv.starts_with("t,q1") && csv.lines().count() > 500, "{}", &csv[..100.min(csv.len())]);
+    assert!(dir.path().join("plan/trajectory.png").is_file());
+    // Fingers 5 cm below the bin floor: rejected, with the reason.
+    let (ok, _, err) = binpick(&["plan", "--grasp", "0.5", "0.0", "-0.04", "180", "0", "0", "--out", &path("bad")]);
+    assert!(!ok && err.contains("grasp rejected"), "{err}");
+}
