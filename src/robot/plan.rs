@@ -231,7 +231,12 @@ impl PickPlanner {
                                 | Rejection::OutOfLimits { .. }
                                 | Rejection::Timing(_)
                         ) as usize;
-                    if furthest.as_ref().is_none_or(|(n, _)| reached > *n) {
+                    // Between equally far branches, a gripper collision says what is wrong with
+                    // the grasp itself; an arm collision only what is wrong with that branch.
+                    let better = furthest.as_ref().is_none_or(|(n, previous)| {
+                        reached > *n || (reached == *n && blames_gripper(&reason) && !blames_gripper(previous))
+                    });
+                    if better {
                         furthest = Some((reached, reason));
                     }
                 }
@@ -412,4 +417,8 @@ struct Path {
 /// `pose` moved by `offset` (base frame), same orientation.
 fn shifted(pose: &Isometry3<f64>, offset: &Vector3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(pose.translation.vector + offset), pose.rotation)
+}
+/// Whether a rejection is the gripper's own collision (as opposed to the arm's).
+fn blames_gripper(reason: &Rejection) -> bool {
+    matches!(reason, Rejection::Collision { link, .. } if link.starts_with("gripper"))
 }
