@@ -54,3 +54,9 @@ robot:
   max_velocity_deg: [180, 180, 180, 180, 180, 180]          # the UR5's joint speed limit
   max_acceleration_deg: [300, 300, 300, 300, 300, 300]      # conservative, for a loaded arm
   max_jerk_deg: [3000, 3000, 3000, 3000, 3000, 3000]
+
+# The Robotiq 2F-85's drive.
+gripper:
+  stroke: 0.085
+  force: 60.0        # N, 20-235
+  speed: 0.1         # m/s, 0.02-0.15

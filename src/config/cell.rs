@@ -21,6 +21,19 @@ pub struct CellConfig {
     pub drop_zone: DropZoneConfig,
     pub physics: PhysicsConfig,
     pub robot: RobotConfig,
+    pub gripper: GripperConfig,
+}
+
+/// The Robotiq 2F-85's drive, as its URCap sets it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GripperConfig {
+    /// Largest opening between the finger pads, metres.
+    pub stroke: f64,
+    /// Grip force, N (the 2F-85 gives 20 to 235 N).
+    pub force: f64,
+    /// Finger speed, m/s (0.02 to 0.15).
+    pub speed: f64,
 }
 
 /// The arm. Its base frame is the cell's base frame, so the bin pose places the bin
@@ -251,6 +264,10 @@ impl ConfigFile for CellConfig {
         positive("robot.max_velocity_deg", &r.max_velocity_deg)?;
         positive("robot.max_acceleration_deg", &r.max_acceleration_deg)?;
         positive("robot.max_jerk_deg", &r.max_jerk_deg)?;
+        let g = &self.gripper;
+        in_range("gripper.stroke", g.stroke, 0.01, 0.2)?;
+        in_range("gripper.force", g.force, 20.0, 235.0)?;
+        in_range("gripper.speed", g.speed, 0.02, 0.15)?;
         Ok(())
     }
 }

@@ -3,7 +3,9 @@
 
 mod cell;
 
-pub use cell::{BinConfig, CellConfig, DropZoneConfig, PhysicsConfig, ScannerConfig, SeedConfig, TableConfig};
+pub use cell::{
+    BinConfig, CellConfig, DropZoneConfig, GripperConfig, PhysicsConfig, ScannerConfig, SeedConfig, TableConfig,
+};
 
 use std::path::{Path, PathBuf};
 

@@ -1,8 +1,10 @@
-//! The simulated cell: the rapier world of table, bin and objects, and the simulated scanner.
+//! The simulated cell: the rapier world of table, bin and objects, the simulated scanner,
+//! and the simulated arm and gripper.
 
 pub mod arm;
 mod convert;
 mod frustum_grid;
+pub mod gripper;
 pub mod scanner;
 pub mod world;
 

@@ -27,6 +27,9 @@ pub struct SimObject {
     body: RigidBodyHandle,
 }
 
+/// Natural frequency of firm contacts (Hz), see [`CellWorld::set_firm_contacts`].
+const FIRM_CONTACT_HZ: Real = 1000.0;
+
 /// How a settle ended.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -118,6 +121,15 @@ impl CellWorld {
     /// Label of the object a rigid body belongs to.
     pub(crate) fn label_of(&self, body: RigidBodyHandle) -> Option<u32> {
         self.objects.iter().find(|o| o.body == body).map(|o| o.label)
+    }
+
+    /// Stiffens every contact between moving bodies while the gripper holds something:
+    /// rapier's default contacts (a 30 Hz spring on the lighter body's mass) let a 60 N pad
+    /// sink through a 40 g object; firm ones are stiffer than a pile needs at rest, so they
+    /// are used only then.
+    pub(crate) fn set_firm_contacts(&mut self, firm: bool) {
+        let hz = if firm { FIRM_CONTACT_HZ } else { SpringCoefficients::<Real>::contact_defaults().natural_frequency };
+        self.world.integration_parameters.contact_softness.natural_frequency = hz;
     }
 
     /// Simulated time step, seconds.

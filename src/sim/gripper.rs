@@ -1,0 +1,347 @@
+//! The simulated two-finger gripper (a Robotiq 2F-85 reduced to a palm and two pads): a
+//! kinematic palm that follows the tool centre point, and two dynamic pads on prismatic joints
+//! driven by force-limited velocity motors, so an object is held by friction alone and can
+//! slip. It reports its opening and, like the Robotiq's OBJ register, whether it stopped on
+//! an object. While it is closed the world's contacts are firm (see
+//! `CellWorld::set_firm_contacts`): at rapier's default softness the pads sink through a light
+//! object.
+//!
+//! # Frame
+//! The gripper frame is the TCP frame: z is the approach direction (out of the flange), the
+//! pads close along y, the TCP is midway between the pads' centres.
+
+use nalgebra::Isometry3;
+use rapier3d::prelude::*;
+
+use super::convert::{pose_from_rapier, pose_to_rapier};
+use super::world::CellWorld;
+use crate::config::GripperConfig;
+
+/// Geometry and drive of the gripper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GripperSpec {
+    /// Largest inner distance between the pads (the 2F-85's stroke).
+    pub stroke: f64,
+    /// Pad half extents (x width, y thickness, z length along the approach).
+    pub pad_half: [f64; 3],
+    /// Palm half extents; the palm sits behind the pads along -z.
+    pub palm_half: [f64; 3],
+    /// Gap between the back of the pads and the palm.
+    pub palm_gap: f64,
+    /// Grip force limit of each pad's motor, N (the 2F-85: about 20-235 N).
+    pub force: f64,
+    /// Pad speed while opening or closing, m/s (the 2F-85: 0.02-0.15 m/s).
+    pub speed: f64,
+    pub pad_mass: f64,
+    pub pad_friction: f64,
+}
+
+impl GripperSpec {
+    /// The cell's 2F-85: stroke, force and speed from the config, pads and palm of its size.
+    pub fn from_config(gripper: &GripperConfig) -> Self {
+        Self { stroke: gripper.stroke, force: gripper.force, speed: gripper.speed, ..Self::default() }
+    }
+}
+
+impl Default for GripperSpec {
+    fn default() -> Self {
+        Self {
+            stroke: 0.085,
+            pad_half: [0.011, 0.004, 0.0185],
+            palm_half: [0.035, 0.06, 0.03],
+            palm_gap: 0.005,
+            force: 60.0,
+            speed: 0.1,
+            pad_mass: 0.05,
+            pad_friction: 1.0,
+        }
+    }
+}
+
+/// The gripper's object detection, as the Robotiq reports it in its OBJ register.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum GripperStatus {
+    /// The pads are moving (OBJ 0).
+    Moving,
+    /// Stopped on an object while opening (OBJ 1).
+    StoppedOpening,
+    /// Stopped on an object while closing (OBJ 2): something is held.
+    Holding,
+    /// Reached the commanded position: nothing in the way (OBJ 3).
+    AtPosition,
+}
+
+/// Pads slower than this (m/s) count as stopped.
+const STOPPED_SPEED: f64 = 1e-3;
+/// Within this of the end of travel (m) the pads count as at position.
+const AT_POSITION: f64 = 1e-3;
+/// Damping of the force-based velocity motors (N s/m): high, so the force limit sets the grip.
+const MOTOR_DAMPING: f32 = 1e4;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Command {
+    Open,
+    Close,
+}
+
+pub struct SimGripper {
+    spec: GripperSpec,
+    palm: RigidBodyHandle,
+    pads: [RigidBodyHandle; 2],
+    joints: [ImpulseJointHandle; 2],
+    command: Command,
+    /// Opening at the last `update`, and the status it gave.
+    last_opening: f64,
+    status: GripperStatus,
+}
+
+impl SimGripper {
+    /// Adds an open gripper to the world with its TCP at `tcp`.
+    pub fn attach(world: &mut CellWorld, tcp: &Isometry3<f64>, spec: GripperSpec) -> Self {
+        let w = &mut world.world;
+        let palm_offset = palm_offset(&spec);
+        let [px, py, pz] = spec.palm_half.map(|v| v as f32);
+        let palm =
+            w.insert_body(RigidBodyBuilder::kinematic_position_based().pose(pose_to_rapier(&(tcp * palm_offset))));
+        w.insert_collider(ColliderBuilder::cuboid(px, py, pz), Some(palm));
+        let travel = [spec.pad_half[1], spec.stroke / 2.0 + spec.pad_half[1]];
+        let mut pads = [RigidBodyHandle::invalid(); 2];
+        let mut joints = [ImpulseJointHandle::invalid(); 2];
+        for (i, side) in [1.0f64, -1.0].into_iter().enumerate() {
+            let pad_pose = tcp * Isometry3::translation(0.0, side * travel[1], 0.0);
+            let pad = w.insert_body(RigidBodyBuilder::dynamic().pose(pose_to_rapier(&pad_pose)).ccd_enabled(true));
+            let [hx, hy, hz] = spec.pad_half.map(|v| v as f32);
+            let collider =
+                ColliderBuilder::cuboid(hx, hy, hz).mass(spec.pad_mass as f32).friction(spec.pad_friction as f32);
+            w.insert_collider(collider, Some(pad));
+            // The joint frame sits at the TCP in the palm; each pad slides out along its side.
+            let to_tcp = -palm_offset.translation.vector.cast::<f32>();
+            let joint = PrismaticJointBuilder::new(Vector::Y * side as f32)
+                .local_anchor1(Vector::new(to_tcp.x, to_tcp.y, to_tcp.z))
+                .local_anchor2(Vector::ZERO)
+                .limits([travel[0] as f32, travel[1] as f32])
+                // Force-based: the damping is in N s/m, so `motor_max_force` is a real force.
+                .motor_model(MotorModel::ForceBased)
+                .motor_velocity(spec.speed as f32, MOTOR_DAMPING)
+                .motor_max_force(spec.force as f32)
+                .contacts_enabled(false);
+            joints[i] = w.impulse_joints.insert(palm, pad, joint, true);
+            pads[i] = pad;
+        }
+        Self {
+            spec,
+            palm,
+            pads,
+            joints,
+            command: Command::Open,
+            last_opening: spec.stroke,
+            status: GripperStatus::AtPosition,
+        }
+    }
+
+    /// Moves the TCP to `tcp` over the next step (the palm is kinematic; the pads follow).
+    pub fn move_tcp(&self, world: &mut CellWorld, tcp: &Isometry3<f64>) {
+        world.world.bodies[self.palm].set_next_kinematic_position(pose_to_rapier(&(tcp * palm_offset(&self.spec))));
+    }
+
+    pub fn close(&mut self, world: &mut CellWorld) {
+        self.drive(world, Command::Close);
+    }
+
+    pub fn open(&mut self, world: &mut CellWorld) {
+        self.drive(world, Command::Open);
+    }
+
+    fn drive(&mut self, world: &mut CellWorld, command: Command) {
+        self.command = command;
+        world.set_firm_contacts(command == Command::Close);
+        let speed = match command {
+            Command::Open => self.spec.speed,
+            Command::Close => -self.spec.speed,
+        } as f32;
+        for &j in &self.joints {
+            if let Some(joint) = world.world.impulse_joints.get_mut(j, true) {
+                joint.data.set_motor_velocity(JointAxis::LinX, speed, MOTOR_DAMPING);
+            }
+        }
+    }
+
+    /// Inner distance between the pads, metres.
+    pub fn opening(&self, world: &CellWorld) -> f64 {
+        let palm = pose_from_rapier(world.world.bodies[self.palm].position());
+        let y = self.pads.map(|p| {
+            let centre = pose_from_rapier(world.world.bodies[p].position()).translation.vector;
+            palm.inverse_transform_point(&centre.into()).y
+        });
+        (y[0] - y[1]) - 2.0 * self.spec.pad_half[1]
+    }
+
+    /// Object detection from how fast the opening changes (the pads' solver velocities
+    /// include what the contacts cancel, so they are no measure). Call after every world step.
+    pub fn update(&mut self, world: &CellWorld) -> GripperStatus {
+        let opening = self.opening(world);
+        let speed = (opening - self.last_opening).abs() / world.time_step();
+        self.last_opening = opening;
+        self.status = match self.command {
+            _ if speed > STOPPED_SPEED => GripperStatus::Moving,
+            Command::Close if opening > AT_POSITION => GripperStatus::Holding,
+            Command::Open if opening < self.spec.stroke - AT_POSITION => GripperStatus::StoppedOpening,
+            _ => GripperStatus::AtPosition,
+        };
+        self.status
+    }
+
+    /// The status of the last `update`.
+    pub fn status(&self) -> GripperStatus {
+        self.status
+    }
+
+    /// The TCP pose as the palm now is.
+    pub fn tcp(&self, world: &CellWorld) -> Isometry3<f64> {
+        pose_from_rapier(world.world.bodies[self.palm].position()) * palm_offset(&self.spec).inverse()
+    }
+}
+
+/// The palm's pose in the TCP frame: behind the pads along -z.
+fn palm_offset(spec: &GripperSpec) -> Isometry3<f64> {
+    Isometry3::translation(0.0, 0.0, -(spec.pad_half[2] + spec.palm_gap + spec.palm_half[2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::load_cell;
+    use crate::scene::generate::tests::box_library;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    /// Steps until the gripper stops moving (or `max_steps`), then returns its status.
+    fn run_until_still(world: &mut CellWorld, gripper: &mut SimGripper, max_steps: usize) -> GripperStatus {
+        for step in 0..max_steps {
+            world.step();
+            let status = gripper.update(world);
+            if step > 10 && status != GripperStatus::Moving {
+                return status;
+            }
+        }
+        gripper.status()
+    }
+
+    fn down_at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Vector3::new(x, y, z).into(),
+            UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0),
+        )
+    }
+
+    #[test]
+    fn closing_on_a_box_holds_it_through_lift_and_transfer() {
+        let cell = load_cell(None).unwrap();
+        let (_dir, library) = box_library(1);
+        let model = library.model("box-0").unwrap(); // 4 x 6 x 3 cm
+        let mut world = CellWorld::new(&cell);
+        let floor = cell.bin.inner_box().0.z;
+        let label = world.add_object(&model, &Isometry3::translation(0.5, 0.0, floor + 0.015)).unwrap();
+        world.settle();
+        let centre = world.object_position(label).unwrap();
+        let mut tcp = down_at(centre.x, centre.y, centre.z + 0.005);
+        let mut gripper = SimGripper::attach(&mut world, &tcp, GripperSpec::from_config(&cell.gripper));
+        gripper.close(&mut world);
+        let status = run_until_still(&mut world, &mut gripper, 400);
+        let width = gripper.opening(&world);
+        assert_eq!(status, GripperStatus::Holding);
+        assert!((width - 0.06).abs() < 0.003, "closed on the 6 cm side at {width} m");
+        // Lift 20 cm in 1 s, carry 30 cm sideways in 1.5 s, hold still for 0.2 s.
+        let moves =
+            [(200, Vector3::new(0.0, 0.0, 0.001)), (300, Vector3::new(-0.001, 0.0, 0.0)), (40, Vector3::zeros())];
+        for (steps, delta) in moves {
+            for _ in 0..steps {
+                tcp.translation.vector += delta;
+                gripper.move_tcp(&mut world, &tcp);
+                world.step();
+                gripper.update(&world);
+            }
+        }
+        let held = world.object_position(label).unwrap();
+        let offset = held.coords - gripper.tcp(&world).translation.vector;
+        assert!(offset.norm() < 0.02, "the box slipped {offset} from the TCP");
+        assert!(held.z > centre.z + 0.18, "lifted to {}", held.z);
+        assert_eq!(gripper.status(), GripperStatus::Holding);
+    }
+
+    #[test]
+    fn closing_on_nothing_reports_no_object() {
+        let cell = load_cell(None).unwrap();
+        let mut world = CellWorld::new(&cell);
+        let mut gripper = SimGripper::attach(&mut world, &down_at(0.5, 0.0, 0.4), GripperSpec::default());
+        assert!((gripper.opening(&world) - 0.085).abs() < 1e-6);
+        gripper.close(&mut world);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::AtPosition);
+        assert!(gripper.opening(&world) < 0.002, "{}", gripper.opening(&world));
+        gripper.open(&mut world);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::AtPosition);
+        assert!((gripper.opening(&world) - 0.085).abs() < 0.002);
+    }
+
+    /// How far a box of `mass` rises when a gripper of `force` closes on it and lifts 20 cm.
+    fn lift_with(mass: f64, force: f64) -> f64 {
+        let cell = load_cell(None).unwrap();
+        let (_dir, library) = box_library(1);
+        let mut model = library.model("box-0").unwrap();
+        model.info.mass = mass;
+        let mut world = CellWorld::new(&cell);
+        let floor = cell.bin.inner_box().0.z;
+        let label = world.add_object(&model, &Isometry3::translation(0.5, 0.0, floor + 0.015)).unwrap();
+        world.settle();
+        let centre = world.object_position(label).unwrap();
+        let mut tcp = down_at(centre.x, centre.y, centre.z + 0.005);
+        let mut gripper = SimGripper::attach(&mut world, &tcp, GripperSpec { force, ..GripperSpec::default() });
+        gripper.close(&mut world);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::Holding);
+        for _ in 0..200 {
+            tcp.translation.vector.z += 0.001;
+            gripper.move_tcp(&mut world, &tcp);
+            world.step();
+            gripper.update(&world);
+        }
+        world.object_position(label).unwrap().z - centre.z
+    }
+
+    #[test]
+    fn the_grip_force_decides_whether_a_heavy_object_slips() {
+        // Friction holds about 2 x force x 0.85 (pad 1.0 and object 0.7, averaged): a 4 kg
+        // box (39 N) slips from a 20 N grip (34 N) and stays in a 100 N one (170 N).
+        let weak = lift_with(4.0, 20.0);
+        let strong = lift_with(4.0, 100.0);
+        assert!(weak < 0.05, "the 4 kg box rose {weak} m in a 20 N grip");
+        assert!(strong > 0.18, "the 4 kg box rose only {strong} m in a 100 N grip");
+    }
+
+    #[test]
+    fn holding_one_object_leaves_its_neighbours_at_rest() {
+        let cell = load_cell(None).unwrap();
+        let (_dir, library) = box_library(3);
+        let mut world = CellWorld::new(&cell);
+        let floor = cell.bin.inner_box().0.z;
+        let held = world
+            .add_object(&library.model("box-0").unwrap(), &Isometry3::translation(0.5, 0.0, floor + 0.015))
+            .unwrap();
+        let others = [(0.6, 0.08), (0.38, -0.08)].map(|(x, y)| {
+            let model = library.model("box-1").unwrap();
+            world.add_object(&model, &Isometry3::translation(x, y, floor + 0.03)).unwrap()
+        });
+        world.settle();
+        let before = others.map(|l| world.object_position(l).unwrap());
+        let centre = world.object_position(held).unwrap();
+        let mut gripper =
+            SimGripper::attach(&mut world, &down_at(centre.x, centre.y, centre.z + 0.005), GripperSpec::default());
+        gripper.close(&mut world);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::Holding);
+        for _ in 0..200 {
+            world.step();
+        }
+        for (label, start) in others.iter().zip(before) {
+            let moved = (world.object_position(*label).unwrap() - start).norm();
+            assert!(moved < 2e-3, "object {label} moved {moved} m while its neighbour was held");
+        }
+    }
+}
