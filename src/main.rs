@@ -325,7 +325,7 @@ fn plan(grasp: &[f64], config: Option<&Path>, scene: Option<&Path>, out: &Path) 
         let mut scene = Scene::restore(&cell, &library, binpick::config::load(path)?)?;
         let model = binpick::robot::model::RobotModel::from_cell(&cell)?;
         let mut arm = binpick::sim::arm::SimArm::attach(&mut scene.world, &model, &home)?;
-        let contacts = arm.follow(&mut scene.world, &model, &plan.trajectory, 0.0, plan.trajectory.duration());
+        let contacts = arm.follow(&mut scene.world, &model, &plan.trajectory, [0.0, plan.trajectory.duration()], None);
         println!("simulated in {} (arm links only: the simulated gripper is not built yet):", path.display());
         if contacts.is_empty() {
             println!("  the arm touched no object");

@@ -109,8 +109,48 @@ fn following_a_planned_pick_clear_of_the_objects_touches_none_and_ends_home() {
     let grasp = PoseSpec { xyz: [0.5, 0.0, floor + 0.05], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
     let plan = planner.plan(&grasp, &f.home).unwrap();
     let mut arm = SimArm::attach(&mut f.world, &f.model, &f.home).unwrap();
-    let contacts = arm.follow(&mut f.world, &f.model, &plan.trajectory, 0.0, plan.trajectory.duration());
+    let contacts = arm.follow(&mut f.world, &f.model, &plan.trajectory, [0.0, plan.trajectory.duration()], None);
     assert!(contacts.is_empty() && f.moved() < 2e-3, "{contacts:?}");
     let end = arm.configuration();
     assert!(end.iter().zip(&f.home).all(|(a, b)| (a - b).abs() < 1e-9), "ended at {end:?}");
+}
+
+#[test]
+fn a_planned_pick_carries_a_can_from_the_bin_to_the_drop_zone() {
+    use binpick::robot::plan::{PickPlanner, WaypointKind};
+    use binpick::sim::gripper::{GripperSpec, GripperStatus, SimGripper};
+    let mut f = CanInBin::new([0.5, 0.0]);
+    let top = f.start.z + f.can.info.size[2] / 2.0;
+    // Top-down, the pads' centre 2.5 cm below the rim of the can.
+    let grasp = PoseSpec { xyz: [f.start.x, f.start.y, top - 0.025], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
+    let plan = PickPlanner::new(&f.cell).unwrap().plan(&grasp, &f.home).unwrap();
+    let at = |kind| plan.time_of(kind).unwrap();
+    let mut arm = SimArm::attach(&mut f.world, &f.model, &f.home).unwrap();
+    let mut gripper =
+        SimGripper::attach(&mut f.world, &f.model.tcp(&f.home), GripperSpec::from_config(&f.cell.gripper));
+    let (model, trajectory) = (&f.model, &plan.trajectory);
+    arm.follow(&mut f.world, model, trajectory, [0.0, at(WaypointKind::Grasp)], Some(&mut gripper));
+    gripper.close(&mut f.world);
+    let grasp_q = arm.configuration();
+    for _ in 0..200 {
+        arm.move_to(&mut f.world, model, &grasp_q);
+        f.world.step();
+        if gripper.update(&f.world) == GripperStatus::Holding {
+            break;
+        }
+    }
+    assert_eq!(gripper.status(), GripperStatus::Holding, "opening {}", gripper.opening(&f.world));
+    arm.follow(&mut f.world, model, trajectory, [at(WaypointKind::Grasp), at(WaypointKind::Drop)], Some(&mut gripper));
+    assert_eq!(gripper.status(), GripperStatus::Holding, "the can was lost on the way");
+    gripper.open(&mut f.world);
+    arm.follow(&mut f.world, model, trajectory, [at(WaypointKind::Drop), trajectory.duration()], Some(&mut gripper));
+    for _ in 0..200 {
+        f.world.step();
+    }
+    let end = f.world.object_position(f.label).unwrap();
+    let zone = &f.cell.drop_zone;
+    for axis in 0..2 {
+        assert!((end[axis] - zone.centre[axis]).abs() < zone.size[axis] / 2.0, "the can came down at {end}");
+    }
+    assert!(end.z < f.cell.table.top_z + 0.1, "the can did not fall: {end}");
 }

@@ -7,6 +7,7 @@ use std::collections::BTreeSet;
 use rapier3d::prelude::*;
 
 use super::convert::{point_to_rapier, pose_to_rapier};
+use super::gripper::SimGripper;
 use super::world::{CellWorld, SimError};
 use crate::robot::model::RobotModel;
 use crate::robot::timing::TimedTrajectory;
@@ -89,14 +90,14 @@ impl SimArm {
     }
 
     /// Steps the world while the arm follows `trajectory` from `t_from` to `t_to` (seconds of
-    /// the trajectory), and returns every contact seen on the way.
+    /// the trajectory), carrying `gripper` on its TCP, and returns every contact seen.
     pub fn follow(
         &mut self,
         world: &mut CellWorld,
         model: &RobotModel,
         trajectory: &TimedTrajectory,
-        t_from: f64,
-        t_to: f64,
+        [t_from, t_to]: [f64; 2],
+        mut gripper: Option<&mut SimGripper>,
     ) -> Vec<ArmContact> {
         let dt = world.time_step();
         let steps = ((t_to - t_from) / dt).ceil().max(0.0) as usize;
@@ -105,7 +106,13 @@ impl SimArm {
             let t = (t_from + k as f64 * dt).min(t_to);
             let (q, _, _) = trajectory.state_at(t);
             self.move_to(world, model, &q);
+            if let Some(g) = gripper.as_deref_mut() {
+                g.move_tcp(world, &model.tcp(&q));
+            }
             world.step();
+            if let Some(g) = gripper.as_deref_mut() {
+                g.update(world);
+            }
             seen.extend(self.contacts(world));
         }
         seen.into_iter().collect()
