@@ -324,17 +324,18 @@ fn plan(grasp: &[f64], config: Option<&Path>, scene: Option<&Path>, out: &Path) 
         let library = ObjectLibrary::load(&cell.objects)?;
         let mut scene = Scene::restore(&cell, &library, binpick::config::load(path)?)?;
         let model = binpick::robot::model::RobotModel::from_cell(&cell)?;
-        let mut arm = binpick::sim::arm::SimArm::attach(&mut scene.world, &model, &home)?;
-        let contacts = arm.follow(&mut scene.world, &model, &plan.trajectory, [0.0, plan.trajectory.duration()], None);
-        println!("simulated in {} (arm links only: the simulated gripper is not built yet):", path.display());
-        if contacts.is_empty() {
-            println!("  the arm touched no object");
-        }
-        let mut touched: Vec<(u32, &str)> = contacts.iter().map(|c| (c.label, c.link.as_str())).collect();
-        touched.dedup();
-        for (label, link) in touched {
-            let id = scene.state.objects.iter().find(|o| o.label == label).map_or("?", |o| o.id.as_str());
-            println!("  {link} touched object {label} ({id})");
+        let world = &mut scene.world;
+        let mut arm = binpick::sim::arm::SimArm::attach(world, &model, &home)?;
+        let spec = binpick::sim::gripper::GripperSpec::from_config(&cell.gripper);
+        let mut gripper = binpick::sim::gripper::SimGripper::attach(world, &model.tcp(&home), spec);
+        let run = binpick::sim::pick::run_pick(world, &model, &plan, &mut arm, &mut gripper);
+        let name = |label: u32| scene.state.objects.iter().find(|o| o.label == label).map_or("?", |o| o.id.as_str());
+        println!("simulated in {} ({:.2} s simulated):", path.display(), run.sim_time);
+        let (status, opening) = run.at_grasp;
+        println!("  gripper at the grasp: {status:?}, opening {:.1} mm", opening * 1e3);
+        println!("  holding at the drop: {}", if run.held_at_drop { "yes" } else { "no" });
+        for contact in &run.contacts {
+            println!("  {} touched object {} ({})", contact.link, contact.label, name(contact.label));
         }
     }
     Ok(())

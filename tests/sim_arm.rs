@@ -117,33 +117,21 @@ fn following_a_planned_pick_clear_of_the_objects_touches_none_and_ends_home() {
 
 #[test]
 fn a_planned_pick_carries_a_can_from_the_bin_to_the_drop_zone() {
-    use binpick::robot::plan::{PickPlanner, WaypointKind};
+    use binpick::robot::plan::PickPlanner;
     use binpick::sim::gripper::{GripperSpec, GripperStatus, SimGripper};
     let mut f = CanInBin::new([0.5, 0.0]);
     let top = f.start.z + f.can.info.size[2] / 2.0;
     // Top-down, the pads' centre 2.5 cm below the rim of the can.
     let grasp = PoseSpec { xyz: [f.start.x, f.start.y, top - 0.025], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
     let plan = PickPlanner::new(&f.cell).unwrap().plan(&grasp, &f.home).unwrap();
-    let at = |kind| plan.time_of(kind).unwrap();
     let mut arm = SimArm::attach(&mut f.world, &f.model, &f.home).unwrap();
     let mut gripper =
         SimGripper::attach(&mut f.world, &f.model.tcp(&f.home), GripperSpec::from_config(&f.cell.gripper));
-    let (model, trajectory) = (&f.model, &plan.trajectory);
-    arm.follow(&mut f.world, model, trajectory, [0.0, at(WaypointKind::Grasp)], Some(&mut gripper));
-    gripper.close(&mut f.world);
-    let grasp_q = arm.configuration();
-    for _ in 0..200 {
-        arm.move_to(&mut f.world, model, &grasp_q);
-        f.world.step();
-        if gripper.update(&f.world) == GripperStatus::Holding {
-            break;
-        }
-    }
-    assert_eq!(gripper.status(), GripperStatus::Holding, "opening {}", gripper.opening(&f.world));
-    arm.follow(&mut f.world, model, trajectory, [at(WaypointKind::Grasp), at(WaypointKind::Drop)], Some(&mut gripper));
-    assert_eq!(gripper.status(), GripperStatus::Holding, "the can was lost on the way");
-    gripper.open(&mut f.world);
-    arm.follow(&mut f.world, model, trajectory, [at(WaypointKind::Drop), trajectory.duration()], Some(&mut gripper));
+    let run = binpick::sim::pick::run_pick(&mut f.world, &f.model, &plan, &mut arm, &mut gripper);
+    let (status, opening) = run.at_grasp;
+    let diameter = f.can.info.size[0].min(f.can.info.size[1]);
+    assert!(status == GripperStatus::Holding && (opening - diameter).abs() < 0.005, "{status:?} at {opening} m");
+    assert!(run.held_at_drop, "the can was lost on the way");
     for _ in 0..200 {
         f.world.step();
     }

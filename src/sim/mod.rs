@@ -5,6 +5,7 @@ pub mod arm;
 mod convert;
 mod frustum_grid;
 pub mod gripper;
+pub mod pick;
 pub mod scanner;
 pub mod world;
 

@@ -1,0 +1,59 @@
+//! One simulated pick attempt: the arm follows a planned pick carrying the gripper, which
+//! closes on a soup can in the bin and releases it over the drop zone (DESIGN.md budget:
+//! 2 s wall per attempt).
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use nalgebra::Isometry3;
+
+use binpick::assets::ObjectLibrary;
+use binpick::config::load_cell;
+use binpick::geometry::PoseSpec;
+use binpick::robot::model::RobotModel;
+use binpick::robot::plan::PickPlanner;
+use binpick::sim::CellWorld;
+use binpick::sim::arm::SimArm;
+use binpick::sim::gripper::{GripperSpec, SimGripper};
+use binpick::sim::pick::run_pick;
+
+fn pick(c: &mut Criterion) {
+    let cell = load_cell(None).expect("embedded cell config");
+    let library = ObjectLibrary::load(&cell.objects).expect("committed object library");
+    let model = RobotModel::from_cell(&cell).expect("shipped URDF");
+    let can = library.model("ycb-005_tomato_soup_can").expect("soup can");
+    let home = cell.robot.home_deg.map(f64::to_radians);
+    let floor = cell.bin.inner_box().0.z;
+    let settled = || {
+        let mut world = CellWorld::new(&cell);
+        let label = world.add_object(&can, &Isometry3::translation(0.5, 0.0, floor + 0.06)).unwrap();
+        world.settle();
+        let centre = world.object_position(label).unwrap();
+        (world, centre)
+    };
+    let (_, centre) = settled();
+    let top = centre.z + can.info.size[2] / 2.0;
+    let grasp = PoseSpec { xyz: [centre.x, centre.y, top - 0.025], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
+    let plan = PickPlanner::new(&cell).unwrap().plan(&grasp, &home).unwrap();
+    let mut group = c.benchmark_group("pick");
+    group.sample_size(10);
+    group.bench_function("simulated_pick_of_a_can", |b| {
+        b.iter_batched(
+            || {
+                let (mut world, _) = settled();
+                let arm = SimArm::attach(&mut world, &model, &home).unwrap();
+                let gripper =
+                    SimGripper::attach(&mut world, &model.tcp(&home), GripperSpec::from_config(&cell.gripper));
+                (world, arm, gripper)
+            },
+            |(mut world, mut arm, mut gripper)| {
+                let run = run_pick(&mut world, &model, &plan, &mut arm, &mut gripper);
+                assert!(run.held_at_drop);
+                run
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, pick);
+criterion_main!(benches);
