@@ -11,14 +11,13 @@ use binpick::geometry::PoseSpec;
 use binpick::robot::model::RobotModel;
 use binpick::robot::plan::PickPlanner;
 use binpick::sim::CellWorld;
-use binpick::sim::arm::SimArm;
-use binpick::sim::gripper::{GripperSpec, SimGripper};
-use binpick::sim::pick::run_pick;
+use binpick::cell::execute_pick;
+use binpick::sim::gripper::GripperSpec;
+use binpick::sim::rig::SimRig;
 
 fn pick(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");
     let library = ObjectLibrary::load(&cell.objects).expect("committed object library");
-    let model = RobotModel::from_cell(&cell).expect("shipped URDF");
     let can = library.model("ycb-005_tomato_soup_can").expect("soup can");
     let home = cell.robot.home_deg.map(f64::to_radians);
     let floor = cell.bin.inner_box().0.z;
@@ -38,15 +37,13 @@ fn pick(c: &mut Criterion) {
     group.bench_function("simulated_pick_of_a_can", |b| {
         b.iter_batched(
             || {
-                let (mut world, _) = settled();
-                let arm = SimArm::attach(&mut world, &model, &home).unwrap();
-                let gripper =
-                    SimGripper::attach(&mut world, &model.tcp(&home), GripperSpec::from_config(&cell.gripper));
-                (world, arm, gripper)
+                let (world, _) = settled();
+                let model = RobotModel::from_cell(&cell).unwrap();
+                SimRig::new(world, model, &home, GripperSpec::from_config(&cell.gripper)).unwrap().into_ports()
             },
-            |(mut world, mut arm, mut gripper)| {
-                let run = run_pick(&mut world, &model, &plan, &mut arm, &mut gripper);
-                assert!(run.held_at_drop);
+            |(_rig, mut arm, mut gripper)| {
+                let run = execute_pick(&mut arm, &mut gripper, &plan).unwrap();
+                assert!(run.carried());
                 run
             },
             BatchSize::LargeInput,

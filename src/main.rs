@@ -322,19 +322,20 @@ fn plan(grasp: &[f64], config: Option<&Path>, scene: Option<&Path>, out: &Path) 
     );
     if let Some(path) = scene {
         let library = ObjectLibrary::load(&cell.objects)?;
-        let mut scene = Scene::restore(&cell, &library, binpick::config::load(path)?)?;
+        let scene = Scene::restore(&cell, &library, binpick::config::load(path)?)?;
         let model = binpick::robot::model::RobotModel::from_cell(&cell)?;
-        let world = &mut scene.world;
-        let mut arm = binpick::sim::arm::SimArm::attach(world, &model, &home)?;
         let spec = binpick::sim::gripper::GripperSpec::from_config(&cell.gripper);
-        let mut gripper = binpick::sim::gripper::SimGripper::attach(world, &model.tcp(&home), spec);
-        let run = binpick::sim::pick::run_pick(world, &model, &plan, &mut arm, &mut gripper);
+        let rig = binpick::sim::rig::SimRig::new(scene.world, model, &home, spec)?;
+        let (rig, mut arm, mut gripper) = rig.into_ports();
+        let run = binpick::cell::execute_pick(&mut arm, &mut gripper, &plan)?;
         let name = |label: u32| scene.state.objects.iter().find(|o| o.label == label).map_or("?", |o| o.id.as_str());
-        println!("simulated in {} ({:.2} s simulated):", path.display(), run.sim_time);
-        let (status, opening) = run.at_grasp;
-        println!("  gripper at the grasp: {status:?}, opening {:.1} mm", opening * 1e3);
-        println!("  holding at the drop: {}", if run.held_at_drop { "yes" } else { "no" });
-        for contact in &run.contacts {
+        println!("simulated in {}:", path.display());
+        println!("  gripper at the grasp: {:?}, opening {:.1} mm", run.at_grasp.object, run.at_grasp.opening * 1e3);
+        println!("  carried to the drop: {}", if run.carried() { "yes" } else { "no" });
+        let mut contacts = rig.borrow().contacts.clone();
+        contacts.sort();
+        contacts.dedup();
+        for contact in contacts {
             println!("  {} touched object {} ({})", contact.link, contact.label, name(contact.label));
         }
     }

@@ -117,25 +117,27 @@ fn following_a_planned_pick_clear_of_the_objects_touches_none_and_ends_home() {
 
 #[test]
 fn a_planned_pick_carries_a_can_from_the_bin_to_the_drop_zone() {
+    use binpick::cell::{ObjectStatus, execute_pick};
     use binpick::robot::plan::PickPlanner;
-    use binpick::sim::gripper::{GripperSpec, GripperStatus, SimGripper};
-    let mut f = CanInBin::new([0.5, 0.0]);
+    use binpick::sim::gripper::GripperSpec;
+    use binpick::sim::rig::SimRig;
+    let f = CanInBin::new([0.5, 0.0]);
     let top = f.start.z + f.can.info.size[2] / 2.0;
     // Top-down, the pads' centre 2.5 cm below the rim of the can.
     let grasp = PoseSpec { xyz: [f.start.x, f.start.y, top - 0.025], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
     let plan = PickPlanner::new(&f.cell).unwrap().plan(&grasp, &f.home).unwrap();
-    let mut arm = SimArm::attach(&mut f.world, &f.model, &f.home).unwrap();
-    let mut gripper =
-        SimGripper::attach(&mut f.world, &f.model.tcp(&f.home), GripperSpec::from_config(&f.cell.gripper));
-    let run = binpick::sim::pick::run_pick(&mut f.world, &f.model, &plan, &mut arm, &mut gripper);
-    let (status, opening) = run.at_grasp;
+    let spec = GripperSpec::from_config(&f.cell.gripper);
+    let (rig, mut arm, mut gripper) = SimRig::new(f.world, f.model, &f.home, spec).unwrap().into_ports();
+    let run = execute_pick(&mut arm, &mut gripper, &plan).unwrap();
     let diameter = f.can.info.size[0].min(f.can.info.size[1]);
-    assert!(status == GripperStatus::Holding && (opening - diameter).abs() < 0.005, "{status:?} at {opening} m");
-    assert!(run.held_at_drop, "the can was lost on the way");
+    let closed = run.at_grasp;
+    assert!(closed.object == ObjectStatus::Holding && (closed.opening - diameter).abs() < 0.005, "{closed:?}");
+    assert!(run.carried(), "the can was lost on the way: {run:?}");
+    let mut rig = rig.borrow_mut();
     for _ in 0..200 {
-        f.world.step();
+        rig.world.step();
     }
-    let end = f.world.object_position(f.label).unwrap();
+    let end = rig.world.object_position(f.label).unwrap();
     let zone = &f.cell.drop_zone;
     for axis in 0..2 {
         assert!((end[axis] - zone.centre[axis]).abs() < zone.size[axis] / 2.0, "the can came down at {end}");

@@ -15,6 +15,7 @@ use rapier3d::prelude::*;
 
 use super::convert::{pose_from_rapier, pose_to_rapier};
 use super::world::CellWorld;
+use crate::cell::{GripperState, ObjectStatus};
 use crate::config::GripperConfig;
 
 /// Geometry and drive of the gripper.
@@ -58,19 +59,6 @@ impl Default for GripperSpec {
     }
 }
 
-/// The gripper's object detection, as the Robotiq reports it in its OBJ register.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum GripperStatus {
-    /// The pads are moving (OBJ 0).
-    Moving,
-    /// Stopped on an object while opening (OBJ 1).
-    StoppedOpening,
-    /// Stopped on an object while closing (OBJ 2): something is held.
-    Holding,
-    /// Reached the commanded position: nothing in the way (OBJ 3).
-    AtPosition,
-}
-
 /// Pads slower than this (m/s) count as stopped.
 const STOPPED_SPEED: f64 = 1e-3;
 /// Within this of the end of travel (m) the pads count as at position.
@@ -92,7 +80,7 @@ pub struct SimGripper {
     command: Command,
     /// Opening at the last `update`, and the status it gave.
     last_opening: f64,
-    status: GripperStatus,
+    status: ObjectStatus,
 }
 
 impl SimGripper {
@@ -135,7 +123,7 @@ impl SimGripper {
             joints,
             command: Command::Open,
             last_opening: spec.stroke,
-            status: GripperStatus::AtPosition,
+            status: ObjectStatus::AtPosition,
         }
     }
 
@@ -178,22 +166,27 @@ impl SimGripper {
 
     /// Object detection from how fast the opening changes (the pads' solver velocities
     /// include what the contacts cancel, so they are no measure). Call after every world step.
-    pub fn update(&mut self, world: &CellWorld) -> GripperStatus {
+    pub fn update(&mut self, world: &CellWorld) -> ObjectStatus {
         let opening = self.opening(world);
         let speed = (opening - self.last_opening).abs() / world.time_step();
         self.last_opening = opening;
         self.status = match self.command {
-            _ if speed > STOPPED_SPEED => GripperStatus::Moving,
-            Command::Close if opening > AT_POSITION => GripperStatus::Holding,
-            Command::Open if opening < self.spec.stroke - AT_POSITION => GripperStatus::StoppedOpening,
-            _ => GripperStatus::AtPosition,
+            _ if speed > STOPPED_SPEED => ObjectStatus::Moving,
+            Command::Close if opening > AT_POSITION => ObjectStatus::Holding,
+            Command::Open if opening < self.spec.stroke - AT_POSITION => ObjectStatus::StoppedOpening,
+            _ => ObjectStatus::AtPosition,
         };
         self.status
     }
 
     /// The status of the last `update`.
-    pub fn status(&self) -> GripperStatus {
+    pub fn status(&self) -> ObjectStatus {
         self.status
+    }
+
+    /// Opening and status, as the `Gripper` port reports them.
+    pub fn state(&self, world: &CellWorld) -> GripperState {
+        GripperState { opening: self.opening(world), object: self.status }
     }
 
     /// The TCP pose as the palm now is.
@@ -215,11 +208,11 @@ mod tests {
     use nalgebra::{UnitQuaternion, Vector3};
 
     /// Steps until the gripper stops moving (or `max_steps`), then returns its status.
-    fn run_until_still(world: &mut CellWorld, gripper: &mut SimGripper, max_steps: usize) -> GripperStatus {
+    fn run_until_still(world: &mut CellWorld, gripper: &mut SimGripper, max_steps: usize) -> ObjectStatus {
         for step in 0..max_steps {
             world.step();
             let status = gripper.update(world);
-            if step > 10 && status != GripperStatus::Moving {
+            if step > 10 && status != ObjectStatus::Moving {
                 return status;
             }
         }
@@ -248,7 +241,7 @@ mod tests {
         gripper.close(&mut world);
         let status = run_until_still(&mut world, &mut gripper, 400);
         let width = gripper.opening(&world);
-        assert_eq!(status, GripperStatus::Holding);
+        assert_eq!(status, ObjectStatus::Holding);
         assert!((width - 0.06).abs() < 0.003, "closed on the 6 cm side at {width} m");
         // Lift 20 cm in 1 s, carry 30 cm sideways in 1.5 s, hold still for 0.2 s.
         let moves =
@@ -265,7 +258,7 @@ mod tests {
         let offset = held.coords - gripper.tcp(&world).translation.vector;
         assert!(offset.norm() < 0.02, "the box slipped {offset} from the TCP");
         assert!(held.z > centre.z + 0.18, "lifted to {}", held.z);
-        assert_eq!(gripper.status(), GripperStatus::Holding);
+        assert_eq!(gripper.status(), ObjectStatus::Holding);
     }
 
     #[test]
@@ -275,10 +268,10 @@ mod tests {
         let mut gripper = SimGripper::attach(&mut world, &down_at(0.5, 0.0, 0.4), GripperSpec::default());
         assert!((gripper.opening(&world) - 0.085).abs() < 1e-6);
         gripper.close(&mut world);
-        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::AtPosition);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::AtPosition);
         assert!(gripper.opening(&world) < 0.002, "{}", gripper.opening(&world));
         gripper.open(&mut world);
-        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::AtPosition);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::AtPosition);
         assert!((gripper.opening(&world) - 0.085).abs() < 0.002);
     }
 
@@ -296,7 +289,7 @@ mod tests {
         let mut tcp = down_at(centre.x, centre.y, centre.z + 0.005);
         let mut gripper = SimGripper::attach(&mut world, &tcp, GripperSpec { force, ..GripperSpec::default() });
         gripper.close(&mut world);
-        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::Holding);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::Holding);
         for _ in 0..200 {
             tcp.translation.vector.z += 0.001;
             gripper.move_tcp(&mut world, &tcp);
@@ -335,7 +328,7 @@ mod tests {
         let mut gripper =
             SimGripper::attach(&mut world, &down_at(centre.x, centre.y, centre.z + 0.005), GripperSpec::default());
         gripper.close(&mut world);
-        assert_eq!(run_until_still(&mut world, &mut gripper, 400), GripperStatus::Holding);
+        assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::Holding);
         for _ in 0..200 {
             world.step();
         }

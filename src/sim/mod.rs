@@ -5,7 +5,7 @@ pub mod arm;
 mod convert;
 mod frustum_grid;
 pub mod gripper;
-pub mod pick;
+pub mod rig;
 pub mod scanner;
 pub mod world;
 

@@ -1,0 +1,87 @@
+//! Test doubles of the ports that record what they were asked and answer as scripted.
+
+use super::ports::{Arm, ArmError, Gripper, GripperError, GripperState, ObjectStatus};
+use crate::robot::timing::TimedTrajectory;
+
+/// One call to a recording arm.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ArmCall {
+    Configuration,
+    /// The span executed and the configuration it ended in.
+    Execute { span: [f64; 2], end: [f64; 6] },
+}
+
+/// An arm that jumps to the end of every span it is sent and records the calls.
+#[derive(Debug, Clone)]
+pub struct RecordingArm {
+    pub q: [f64; 6],
+    pub calls: Vec<ArmCall>,
+    /// Fail the n-th `execute` (0-based) with this fault.
+    pub fail_at: Option<(usize, String)>,
+}
+
+impl RecordingArm {
+    pub fn at(q: [f64; 6]) -> Self {
+        Self { q, calls: Vec::new(), fail_at: None }
+    }
+}
+
+impl Arm for RecordingArm {
+    fn configuration(&mut self) -> Result<[f64; 6], ArmError> {
+        self.calls.push(ArmCall::Configuration);
+        Ok(self.q)
+    }
+
+    fn execute(&mut self, trajectory: &TimedTrajectory, span: [f64; 2]) -> Result<(), ArmError> {
+        let executed = self.calls.iter().filter(|c| matches!(c, ArmCall::Execute { .. })).count();
+        if let Some((n, fault)) = &self.fail_at
+            && *n == executed
+        {
+            return Err(ArmError::Fault(fault.clone()));
+        }
+        self.q = trajectory.state_at(span[1]).0;
+        self.calls.push(ArmCall::Execute { span, end: self.q });
+        Ok(())
+    }
+}
+
+/// One call to a recording gripper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GripperCall {
+    Close,
+    Open,
+    State,
+}
+
+/// A gripper that answers `close` with a scripted state and records the calls.
+#[derive(Debug, Clone)]
+pub struct RecordingGripper {
+    pub on_close: GripperState,
+    pub state: GripperState,
+    pub calls: Vec<GripperCall>,
+}
+
+impl RecordingGripper {
+    pub fn closing_on(on_close: GripperState) -> Self {
+        Self { on_close, state: GripperState { opening: 0.085, object: ObjectStatus::AtPosition }, calls: Vec::new() }
+    }
+}
+
+impl Gripper for RecordingGripper {
+    fn close(&mut self) -> Result<GripperState, GripperError> {
+        self.calls.push(GripperCall::Close);
+        self.state = self.on_close;
+        Ok(self.state)
+    }
+
+    fn open(&mut self) -> Result<GripperState, GripperError> {
+        self.calls.push(GripperCall::Open);
+        self.state = GripperState { opening: 0.085, object: ObjectStatus::AtPosition };
+        Ok(self.state)
+    }
+
+    fn state(&mut self) -> Result<GripperState, GripperError> {
+        self.calls.push(GripperCall::State);
+        Ok(self.state)
+    }
+}

@@ -1,0 +1,56 @@
+//! The `Arm` and `Gripper` ports: what the pick loop asks of an arm and a gripper, simulated
+//! or real. Safety limits wrap these same traits.
+
+use crate::robot::timing::TimedTrajectory;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ArmError {
+    #[error("arm fault: {0}")]
+    Fault(String),
+    #[error("the arm is at {actual:?}, not at the trajectory's start {start:?}")]
+    NotAtStart { actual: [f64; 6], start: [f64; 6] },
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GripperError {
+    #[error("gripper fault: {0}")]
+    Fault(String),
+    #[error("the gripper did not stop within {0} s")]
+    Timeout(f64),
+}
+
+/// What the gripper reports about an object, after the Robotiq's OBJ register.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum ObjectStatus {
+    /// The fingers are moving (OBJ 0).
+    Moving,
+    /// Stopped on an object while opening (OBJ 1).
+    StoppedOpening,
+    /// Stopped on an object while closing (OBJ 2): something is held.
+    Holding,
+    /// At the requested position: nothing in the way (OBJ 3).
+    AtPosition,
+}
+
+/// The gripper's opening (metres between the finger pads) and object status.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GripperState {
+    pub opening: f64,
+    pub object: ObjectStatus,
+}
+
+pub trait Arm {
+    /// The joint configuration now, radians.
+    fn configuration(&mut self) -> Result<[f64; 6], ArmError>;
+    /// Runs `trajectory` from `span[0]` to `span[1]` (seconds of the trajectory: the stretch
+    /// between two stops) and returns when the arm is there.
+    fn execute(&mut self, trajectory: &TimedTrajectory, span: [f64; 2]) -> Result<(), ArmError>;
+}
+
+pub trait Gripper {
+    /// Closes until the fingers stop, on an object or fully closed.
+    fn close(&mut self) -> Result<GripperState, GripperError>;
+    /// Opens until the fingers stop.
+    fn open(&mut self) -> Result<GripperState, GripperError>;
+    fn state(&mut self) -> Result<GripperState, GripperError>;
+}
