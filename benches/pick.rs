@@ -6,12 +6,12 @@ use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use nalgebra::Isometry3;
 
 use binpick::assets::ObjectLibrary;
+use binpick::cell::execute_pick;
 use binpick::config::load_cell;
 use binpick::geometry::PoseSpec;
 use binpick::robot::model::RobotModel;
 use binpick::robot::plan::PickPlanner;
 use binpick::sim::CellWorld;
-use binpick::cell::execute_pick;
 use binpick::sim::gripper::GripperSpec;
 use binpick::sim::rig::SimRig;
 

@@ -139,8 +139,8 @@ fn segments_stay_near_the_span_of_their_waypoints() {
         let times = timed.boundary_times();
         for s in timed.sample(500.0).unwrap() {
             let k = (times.partition_point(|&b| b <= s.t).max(1) - 1).min(path.len() - 2);
-            for j in 0..6 {
-                let (lo, hi) = (path[k][j].min(path[k + 1][j]), path[k][j].max(path[k + 1][j]));
+            for (j, (a, b)) in path[k].iter().zip(&path[k + 1]).enumerate() {
+                let (lo, hi) = (a.min(*b), a.max(*b));
                 assert!(
                     s.q[j] >= lo - 1e-3 - 1e-9 && s.q[j] <= hi + 1e-3 + 1e-9,
                     "case {case} t {} J{}: {}",

@@ -8,7 +8,10 @@ use crate::robot::timing::TimedTrajectory;
 pub enum ArmCall {
     Configuration,
     /// The span executed and the configuration it ended in.
-    Execute { span: [f64; 2], end: [f64; 6] },
+    Execute {
+        span: [f64; 2],
+        end: [f64; 6],
+    },
 }
 
 /// An arm that jumps to the end of every span it is sent and records the calls.

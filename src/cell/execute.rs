@@ -29,7 +29,11 @@ impl PickExecution {
 
 /// Runs `plan`: the arm to the grasp, the gripper closes, the arm lifts and carries to the
 /// drop, the gripper opens, the arm returns. The arm must stand at the plan's start.
-pub fn execute_pick(arm: &mut dyn Arm, gripper: &mut dyn Gripper, plan: &PickPlan) -> Result<PickExecution, ExecuteError> {
+pub fn execute_pick(
+    arm: &mut dyn Arm,
+    gripper: &mut dyn Gripper,
+    plan: &PickPlan,
+) -> Result<PickExecution, ExecuteError> {
     let trajectory = &plan.trajectory;
     let end = trajectory.duration();
     let grasp = plan.time_of(WaypointKind::Grasp).unwrap_or(end);
@@ -72,8 +76,11 @@ mod tests {
         let run = execute_pick(&mut arm, &mut gripper, &plan).unwrap();
         assert!(run.carried());
         assert_eq!(gripper.calls, [GripperCall::Close, GripperCall::State, GripperCall::Open]);
-        let spans: Vec<[f64; 2]> =
-            arm.calls.iter().filter_map(|c| if let ArmCall::Execute { span, .. } = c { Some(*span) } else { None }).collect();
+        let spans: Vec<[f64; 2]> = arm
+            .calls
+            .iter()
+            .filter_map(|c| if let ArmCall::Execute { span, .. } = c { Some(*span) } else { None })
+            .collect();
         let grasp = plan.time_of(WaypointKind::Grasp).unwrap();
         let drop = plan.time_of(WaypointKind::Drop).unwrap();
         assert_eq!(spans, [[0.0, grasp], [grasp, drop], [drop, plan.trajectory.duration()]]);

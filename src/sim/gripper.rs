@@ -226,18 +226,27 @@ mod tests {
         )
     }
 
-    #[test]
-    fn closing_on_a_box_holds_it_through_lift_and_transfer() {
+    /// A 4 x 6 x 3 cm box of `mass` (None: its own) settled on the bin floor, and a top-down
+    /// TCP with the pads' centre 5 mm above the box's: (world, box label, box centre, TCP).
+    fn box_on_floor(mass: Option<f64>) -> (CellWorld, u32, nalgebra::Point3<f64>, Isometry3<f64>) {
         let cell = load_cell(None).unwrap();
         let (_dir, library) = box_library(1);
-        let model = library.model("box-0").unwrap(); // 4 x 6 x 3 cm
+        let mut model = library.model("box-0").unwrap();
+        model.info.mass = mass.unwrap_or(model.info.mass);
         let mut world = CellWorld::new(&cell);
         let floor = cell.bin.inner_box().0.z;
         let label = world.add_object(&model, &Isometry3::translation(0.5, 0.0, floor + 0.015)).unwrap();
         world.settle();
         let centre = world.object_position(label).unwrap();
-        let mut tcp = down_at(centre.x, centre.y, centre.z + 0.005);
-        let mut gripper = SimGripper::attach(&mut world, &tcp, GripperSpec::from_config(&cell.gripper));
+        let tcp = down_at(centre.x, centre.y, centre.z + 0.005);
+        (world, label, centre, tcp)
+    }
+
+    #[test]
+    fn closing_on_a_box_holds_it_through_lift_and_transfer() {
+        let (mut world, label, centre, mut tcp) = box_on_floor(None);
+        let spec = GripperSpec::from_config(&load_cell(None).unwrap().gripper);
+        let mut gripper = SimGripper::attach(&mut world, &tcp, spec);
         gripper.close(&mut world);
         let status = run_until_still(&mut world, &mut gripper, 400);
         let width = gripper.opening(&world);
@@ -277,16 +286,7 @@ mod tests {
 
     /// How far a box of `mass` rises when a gripper of `force` closes on it and lifts 20 cm.
     fn lift_with(mass: f64, force: f64) -> f64 {
-        let cell = load_cell(None).unwrap();
-        let (_dir, library) = box_library(1);
-        let mut model = library.model("box-0").unwrap();
-        model.info.mass = mass;
-        let mut world = CellWorld::new(&cell);
-        let floor = cell.bin.inner_box().0.z;
-        let label = world.add_object(&model, &Isometry3::translation(0.5, 0.0, floor + 0.015)).unwrap();
-        world.settle();
-        let centre = world.object_position(label).unwrap();
-        let mut tcp = down_at(centre.x, centre.y, centre.z + 0.005);
+        let (mut world, label, centre, mut tcp) = box_on_floor(Some(mass));
         let mut gripper = SimGripper::attach(&mut world, &tcp, GripperSpec { force, ..GripperSpec::default() });
         gripper.close(&mut world);
         assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::Holding);
