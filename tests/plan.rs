@@ -132,3 +132,34 @@ fn plan_first_skips_rejected_grasps_and_keeps_their_reasons() {
     let none = planner.plan_first(&grasps[..2], &home(&cell)).unwrap_err();
     assert_eq!(none.len(), 2);
 }
+
+/// A box of half extents `half` held between the fingers, centred on the TCP: 8 corners in the
+/// TCP frame (z along the approach, so +z reaches past the fingertips into the bin).
+fn held_box(half: [f64; 3], centre_z: f64) -> Vec<Vec<nalgebra::Point3<f64>>> {
+    let corners = (0..8)
+        .map(|i| {
+            let s = |bit: usize, h: f64| if i & bit != 0 { h } else { -h };
+            nalgebra::Point3::new(s(1, half[0]), s(2, half[1]), centre_z + s(4, half[2]))
+        })
+        .collect();
+    vec![corners]
+}
+
+#[test]
+fn a_held_object_is_checked_from_the_grasp_to_the_release() {
+    let cell = cell();
+    let planner = PickPlanner::new(&cell).unwrap();
+    let grasp = bin_centre_grasp(&cell);
+    // A 5 cm cube between the fingers rides along and clears the cell.
+    let small = planner.collision().hold(&held_box([0.025; 3], 0.0)).unwrap();
+    planner.plan_holding(&grasp, &home(&cell), Some(&small)).unwrap();
+    // A 30 cm pole reaching from the TCP down past the fingertips would stand in the bin
+    // floor as soon as it is held: rejected, blaming the held object.
+    let pole = planner.collision().hold(&held_box([0.02, 0.02, 0.15], 0.15)).unwrap();
+    match planner.plan_holding(&grasp, &home(&cell), Some(&pole)) {
+        Err(Rejection::Collision { link, .. }) => assert_eq!(link, "held object"),
+        other => panic!("expected the held pole to collide, got {other:?}"),
+    }
+    // Without it the same grasp plans: the pole is what was checked.
+    planner.plan(&grasp, &home(&cell)).unwrap();
+}

@@ -116,6 +116,14 @@ struct ObstacleBox {
     shape: Cuboid,
 }
 
+/// A grasped object's convex pieces, fixed to the flange, for checks while it is carried.
+pub struct HeldObject {
+    pieces: Vec<Piece>,
+}
+
+/// Part name of a held object's pieces in contacts.
+pub const HELD_OBJECT: &str = "held object";
+
 /// The arm, its gripper and the static cell, ready for collision queries.
 pub struct ArmCollision {
     model: RobotModel,
@@ -124,6 +132,8 @@ pub struct ArmCollision {
     obstacles: Vec<ObstacleBox>,
     /// R_i: the farthest any collision point outboard of joint i can be from its axis.
     reach: [f64; DOF],
+    /// Index of `tool0` in the model's link poses.
+    flange: usize,
 }
 
 impl ArmCollision {
@@ -156,7 +166,22 @@ impl ArmCollision {
         }
         set_reach(&model, &mut pieces)?;
         let reach = std::array::from_fn(|i| pieces.iter().map(|p| p.reach[i]).fold(0.0, f64::max));
-        Ok(Self { model, pieces, parts, obstacles: cell_obstacles(cell), reach })
+        parts.push(HELD_OBJECT.to_owned());
+        Ok(Self { model, pieces, parts, obstacles: cell_obstacles(cell), reach, flange })
+    }
+
+    /// An object held by the gripper: its convex pieces as point sets in the TCP frame.
+    pub fn hold(&self, pieces_in_tcp: &[Vec<Point3<f64>>]) -> Result<HeldObject, CollisionError> {
+        let tcp = *self.model.flange_to_tcp();
+        let part = self.parts.len() - 1;
+        let mut pieces = Vec::with_capacity(pieces_in_tcp.len());
+        for points in pieces_in_tcp {
+            let in_flange: Vec<Point3<f64>> = points.iter().map(|p| tcp * p).collect();
+            let degenerate = || CollisionError::DegeneratePiece { link: HELD_OBJECT.into(), points: points.len() };
+            pieces.push(Piece::new(self.flange, part, &in_flange, false).ok_or_else(degenerate)?);
+        }
+        set_reach(&self.model, &mut pieces)?;
+        Ok(HeldObject { pieces })
     }
 
     pub fn model(&self) -> &RobotModel {
@@ -183,15 +208,15 @@ impl ArmCollision {
     /// pieces are near but not touching), or the first contact.
     pub fn clearance(&self, q: &[f64; DOF]) -> Result<f64, Contact> {
         let mut per_piece = Vec::with_capacity(self.pieces.len());
-        self.piece_clearances(q, &mut per_piece)?;
+        self.piece_clearances(q, &[], &mut per_piece)?;
         Ok(per_piece.into_iter().fold(f64::INFINITY, f64::min))
     }
 
     /// Lower bounds on each piece's distance to the cell, into `out`, or the first contact.
-    fn piece_clearances(&self, q: &[f64; DOF], out: &mut Vec<f64>) -> Result<(), Contact> {
+    fn piece_clearances(&self, q: &[f64; DOF], held: &[Piece], out: &mut Vec<f64>) -> Result<(), Contact> {
         out.clear();
         let links = self.model.link_poses(q);
-        for piece in &self.pieces {
+        for piece in self.pieces.iter().chain(held) {
             let pose = &links[piece.link];
             let centre = pose * piece.centre;
             let mut parry_pose = None;
@@ -225,14 +250,25 @@ impl ArmCollision {
     /// where contacts are, so a rejection costs few checks. Steps so that no piece moves more
     /// than its proven clearance, or [`RESOLUTION`] where the broad phase proves none.
     pub fn first_collision(&self, a: &[f64; DOF], b: &[f64; DOF]) -> Option<SegmentContact> {
-        let mut clearances = Vec::with_capacity(self.pieces.len());
+        self.first_collision_holding(None, a, b)
+    }
+
+    /// [`Self::first_collision`] with `held` carried by the gripper.
+    pub fn first_collision_holding(
+        &self,
+        held: Option<&HeldObject>,
+        a: &[f64; DOF],
+        b: &[f64; DOF],
+    ) -> Option<SegmentContact> {
+        let held = held.map_or(&[][..], |h| &h.pieces);
+        let mut clearances = Vec::with_capacity(self.pieces.len() + held.len());
         let mut s: f64 = 1.0;
         loop {
             let q: [f64; DOF] = std::array::from_fn(|i| a[i] + s * (b[i] - a[i]));
-            if let Err(contact) = self.piece_clearances(&q, &mut clearances) {
+            if let Err(contact) = self.piece_clearances(&q, held, &mut clearances) {
                 return Some(SegmentContact { s, q, contact });
             }
-            let step = self.pieces.iter().zip(&clearances).fold(f64::INFINITY, |step, (piece, &c)| {
+            let step = self.pieces.iter().chain(held).zip(&clearances).fold(f64::INFINITY, |step, (piece, &c)| {
                 let travel: f64 = (0..DOF).map(|i| (b[i] - a[i]).abs() * piece.reach[i]).sum();
                 if travel > 0.0 { step.min(c.max(RESOLUTION) / travel) } else { step }
             });
@@ -248,16 +284,26 @@ impl ArmCollision {
     /// since the last checked one stays within that piece's clearance there; the motion
     /// between consecutive configurations is taken as straight.
     pub fn first_collision_in(&self, configurations: &[[f64; DOF]]) -> Option<(usize, Contact)> {
-        let mut budgets = Vec::with_capacity(self.pieces.len());
+        self.first_collision_in_holding(None, configurations)
+    }
+
+    /// [`Self::first_collision_in`] with `held` carried by the gripper.
+    pub fn first_collision_in_holding(
+        &self,
+        held: Option<&HeldObject>,
+        configurations: &[[f64; DOF]],
+    ) -> Option<(usize, Contact)> {
+        let held = held.map_or(&[][..], |h| &h.pieces);
+        let mut budgets = Vec::with_capacity(self.pieces.len() + held.len());
         for (index, q) in configurations.iter().enumerate() {
             if index > 0 {
                 let p = &configurations[index - 1];
-                for (piece, budget) in self.pieces.iter().zip(&mut budgets) {
+                for (piece, budget) in self.pieces.iter().chain(held).zip(&mut budgets) {
                     *budget -= (0..DOF).map(|i| (q[i] - p[i]).abs() * piece.reach[i]).sum::<f64>();
                 }
             }
             let unproven = index == 0 || budgets.iter().any(|&b| b < 0.0);
-            if unproven && let Err(contact) = self.piece_clearances(q, &mut budgets) {
+            if unproven && let Err(contact) = self.piece_clearances(q, held, &mut budgets) {
                 return Some((index, contact));
             }
         }

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use super::collision::{ArmCollision, CollisionError, Obstacle, SegmentContact};
+use super::collision::{ArmCollision, CollisionError, HeldObject, Obstacle, SegmentContact};
 use super::ik::{Ur5, solution_cost};
 use super::model::{DOF, ModelError, RobotModel};
 use super::timing::{JointLimits, TimedTrajectory, TimingError, time_path};
@@ -208,6 +208,17 @@ impl PickPlanner {
     /// cheapest (see [`solution_cost`]) first; when none works, the reason is the one of the
     /// solution that got furthest along the pick.
     pub fn plan(&self, grasp_tcp: &Isometry3<f64>, current: &[f64; DOF]) -> Result<PickPlan, Rejection> {
+        self.plan_holding(grasp_tcp, current, None)
+    }
+
+    /// [`Self::plan`], with `held` (see [`ArmCollision::hold`]) checked from the grasp to the
+    /// release as part of the gripper.
+    pub fn plan_holding(
+        &self,
+        grasp_tcp: &Isometry3<f64>,
+        current: &[f64; DOF],
+        held: Option<&HeldObject>,
+    ) -> Result<PickPlan, Rejection> {
         let started = Instant::now();
         let approach = grasp_tcp.rotation * Vector3::z();
         let pre_grasp = shifted(grasp_tcp, &(-PRE_GRASP_BACKOFF * approach));
@@ -216,8 +227,8 @@ impl PickPlanner {
         candidates.sort_by(|a, b| cost(a).total_cmp(&cost(b)));
         let mut furthest: Option<(usize, Rejection)> = None;
         for q_pre in candidates {
-            let mut path = Path { waypoints: vec![*current], kinds: vec![WaypointKind::Current] };
-            match self.plan_through(&mut path, grasp_tcp, &pre_grasp, q_pre) {
+            let mut path = Path { waypoints: vec![*current], kinds: vec![WaypointKind::Current], held: None };
+            match self.plan_through(&mut path, grasp_tcp, &pre_grasp, q_pre, held) {
                 Ok((stops, trajectory)) => {
                     let (waypoints, kinds, plan_time) = (path.waypoints, path.kinds, started.elapsed());
                     return Ok(PickPlan { waypoints, kinds, stops, trajectory, plan_time });
@@ -247,12 +258,13 @@ impl PickPlanner {
 
     /// The pick through the pre-grasp configuration `q_pre`, appended to `path` (which holds
     /// the start): the stops and the verified trajectory.
-    fn plan_through(
+    fn plan_through<'a>(
         &self,
-        path: &mut Path,
+        path: &mut Path<'a>,
         grasp_tcp: &Isometry3<f64>,
         pre_grasp: &Isometry3<f64>,
         q_pre: [f64; DOF],
+        held: Option<&'a HeldObject>,
     ) -> Result<(Vec<usize>, TimedTrajectory), Rejection> {
         let current = path.waypoints[0];
         self.push_joint_move(path, WaypointKind::PreGrasp, q_pre)?;
@@ -262,6 +274,7 @@ impl PickPlanner {
         *path.kinds.last_mut().expect("the approach has steps") = WaypointKind::Grasp;
         let grasp = path.waypoints.len() - 1;
 
+        path.held = held;
         let steps = (LIFT_HEIGHT / CARTESIAN_STEP).round() as usize;
         self.cartesian(path, grasp_tcp, &(LIFT_HEIGHT * Vector3::z()), steps, WaypointKind::Lift)?;
         *path.kinds.last_mut().expect("the lift has steps") = WaypointKind::Lifted;
@@ -271,6 +284,7 @@ impl PickPlanner {
             self.drop_configuration(grasp_tcp, &lifted).ok_or(Rejection::NoIk { waypoint: WaypointKind::Drop })?;
         self.push_joint_move(path, WaypointKind::Drop, q_drop)?;
         let drop = path.waypoints.len() - 1;
+        path.held = None;
         self.push_joint_move(path, WaypointKind::Return, current)?;
 
         let mut stops = vec![grasp, drop];
@@ -278,7 +292,7 @@ impl PickPlanner {
         // hits the cell, the checked path's midpoint becomes a waypoint and it is timed again.
         for _ in 0..MAX_REFINEMENTS {
             let trajectory = time_path(&path.waypoints, &self.limits, &stops)?;
-            match self.verify(&trajectory) {
+            match self.verify(&trajectory, held, &stops) {
                 Err(Rejection::Collision { at: Location::Trajectory { t }, .. }) => {
                     let k =
                         trajectory.boundary_times().partition_point(|&b| b <= t).clamp(1, path.waypoints.len() - 1) - 1;
@@ -292,7 +306,7 @@ impl PickPlanner {
             }
         }
         let trajectory = time_path(&path.waypoints, &self.limits, &stops)?;
-        self.verify(&trajectory)?;
+        self.verify(&trajectory, held, &stops)?;
         Ok((stops, trajectory))
     }
 
@@ -303,7 +317,7 @@ impl PickPlanner {
     /// Appends `q` as waypoint `kind` after checking the straight segment to it.
     fn push_segment(&self, path: &mut Path, kind: WaypointKind, q: [f64; DOF]) -> Result<(), Rejection> {
         let (from, a) = (*path.kinds.last().expect("a start"), *path.waypoints.last().expect("a start"));
-        if let Some(SegmentContact { s, contact, .. }) = self.collision.first_collision(&a, &q) {
+        if let Some(SegmentContact { s, contact, .. }) = self.collision.first_collision_holding(path.held, &a, &q) {
             let at = match s {
                 s if s <= 0.0 => Location::Waypoint(from),
                 s if s >= 1.0 => Location::Waypoint(kind),
@@ -390,14 +404,32 @@ impl PickPlanner {
     }
 
     /// Checks the trajectory's samples at [`VERIFY_RATE_HZ`] against the joint limits and the
-    /// cell (see [`ArmCollision::first_collision_in`]).
-    fn verify(&self, trajectory: &TimedTrajectory) -> Result<(), Rejection> {
+    /// cell (see [`ArmCollision::first_collision_in`]), with `held` between the grasp and the
+    /// release (`stops`: their waypoint indices).
+    fn verify(
+        &self,
+        trajectory: &TimedTrajectory,
+        held: Option<&HeldObject>,
+        stops: &[usize],
+    ) -> Result<(), Rejection> {
         let samples = trajectory.sample(VERIFY_RATE_HZ)?;
         for sample in &samples {
             self.model().check_limits(&sample.q).map_err(|error| Rejection::OutOfLimits { t: sample.t, error })?;
         }
         let configurations: Vec<[f64; DOF]> = samples.iter().map(|s| s.q).collect();
-        match self.collision.first_collision_in(&configurations) {
+        let carried = match (held, stops) {
+            (Some(_), [grasp, drop, ..]) => {
+                let times = trajectory.boundary_times();
+                let (from, to) = (times[*grasp], times[*drop]);
+                let first = samples.partition_point(|s| s.t < from);
+                let last = samples.partition_point(|s| s.t <= to);
+                self.collision
+                    .first_collision_in_holding(held, &configurations[first..last])
+                    .map(|(i, c)| (first + i, c))
+            }
+            _ => None,
+        };
+        match carried.or_else(|| self.collision.first_collision_in(&configurations)) {
             Some((index, contact)) => Err(Rejection::Collision {
                 at: Location::Trajectory { t: samples[index].t },
                 link: contact.link,
@@ -408,10 +440,11 @@ impl PickPlanner {
     }
 }
 
-/// Waypoints under construction.
-struct Path {
+/// Waypoints under construction, and the object carried on the segments now added.
+struct Path<'a> {
     waypoints: Vec<[f64; DOF]>,
     kinds: Vec<WaypointKind>,
+    held: Option<&'a HeldObject>,
 }
 
 /// `pose` moved by `offset` (base frame), same orientation.
