@@ -163,3 +163,41 @@ fn a_held_object_is_checked_from_the_grasp_to_the_release() {
     // Without it the same grasp plans: the pole is what was checked.
     planner.plan(&grasp, &home(&cell)).unwrap();
 }
+
+#[test]
+fn planned_picks_in_a_generated_scene_keep_every_link_out_of_the_bin_walls() {
+    use binpick::assets::ObjectLibrary;
+    use binpick::robot::model::RobotModel;
+    use binpick::scene::{SceneSet, generate};
+    let cell = cell();
+    let planner = PickPlanner::new(&cell).unwrap();
+    let model = RobotModel::from_cell(&cell).unwrap();
+    let library = ObjectLibrary::load(&cell.objects).unwrap();
+    let set = SceneSet::load(&binpick::config::project_file("scenes/seen.yaml")).unwrap();
+    let scene = generate(&cell, &library, &set.find(None, 0).unwrap()).unwrap();
+    // Independently of the planner's checker: no vertex of any link piece inside a wall slab.
+    let bin = cell.bin.isometry();
+    let slabs = cell.bin.slabs();
+    let inside_wall = |p: &nalgebra::Point3<f64>| {
+        let local = bin.inverse_transform_point(p);
+        slabs.iter().skip(1).any(|(half, centre)| (local - centre).iter().zip(half.iter()).all(|(d, h)| d.abs() < *h))
+    };
+    let mut planned = 0;
+    for object in &scene.state.objects {
+        // Top-down over each object, 3 cm below its highest point.
+        let top = object.pose.xyz[2] + library.get(&object.id).unwrap().size.iter().cloned().fold(0.0, f64::max) / 2.0;
+        let grasp = top_down(object.pose.xyz[0], object.pose.xyz[1], top - 0.03);
+        let Ok(plan) = planner.plan(&grasp, &home(&cell)) else { continue };
+        planned += 1;
+        for sample in plan.trajectory.sample(500.0).unwrap() {
+            let poses = model.link_poses(&sample.q);
+            for link in model.collisions() {
+                for point in link.pieces.iter().flatten() {
+                    let p = poses[link.index] * point.cast::<f64>();
+                    assert!(!inside_wall(&p), "{} at t {:.3} s: {p} inside a bin wall", link.link, sample.t);
+                }
+            }
+        }
+    }
+    assert!(planned >= 2, "only {planned} of {} objects got a plan", scene.state.objects.len());
+}
