@@ -39,7 +39,7 @@ fn pick(c: &mut Criterion) {
             || {
                 let (world, _) = settled();
                 let model = RobotModel::from_cell(&cell).unwrap();
-                SimRig::new(world, model, &home, GripperSpec::from_config(&cell.gripper)).unwrap().into_ports()
+                SimRig::new(world, model, &home, GripperSpec::from_cell(&cell).unwrap()).unwrap().into_ports()
             },
             |(_rig, mut arm, mut gripper)| {
                 let run = execute_pick(&mut arm, &mut gripper, &plan).unwrap();

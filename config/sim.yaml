@@ -57,6 +57,7 @@ robot:
 
 # The Robotiq 2F-85's drive.
 gripper:
+  geometry: ../robots/robotiq_2f85/gripper.yaml
   stroke: 0.085
   force: 60.0        # N, 20-235
   speed: 0.1         # m/s, 0.02-0.15

@@ -324,7 +324,7 @@ fn plan(grasp: &[f64], config: Option<&Path>, scene: Option<&Path>, out: &Path) 
         let library = ObjectLibrary::load(&cell.objects)?;
         let scene = Scene::restore(&cell, &library, binpick::config::load(path)?)?;
         let model = binpick::robot::model::RobotModel::from_cell(&cell)?;
-        let spec = binpick::sim::gripper::GripperSpec::from_config(&cell.gripper);
+        let spec = binpick::sim::gripper::GripperSpec::from_cell(&cell)?;
         let rig = binpick::sim::rig::SimRig::new(scene.world, model, &home, spec)?;
         let (rig, mut arm, mut gripper) = rig.into_ports();
         let run = binpick::cell::execute_pick(&mut arm, &mut gripper, &plan)?;

@@ -126,7 +126,7 @@ fn a_planned_pick_carries_a_can_from_the_bin_to_the_drop_zone() {
     // Top-down, the pads' centre 2.5 cm below the rim of the can.
     let grasp = PoseSpec { xyz: [f.start.x, f.start.y, top - 0.025], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
     let plan = PickPlanner::new(&f.cell).unwrap().plan(&grasp, &f.home).unwrap();
-    let spec = GripperSpec::from_config(&f.cell.gripper);
+    let spec = GripperSpec::from_cell(&f.cell).unwrap();
     let (rig, mut arm, mut gripper) = SimRig::new(f.world, f.model, &f.home, spec).unwrap().into_ports();
     let run = execute_pick(&mut arm, &mut gripper, &plan).unwrap();
     let diameter = f.can.info.size[0].min(f.can.info.size[1]);

@@ -25,9 +25,11 @@ pub struct CellConfig {
 }
 
 /// The Robotiq 2F-85's drive, as its URCap sets it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GripperConfig {
+    /// The gripper's boxes (palm, fingers), relative to this file.
+    pub geometry: PathBuf,
     /// Largest opening between the finger pads, metres.
     pub stroke: f64,
     /// Grip force, N (the 2F-85 gives 20 to 235 N).
@@ -219,6 +221,7 @@ impl ConfigFile for CellConfig {
     fn resolve_paths(&mut self, base: &Path) {
         resolve(base, &mut self.objects);
         resolve(base, &mut self.robot.urdf);
+        resolve(base, &mut self.gripper.geometry);
     }
 
     fn validate(&self) -> Result<(), Invalid> {

@@ -11,20 +11,10 @@ use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::parry::query::details::distance_support_map_support_map;
 use rapier3d::parry::shape::{ConvexPolyhedron, Cuboid};
 
+use super::gripper_model::{GripperBox, GripperGeometry};
 use super::model::{DOF, FLANGE_LINK, RobotModel};
-use crate::config::CellConfig;
+use crate::config::{CellConfig, ConfigError};
 
-/// Robotiq 2F-85 palm (the body between flange and finger roots) in the flange frame `tool0`:
-/// extent across the closing direction (x), along it (y), and out of the flange (z, from the
-/// flange face).
-pub const PALM_SIZE: [f64; 3] = [0.06, 0.09, 0.075];
-/// One finger of the open 2F-85: width (x), thickness (y) of finger and pad.
-pub const FINGER_SIZE_XY: [f64; 2] = [0.022, 0.012];
-/// Gap between the open fingers' inner faces (the 2F-85's 85 mm stroke), along tool0 y.
-pub const FINGER_OPENING: f64 = 0.085;
-/// How far the fingertips reach past the TCP (the pads' centre) along the approach: the pads
-/// are about 2 cm long.
-pub const FINGERTIP_PAST_TCP: f64 = 0.01;
 /// Links that stand on the table by construction: their contact with it is not a collision.
 pub const TABLE_CONTACT_LINKS: [&str; 2] = ["base_link", "shoulder_link"];
 /// Largest Cartesian motion (m) of any robot point between two checked configurations of a
@@ -41,10 +31,12 @@ pub enum CollisionError {
     DegeneratePiece { link: String, points: usize },
     #[error("the robot model has no `{FLANGE_LINK}` link to attach the gripper to")]
     NoFlange,
-    #[error("the TCP lies {tcp_z:.3} m out of the flange, inside the gripper palm ({} m long)", PALM_SIZE[2])]
+    #[error("the TCP lies {tcp_z:.3} m out of the flange, inside the gripper palm")]
     TcpInsidePalm { tcp_z: f64 },
     #[error("joint {joint} moves no link: cannot bound the motion of the links outboard of it")]
     NoLinkOnJoint { joint: usize },
+    #[error(transparent)]
+    Geometry(#[from] ConfigError),
 }
 
 /// A fixed obstacle of the cell.
@@ -154,10 +146,11 @@ impl ArmCollision {
         }
         let flange = model.link_names().position(|n| n == FLANGE_LINK).ok_or(CollisionError::NoFlange)?;
         let tcp_z = model.flange_to_tcp().translation.z;
-        if tcp_z <= PALM_SIZE[2] {
-            return Err(CollisionError::TcpInsidePalm { tcp_z });
-        }
-        for (name, half, centre) in gripper_boxes(tcp_z) {
+        let geometry = GripperGeometry::load(&cell.gripper.geometry)?;
+        // The fingers as the planner sees them: open, the gripper's whole stroke apart.
+        let fingers = [true, false].map(|plus| geometry.finger(tcp_z, cell.gripper.stroke, plus));
+        let [Some(plus), Some(minus)] = fingers else { return Err(CollisionError::TcpInsidePalm { tcp_z }) };
+        for GripperBox { name, half, centre } in [geometry.palm(), plus, minus] {
             let part = parts.len();
             parts.push(name.to_owned());
             let corners = box_corners(&half, &Isometry3::translation(centre.x, centre.y, centre.z));
@@ -338,22 +331,6 @@ impl ObstacleBox {
         let local = self.inverse * p;
         local.coords.abs().zip_map(&self.half, |v, h| (v - h).max(0.0)).norm()
     }
-}
-
-/// The gripper's boxes on `tool0`: (name, half extents, centre), z out of the flange, fingers
-/// open along y, reaching from the palm to `FINGERTIP_PAST_TCP` beyond the TCP at `tcp_z`.
-fn gripper_boxes(tcp_z: f64) -> [(&'static str, Vector3<f64>, Vector3<f64>); 3] {
-    let [px, py, pz] = PALM_SIZE;
-    let [fx, fy] = FINGER_SIZE_XY;
-    let length = tcp_z + FINGERTIP_PAST_TCP - pz;
-    let finger_y = FINGER_OPENING / 2.0 + fy / 2.0;
-    let finger = |y: f64| (Vector3::new(fx / 2.0, fy / 2.0, length / 2.0), Vector3::new(0.0, y, pz + length / 2.0));
-    let (plus, minus) = (finger(finger_y), finger(-finger_y));
-    [
-        ("gripper palm", Vector3::new(px / 2.0, py / 2.0, pz / 2.0), Vector3::new(0.0, 0.0, pz / 2.0)),
-        ("gripper finger +y", plus.0, plus.1),
-        ("gripper finger -y", minus.0, minus.1),
-    ]
 }
 
 fn box_corners(half: &Vector3<f64>, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {

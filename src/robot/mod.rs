@@ -2,6 +2,7 @@
 //! kinematics, and jerk-limited trajectory timing.
 pub mod collision;
 pub mod description;
+pub mod gripper_model;
 pub mod ik;
 pub mod model;
 pub mod plan;

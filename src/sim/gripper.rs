@@ -1,5 +1,5 @@
-//! The simulated two-finger gripper (a Robotiq 2F-85 reduced to a palm and two pads): a
-//! kinematic palm that follows the tool centre point, and two dynamic pads on prismatic joints
+//! The simulated two-finger gripper (the 2F-85's boxes of `robot::gripper_model`): a
+//! kinematic palm that follows the tool centre point, and two dynamic fingers on prismatic joints
 //! driven by force-limited velocity motors, so an object is held by friction alone and can
 //! slip. It reports its opening and, like the Robotiq's OBJ register, whether it stopped on
 //! an object. While it is closed the world's contacts are firm (see
@@ -16,46 +16,34 @@ use rapier3d::prelude::*;
 use super::convert::{pose_from_rapier, pose_to_rapier};
 use super::world::CellWorld;
 use crate::cell::{GripperState, ObjectStatus};
-use crate::config::GripperConfig;
+use crate::config::{CellConfig, ConfigError};
+use crate::robot::gripper_model::{GripperBox, GripperGeometry};
 
 /// Geometry and drive of the gripper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GripperSpec {
+    pub geometry: GripperGeometry,
+    /// The TCP in the flange frame (a translation along z: the fingers close along flange y).
+    pub flange_to_tcp: Isometry3<f64>,
     /// Largest inner distance between the pads (the 2F-85's stroke).
     pub stroke: f64,
-    /// Pad half extents (x width, y thickness, z length along the approach).
-    pub pad_half: [f64; 3],
-    /// Palm half extents; the palm sits behind the pads along -z.
-    pub palm_half: [f64; 3],
-    /// Gap between the back of the pads and the palm.
-    pub palm_gap: f64,
-    /// Grip force limit of each pad's motor, N (the 2F-85: about 20-235 N).
+    /// Grip force limit of each finger's motor, N (the 2F-85: about 20-235 N).
     pub force: f64,
-    /// Pad speed while opening or closing, m/s (the 2F-85: 0.02-0.15 m/s).
+    /// Finger speed while opening or closing, m/s (the 2F-85: 0.02-0.15 m/s).
     pub speed: f64,
-    pub pad_mass: f64,
-    pub pad_friction: f64,
 }
 
 impl GripperSpec {
-    /// The cell's 2F-85: stroke, force and speed from the config, pads and palm of its size.
-    pub fn from_config(gripper: &GripperConfig) -> Self {
-        Self { stroke: gripper.stroke, force: gripper.force, speed: gripper.speed, ..Self::default() }
-    }
-}
-
-impl Default for GripperSpec {
-    fn default() -> Self {
-        Self {
-            stroke: 0.085,
-            pad_half: [0.011, 0.004, 0.0185],
-            palm_half: [0.035, 0.06, 0.03],
-            palm_gap: 0.005,
-            force: 60.0,
-            speed: 0.1,
-            pad_mass: 0.05,
-            pad_friction: 1.0,
-        }
+    /// The cell's 2F-85: its geometry file, stroke, force and speed, and the robot's TCP.
+    pub fn from_cell(cell: &CellConfig) -> Result<Self, ConfigError> {
+        let g = &cell.gripper;
+        Ok(Self {
+            geometry: GripperGeometry::load(&g.geometry)?,
+            flange_to_tcp: cell.robot.flange_to_tcp.isometry(),
+            stroke: g.stroke,
+            force: g.force,
+            speed: g.speed,
+        })
     }
 }
 
@@ -84,28 +72,39 @@ pub struct SimGripper {
 }
 
 impl SimGripper {
-    /// Adds an open gripper to the world with its TCP at `tcp`.
-    pub fn attach(world: &mut CellWorld, tcp: &Isometry3<f64>, spec: GripperSpec) -> Self {
+    /// Adds an open gripper to the world with its TCP at `tcp`; `None` when the TCP lies
+    /// inside the palm.
+    pub fn attach(world: &mut CellWorld, tcp: &Isometry3<f64>, spec: GripperSpec) -> Option<Self> {
+        let g = &spec.geometry;
+        let tcp_z = spec.flange_to_tcp.translation.z;
+        let open = [true, false].map(|plus| g.finger(tcp_z, spec.stroke, plus));
+        let [Some(plus), Some(minus)] = open else { return None };
         let w = &mut world.world;
-        let palm_offset = palm_offset(&spec);
-        let [px, py, pz] = spec.palm_half.map(|v| v as f32);
-        let palm =
-            w.insert_body(RigidBodyBuilder::kinematic_position_based().pose(pose_to_rapier(&(tcp * palm_offset))));
-        w.insert_collider(ColliderBuilder::cuboid(px, py, pz), Some(palm));
-        let travel = [spec.pad_half[1], spec.stroke / 2.0 + spec.pad_half[1]];
+        // The palm's body frame is the flange frame; each finger's is the finger box's centre.
+        let flange = tcp * spec.flange_to_tcp.inverse();
+        let palm = w.insert_body(RigidBodyBuilder::kinematic_position_based().pose(pose_to_rapier(&flange)));
+        let box_collider = |b: &GripperBox| {
+            let h = b.half.cast::<f32>();
+            ColliderBuilder::cuboid(h.x, h.y, h.z)
+        };
+        let palm_box = g.palm();
+        let c = palm_box.centre;
+        w.insert_collider(
+            box_collider(&palm_box).position(pose_to_rapier(&Isometry3::translation(c.x, c.y, c.z))),
+            Some(palm),
+        );
+        let travel = [g.finger_size[1] / 2.0, spec.stroke / 2.0 + g.finger_size[1] / 2.0];
         let mut pads = [RigidBodyHandle::invalid(); 2];
         let mut joints = [ImpulseJointHandle::invalid(); 2];
-        for (i, side) in [1.0f64, -1.0].into_iter().enumerate() {
-            let pad_pose = tcp * Isometry3::translation(0.0, side * travel[1], 0.0);
-            let pad = w.insert_body(RigidBodyBuilder::dynamic().pose(pose_to_rapier(&pad_pose)).ccd_enabled(true));
-            let [hx, hy, hz] = spec.pad_half.map(|v| v as f32);
-            let collider =
-                ColliderBuilder::cuboid(hx, hy, hz).mass(spec.pad_mass as f32).friction(spec.pad_friction as f32);
+        for (i, (finger, side)) in [(plus, 1.0f32), (minus, -1.0)].into_iter().enumerate() {
+            let c = finger.centre;
+            let pose = flange * Isometry3::translation(c.x, c.y, c.z);
+            let pad = w.insert_body(RigidBodyBuilder::dynamic().pose(pose_to_rapier(&pose)).ccd_enabled(true));
+            let collider = box_collider(&finger).mass(g.finger_mass as f32).friction(g.pad_friction as f32);
             w.insert_collider(collider, Some(pad));
-            // The joint frame sits at the TCP in the palm; each pad slides out along its side.
-            let to_tcp = -palm_offset.translation.vector.cast::<f32>();
-            let joint = PrismaticJointBuilder::new(Vector::Y * side as f32)
-                .local_anchor1(Vector::new(to_tcp.x, to_tcp.y, to_tcp.z))
+            // Each finger slides along its side of flange y, its position the centre's offset.
+            let joint = PrismaticJointBuilder::new(Vector::Y * side)
+                .local_anchor1(Vector::new(0.0, 0.0, c.z as f32))
                 .local_anchor2(Vector::ZERO)
                 .limits([travel[0] as f32, travel[1] as f32])
                 // Force-based: the damping is in N s/m, so `motor_max_force` is a real force.
@@ -116,20 +115,14 @@ impl SimGripper {
             joints[i] = w.impulse_joints.insert(palm, pad, joint, true);
             pads[i] = pad;
         }
-        Self {
-            spec,
-            palm,
-            pads,
-            joints,
-            command: Command::Open,
-            last_opening: spec.stroke,
-            status: ObjectStatus::AtPosition,
-        }
+        let status = ObjectStatus::AtPosition;
+        Some(Self { spec, palm, pads, joints, command: Command::Open, last_opening: spec.stroke, status })
     }
 
-    /// Moves the TCP to `tcp` over the next step (the palm is kinematic; the pads follow).
+    /// Moves the TCP to `tcp` over the next step (the palm is kinematic; the fingers follow).
     pub fn move_tcp(&self, world: &mut CellWorld, tcp: &Isometry3<f64>) {
-        world.world.bodies[self.palm].set_next_kinematic_position(pose_to_rapier(&(tcp * palm_offset(&self.spec))));
+        let flange = tcp * self.spec.flange_to_tcp.inverse();
+        world.world.bodies[self.palm].set_next_kinematic_position(pose_to_rapier(&flange));
     }
 
     pub fn close(&mut self, world: &mut CellWorld) {
@@ -161,7 +154,7 @@ impl SimGripper {
             let centre = pose_from_rapier(world.world.bodies[p].position()).translation.vector;
             palm.inverse_transform_point(&centre.into()).y
         });
-        (y[0] - y[1]) - 2.0 * self.spec.pad_half[1]
+        (y[0] - y[1]) - self.spec.geometry.finger_size[1]
     }
 
     /// Object detection from how fast the opening changes (the pads' solver velocities
@@ -191,13 +184,8 @@ impl SimGripper {
 
     /// The TCP pose as the palm now is.
     pub fn tcp(&self, world: &CellWorld) -> Isometry3<f64> {
-        pose_from_rapier(world.world.bodies[self.palm].position()) * palm_offset(&self.spec).inverse()
+        pose_from_rapier(world.world.bodies[self.palm].position()) * self.spec.flange_to_tcp
     }
-}
-
-/// The palm's pose in the TCP frame: behind the pads along -z.
-fn palm_offset(spec: &GripperSpec) -> Isometry3<f64> {
-    Isometry3::translation(0.0, 0.0, -(spec.pad_half[2] + spec.palm_gap + spec.palm_half[2]))
 }
 
 #[cfg(test)]
@@ -226,6 +214,10 @@ mod tests {
         )
     }
 
+    fn spec() -> GripperSpec {
+        GripperSpec::from_cell(&load_cell(None).unwrap()).unwrap()
+    }
+
     /// A 4 x 6 x 3 cm box of `mass` (None: its own) settled on the bin floor, and a top-down
     /// TCP with the pads' centre 5 mm above the box's: (world, box label, box centre, TCP).
     fn box_on_floor(mass: Option<f64>) -> (CellWorld, u32, nalgebra::Point3<f64>, Isometry3<f64>) {
@@ -245,8 +237,8 @@ mod tests {
     #[test]
     fn closing_on_a_box_holds_it_through_lift_and_transfer() {
         let (mut world, label, centre, mut tcp) = box_on_floor(None);
-        let spec = GripperSpec::from_config(&load_cell(None).unwrap().gripper);
-        let mut gripper = SimGripper::attach(&mut world, &tcp, spec);
+        let spec = GripperSpec::from_cell(&load_cell(None).unwrap()).unwrap();
+        let mut gripper = SimGripper::attach(&mut world, &tcp, spec).unwrap();
         gripper.close(&mut world);
         let status = run_until_still(&mut world, &mut gripper, 400);
         let width = gripper.opening(&world);
@@ -274,7 +266,7 @@ mod tests {
     fn closing_on_nothing_reports_no_object() {
         let cell = load_cell(None).unwrap();
         let mut world = CellWorld::new(&cell);
-        let mut gripper = SimGripper::attach(&mut world, &down_at(0.5, 0.0, 0.4), GripperSpec::default());
+        let mut gripper = SimGripper::attach(&mut world, &down_at(0.5, 0.0, 0.4), spec()).unwrap();
         assert!((gripper.opening(&world) - 0.085).abs() < 1e-6);
         gripper.close(&mut world);
         assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::AtPosition);
@@ -287,7 +279,7 @@ mod tests {
     /// How far a box of `mass` rises when a gripper of `force` closes on it and lifts 20 cm.
     fn lift_with(mass: f64, force: f64) -> f64 {
         let (mut world, label, centre, mut tcp) = box_on_floor(Some(mass));
-        let mut gripper = SimGripper::attach(&mut world, &tcp, GripperSpec { force, ..GripperSpec::default() });
+        let mut gripper = SimGripper::attach(&mut world, &tcp, GripperSpec { force, ..spec() }).unwrap();
         gripper.close(&mut world);
         assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::Holding);
         for _ in 0..200 {
@@ -326,7 +318,7 @@ mod tests {
         let before = others.map(|l| world.object_position(l).unwrap());
         let centre = world.object_position(held).unwrap();
         let mut gripper =
-            SimGripper::attach(&mut world, &down_at(centre.x, centre.y, centre.z + 0.005), GripperSpec::default());
+            SimGripper::attach(&mut world, &down_at(centre.x, centre.y, centre.z + 0.005), spec()).unwrap();
         gripper.close(&mut world);
         assert_eq!(run_until_still(&mut world, &mut gripper, 400), ObjectStatus::Holding);
         for _ in 0..200 {

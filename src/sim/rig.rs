@@ -28,7 +28,7 @@ impl SimRig {
     /// Puts the arm at `q` into `world`, the open gripper on its TCP.
     pub fn new(mut world: CellWorld, model: RobotModel, q: &[f64; 6], gripper: GripperSpec) -> Result<Self, SimError> {
         let arm = SimArm::attach(&mut world, &model, q)?;
-        let gripper = SimGripper::attach(&mut world, &model.tcp(q), gripper);
+        let gripper = SimGripper::attach(&mut world, &model.tcp(q), gripper).ok_or(SimError::TcpInsidePalm)?;
         Ok(Self { world, model, arm, gripper, contacts: Vec::new() })
     }
 

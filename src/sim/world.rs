@@ -17,6 +17,8 @@ pub enum SimError {
     UnknownLabel(u32),
     #[error("label {0} is the background's or already taken")]
     LabelTaken(u32),
+    #[error("the TCP lies inside the gripper's palm: no room for the fingers")]
+    TcpInsidePalm,
 }
 
 /// One dynamic object in the world. `label` is its scene instance index + 1 (cloud labels).
