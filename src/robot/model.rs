@@ -86,6 +86,9 @@ pub struct RobotModel {
     /// Pose of the URDF root in the base frame.
     root_in_base: Isometry3<f64>,
     steps: [Step; DOF],
+    /// Per link (in `links` order): how many arm joints move it, and its fixed pose in the
+    /// frame after the last of them, so link poses need no `k` traversal.
+    link_offsets: Vec<(usize, Isometry3<f64>)>,
     /// Last arm joint's frame to the flange.
     flange_tail: Isometry3<f64>,
     flange_to_tcp: Isometry3<f64>,
@@ -125,7 +128,7 @@ impl RobotModel {
                 collisions.push(LinkCollision { link: link.name.clone(), index, pieces });
             }
         }
-        Ok(Self {
+        let mut model = Self {
             path: path.into(),
             name: robot.name.clone(),
             chain: Mutex::new(chain),
@@ -133,10 +136,13 @@ impl RobotModel {
             joints,
             root_in_base,
             steps,
-            flange_tail,
+            link_offsets: Vec::new(),
             flange_to_tcp: Isometry3::identity(),
+            flange_tail,
             collisions,
-        })
+        };
+        model.link_offsets = model.derive_link_offsets();
+        Ok(model)
     }
 
     /// The cell's robot: its URDF (already resolved against the config file) and TCP offset.
@@ -199,6 +205,47 @@ impl RobotModel {
     /// World (base frame) pose of every link at `q`, in [`Self::link_names`] order. Limits
     /// are not checked: forward kinematics is defined everywhere.
     pub fn link_poses(&self, q: &[f64; DOF]) -> Vec<Isometry3<f64>> {
+        let frames = self.joint_frames(q);
+        self.link_offsets.iter().map(|(after, offset)| frames[*after] * offset).collect()
+    }
+
+    /// The frame after each arm joint (index 0: the root), base frame.
+    fn joint_frames(&self, q: &[f64; DOF]) -> [Isometry3<f64>; DOF + 1] {
+        let mut frames = [self.root_in_base; DOF + 1];
+        for (k, (step, &angle)) in self.steps.iter().zip(q).enumerate() {
+            frames[k + 1] = frames[k] * step.origin * UnitQuaternion::from_axis_angle(&step.axis, angle);
+        }
+        frames
+    }
+
+    /// Each link's moving joints and fixed offset, from `k`'s chain: the last joint whose
+    /// motion moves the link, and the link's pose in that joint's frame at q = 0.
+    fn derive_link_offsets(&self) -> Vec<(usize, Isometry3<f64>)> {
+        let zero = [0.0; DOF];
+        let rest = self.link_poses_via_k(&zero);
+        let turned: Vec<Vec<Isometry3<f64>>> = (0..DOF)
+            .map(|i| {
+                let mut q = zero;
+                q[i] = 1.0;
+                self.link_poses_via_k(&q)
+            })
+            .collect();
+        let frames = self.joint_frames(&zero);
+        (0..rest.len())
+            .map(|l| {
+                let moves = |i: usize| {
+                    let (a, b) = (&rest[l], &turned[i][l]);
+                    (a.translation.vector - b.translation.vector).norm() > 1e-9
+                        || a.rotation.angle_to(&b.rotation) > 1e-9
+                };
+                let after = (0..DOF).rev().find(|&i| moves(i)).map_or(0, |i| i + 1);
+                (after, frames[after].inverse() * rest[l])
+            })
+            .collect()
+    }
+
+    /// [`Self::link_poses`] through `k`'s chain.
+    fn link_poses_via_k(&self, q: &[f64; DOF]) -> Vec<Isometry3<f64>> {
         // A panic elsewhere cannot leave the chain half-set: every call sets all positions.
         let chain = self.chain.lock().unwrap_or_else(PoisonError::into_inner);
         chain.set_joint_positions_unchecked(q);
@@ -549,6 +596,19 @@ fn mesh_pieces(filename: &str, scale: Option<[f64; 3]>, base_dir: &Path) -> Resu
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn link_poses_from_the_joint_frames_match_k() {
+        let model = RobotModel::load(&crate::config::project_file("robots/ur5/ur5.urdf")).unwrap();
+        let mut q = [0.0; DOF];
+        for k in 0..200 {
+            q = std::array::from_fn(|i| ((k * 7 + i * 13) as f64 * 0.37).sin() * 3.0 + q[i] * 0.1);
+            for (fast, slow) in model.link_poses(&q).iter().zip(model.link_poses_via_k(&q)) {
+                assert!((fast.translation.vector - slow.translation.vector).norm() < 1e-12, "{q:?}");
+                assert!(fast.rotation.angle_to(&slow.rotation) < 1e-12, "{q:?}");
+            }
+        }
+    }
 
     const TWO_LINKS: &str = r#"<robot name="t">
         <link name="a"/><link name="b"/>
