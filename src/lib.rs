@@ -4,6 +4,7 @@ pub mod assets;
 pub mod cell;
 pub mod config;
 pub mod geometry;
+pub mod grasp;
 pub mod plot;
 pub mod png_file;
 pub mod render;
