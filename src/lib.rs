@@ -3,10 +3,10 @@
 pub mod assets;
 pub mod cell;
 pub mod config;
+pub mod files;
 pub mod geometry;
 pub mod grasp;
 pub mod plot;
-pub mod png_file;
 pub mod render;
 pub mod robot;
 pub mod scene;

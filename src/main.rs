@@ -1,5 +1,6 @@
 //! The `binpick` command line: parses arguments, loads config, calls the library.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
@@ -158,11 +159,9 @@ impl ScenePick {
             let path = dir.join(format!("{}.yaml", spec.name));
             if !path.exists() {
                 let scene = binpick::scene::generate(&cell, &library, spec)?;
-                // Written whole, then renamed: a killed run leaves no half file to skip later.
-                let tmp = path.with_extension("yaml.tmp");
-                std::fs::write(&tmp, yaml_serde::to_string(&scene.state)?)
-                    .and_then(|()| std::fs::rename(&tmp, &path))
-                    .with_context(|| format!("writing {}", path.display()))?;
+                // Written whole: a killed run leaves no half file to skip later.
+                let yaml = yaml_serde::to_string(&scene.state)?;
+                binpick::files::write_atomically(&path, |out| out.write_all(yaml.as_bytes()))?;
             }
             bar.inc(1);
         }

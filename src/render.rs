@@ -15,7 +15,7 @@ pub enum RenderError {
     #[error("{path}: image size {width} x {height} is outside {MIN_WIDTH}..={MAX_SIDE} x {MIN_HEIGHT}..={MAX_SIDE}")]
     BadSize { path: PathBuf, width: u32, height: u32 },
     #[error(transparent)]
-    Write(#[from] crate::png_file::PngWriteError),
+    Write(#[from] crate::files::WriteError),
 }
 
 const MIN_WIDTH: u32 = 32;
@@ -101,7 +101,7 @@ pub fn render_cloud_png(path: &Path, cloud: &PointCloud, by: ColourBy, size: [u3
     for y in 0..height {
         image[(y * width + left) as usize] = RULE;
     }
-    Ok(crate::png_file::write_rgb_png(path, width, height, &image.concat())?)
+    Ok(crate::files::write_rgb_png(path, width, height, &image.concat())?)
 }
 
 /// Splats the cloud, rotated into view (screen x right, y up, z towards the viewer), into

@@ -532,10 +532,8 @@ fn write_library(
     let yaml = yaml_serde::to_string(&index)
         .map_err(|e| ImportError::Index { path: index_path.clone(), message: e.to_string() })?;
     let text = format!("# Written by `binpick assets import`; sources and licences in ATTRIBUTION.md.\n{yaml}");
-    let tmp = index_path.with_extension("yaml.tmp");
-    let io = |error| ImportError::Io { path: index_path.clone(), error };
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, &index_path).map_err(io)?;
+    crate::files::write_atomically(&index_path, |out| std::io::Write::write_all(out, text.as_bytes()))
+        .map_err(|e| ImportError::Io { path: e.path, error: e.error })?;
     remove_orphans(out, &index.objects)?;
     Ok(index.objects)
 }

@@ -415,14 +415,8 @@ fn write_f32s(w: &mut impl Write, values: &[f32]) -> std::io::Result<()> {
     values.iter().try_for_each(|v| w.write_all(&v.to_le_bytes()))
 }
 
-/// Writes through a temporary file renamed into place, so a crash never leaves half a file.
 fn write_with(path: &Path, body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> Result<(), PlyError> {
-    let io = |error| PlyError::Io { path: path.into(), error };
-    let tmp = path.with_extension("ply.tmp");
-    let mut w = BufWriter::new(File::create(&tmp).map_err(io)?);
-    body(&mut w).map_err(io)?;
-    w.into_inner().map_err(|e| io(e.into_error()))?.sync_all().map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    crate::files::write_atomically(path, body).map_err(|e| PlyError::Io { path: e.path, error: e.error })
 }
 
 #[cfg(test)]

@@ -13,8 +13,7 @@
 //! is a pass-through velocity (see `pass_through_velocity`). Segments are chained: each starts at
 //! exactly the waypoint and velocity the previous one was planned to reach (to Ruckig's 1e-8).
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use rsruckig::prelude::*;
@@ -373,23 +372,16 @@ impl TimedTrajectory {
     /// through a temporary file so the file appears complete or not at all.
     pub fn write_csv(&self, path: &Path, rate_hz: f64) -> Result<(), TimingError> {
         let samples = self.sample(rate_hz)?;
-        let io = |error| TimingError::Io { path: path.to_path_buf(), error };
-        let temporary = temporary_path(path);
-        let written = (|| -> std::io::Result<()> {
-            let mut out = BufWriter::new(File::create(&temporary)?);
+        crate::files::write_atomically(path, |out| {
             let names = |p: &str| (1..=6).map(|j| format!("{p}{j}")).collect::<Vec<_>>().join(",");
             writeln!(out, "t,{},{}", names("q"), names("qd"))?;
             for s in &samples {
                 let values: Vec<String> = s.q.iter().chain(&s.qd).map(f64::to_string).collect();
                 writeln!(out, "{},{}", s.t, values.join(","))?;
             }
-            out.into_inner().map_err(|e| e.into_error())?.sync_all()
-        })();
-        if let Err(error) = written {
-            let _ = std::fs::remove_file(&temporary);
-            return Err(io(error));
-        }
-        std::fs::rename(&temporary, path).map_err(io)
+            Ok(())
+        })
+        .map_err(|e| TimingError::Io { path: e.path, error: e.error })
     }
 
     /// Positions (top) and velocities (bottom) of the six joints over time, one colour per joint,
@@ -417,12 +409,6 @@ impl TimedTrajectory {
         };
         Ok(write_figure_png(path, &figure, PLOT_SIZE)?)
     }
-}
-
-fn temporary_path(path: &Path) -> PathBuf {
-    let mut name = path.as_os_str().to_owned();
-    name.push(".tmp");
-    PathBuf::from(name)
 }
 
 #[cfg(test)]
