@@ -258,13 +258,17 @@ fn scan(pick: &ScenePick, saved: Option<&Path>, out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// A pose given on the command line as x y z (m) roll pitch yaw (degrees); clap ensures six.
+fn pose_arg(v: &[f64]) -> nalgebra::Isometry3<f64> {
+    binpick::geometry::PoseSpec { xyz: [v[0], v[1], v[2]], rpy_deg: [v[3], v[4], v[5]] }.isometry()
+}
+
 /// Prints every IK solution for a pose and the one the planner would choose.
 fn ik(pose: &[f64], frame: IkFrame, near_deg: Option<&[f64]>, config: Option<&Path>) -> Result<()> {
     let cell = binpick::config::load_cell(config)?;
     let model = binpick::robot::model::RobotModel::from_cell(&cell)?;
     let ur5 = binpick::robot::ik::Ur5::new(model.joint_range());
-    let target = binpick::geometry::PoseSpec { xyz: [pose[0], pose[1], pose[2]], rpy_deg: [pose[3], pose[4], pose[5]] };
-    let target = target.isometry();
+    let target = pose_arg(pose);
     let tool0 = match frame {
         IkFrame::Tcp => target * model.flange_to_tcp().inverse(),
         IkFrame::Flange => target,
@@ -298,9 +302,7 @@ fn plan(grasp: &[f64], config: Option<&Path>, scene: Option<&Path>, out: &Path) 
     let cell = binpick::config::load_cell(config)?;
     let planner = PickPlanner::new(&cell)?;
     let home = cell.robot.home_deg.map(f64::to_radians);
-    let pose =
-        binpick::geometry::PoseSpec { xyz: [grasp[0], grasp[1], grasp[2]], rpy_deg: [grasp[3], grasp[4], grasp[5]] };
-    let plan = planner.plan(&pose.isometry(), &home).map_err(|r| anyhow::anyhow!("grasp rejected: {r}"))?;
+    let plan = planner.plan(&pose_arg(grasp), &home).map_err(|r| anyhow::anyhow!("grasp rejected: {r}"))?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let (csv, png) = (out.join("trajectory.csv"), out.join("trajectory.png"));
     plan.trajectory.write_csv(&csv, 500.0)?;

@@ -120,13 +120,13 @@ impl Grasp {
 pub fn write_json(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
     let text = serde_json::to_string_pretty(grasps)
         .map_err(|e| GraspError::Format { path: path.into(), message: e.to_string() })?;
-    std::fs::write(path, text).map_err(|error| GraspError::Io { path: path.into(), error })
+    crate::files::write_atomically(path, |out| out.write_all(text.as_bytes()))
+        .map_err(|e| GraspError::Io { path: e.path, error: e.error })
 }
 
 /// Grasps as an `(N, 17)` little-endian float64 `.npy` (format 1.0), the array
 /// `graspnetAPI.GraspGroup` holds: `np.load(path)` reads it.
 pub fn write_npy(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
-    let io = |error| GraspError::Io { path: path.into(), error };
     let mut header =
         format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {GRASPNET_FLOATS}), }}", grasps.len());
     // Magic (6) + version (2) + length (2) + header + '\n' must fill whole 64-byte blocks.
@@ -142,8 +142,8 @@ pub fn write_npy(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
     }
-    let mut file = std::fs::File::create(path).map_err(io)?;
-    file.write_all(&bytes).map_err(io)
+    crate::files::write_atomically(path, |out| out.write_all(&bytes))
+        .map_err(|e| GraspError::Io { path: e.path, error: e.error })
 }
 
 /// Reads an `(N, 17)` float64 or float32 little-endian `.npy` of graspnetAPI rows.

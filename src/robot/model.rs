@@ -260,11 +260,7 @@ impl RobotModel {
 
     /// Pose of the flange `tool0` at `q`: six rotations and fixed transforms, no locking.
     pub fn flange(&self, q: &[f64; DOF]) -> Isometry3<f64> {
-        let mut pose = self.root_in_base;
-        for (step, &angle) in self.steps.iter().zip(q) {
-            pose = pose * step.origin * UnitQuaternion::from_axis_angle(&step.axis, angle);
-        }
-        pose * self.flange_tail
+        self.joint_frames(q)[DOF] * self.flange_tail
     }
 
     /// `k`'s Jacobian solver started at `seed`: refines an approximate solution, and serves
