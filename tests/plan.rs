@@ -136,13 +136,8 @@ fn plan_first_skips_rejected_grasps_and_keeps_their_reasons() {
 /// A box of half extents `half` held between the fingers, centred on the TCP: 8 corners in the
 /// TCP frame (z along the approach, so +z reaches past the fingertips into the bin).
 fn held_box(half: [f64; 3], centre_z: f64) -> Vec<Vec<nalgebra::Point3<f64>>> {
-    let corners = (0..8)
-        .map(|i| {
-            let s = |bit: usize, h: f64| if i & bit != 0 { h } else { -h };
-            nalgebra::Point3::new(s(1, half[0]), s(2, half[1]), centre_z + s(4, half[2]))
-        })
-        .collect();
-    vec![corners]
+    let centre = Isometry3::translation(0.0, 0.0, centre_z);
+    vec![binpick::geometry::shapes::box_corners(&Vector3::from(half), &centre).to_vec()]
 }
 
 #[test]

@@ -6,6 +6,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::{ConfigFile, Invalid, in_range, positive, resolve};
+use crate::geometry::shapes::box_corners;
 use crate::geometry::{CameraIntrinsics, PoseSpec};
 
 /// The whole cell. All poses are in the robot base frame (z up, metres).
@@ -101,15 +102,10 @@ impl BinConfig {
     }
 
     /// The eight corners of the inner cavity in the base frame.
-    pub fn inner_corners(&self) -> Vec<Point3<f64>> {
+    pub fn inner_corners(&self) -> [Point3<f64>; 8] {
         let (lo, hi) = self.inner_box();
-        let pose = self.isometry();
-        (0..8)
-            .map(|i| {
-                let pick = |bit, a: f64, b: f64| if i & bit != 0 { b } else { a };
-                pose * Point3::new(pick(1, lo.x, hi.x), pick(2, lo.y, hi.y), pick(4, lo.z, hi.z))
-            })
-            .collect()
+        let centre = nalgebra::center(&lo, &hi);
+        box_corners(&((hi - lo) / 2.0), &(self.isometry() * Isometry3::translation(centre.x, centre.y, centre.z)))
     }
 
     /// Whether a base-frame point lies in the cavity, grown by `margin` on every side but the top,

@@ -1,17 +1,22 @@
 //! Procedural meshes (boxes, ellipsoids, tori) for tests, benchmarks and synthetic scenes.
 
-use nalgebra::Point3;
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::TriMesh;
 
+/// The 8 corners of a box of half extents `half` at `pose`; corner `i` takes the + side of
+/// x, y, z where bit 0, 1, 2 of `i` is set.
+pub fn box_corners(half: &Vector3<f64>, pose: &Isometry3<f64>) -> [Point3<f64>; 8] {
+    std::array::from_fn(|i| {
+        let sign = |bit: usize| if i & bit != 0 { 1.0 } else { -1.0 };
+        pose * Point3::new(sign(1) * half.x, sign(2) * half.y, sign(4) * half.z)
+    })
+}
+
 /// An axis-aligned box with outward faces, 8 vertices and 12 triangles.
 pub fn cuboid(half: [f32; 3], centre: [f32; 3]) -> TriMesh {
-    let vertices = (0..8)
-        .map(|i| {
-            let s = |bit: usize| if i & bit != 0 { 1.0 } else { -1.0 };
-            Point3::new(centre[0] + s(1) * half[0], centre[1] + s(2) * half[1], centre[2] + s(4) * half[2])
-        })
-        .collect();
+    let pose = Isometry3::translation(centre[0] as f64, centre[1] as f64, centre[2] as f64);
+    let vertices = box_corners(&Vector3::from(half).cast(), &pose).iter().map(|p| p.cast()).collect();
     let triangles = vec![
         [0, 2, 1],
         [1, 2, 3],

@@ -14,6 +14,7 @@ use rapier3d::parry::shape::{ConvexPolyhedron, Cuboid};
 use super::gripper_model::{GripperBox, GripperGeometry};
 use super::model::{DOF, FLANGE_LINK, RobotModel};
 use crate::config::{CellConfig, ConfigError};
+use crate::geometry::shapes::box_corners;
 
 /// Links that stand on the table by construction: their contact with it is not a collision.
 pub const TABLE_CONTACT_LINKS: [&str; 2] = ["base_link", "shoulder_link"];
@@ -331,15 +332,6 @@ impl ObstacleBox {
         let local = self.inverse * p;
         local.coords.abs().zip_map(&self.half, |v, h| (v - h).max(0.0)).norm()
     }
-}
-
-fn box_corners(half: &Vector3<f64>, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
-    (0..8)
-        .map(|i| {
-            let sign = |bit: usize| if i & bit != 0 { 1.0 } else { -1.0 };
-            pose * Point3::new(sign(1) * half.x, sign(2) * half.y, sign(4) * half.z)
-        })
-        .collect()
 }
 
 /// Table (first: see `on_table`), bin floor and walls, scanner housing.
