@@ -61,3 +61,25 @@ gripper:
   stroke: 0.085
   force: 60.0        # N, 20-235
   speed: 0.1         # m/s, 0.02-0.15
+
+# Grasps: the collision filter before planning, the AP evaluation gripper, the label grid.
+grasping:
+  filter:                    # graspnet-baseline's model-free detector
+    gripper: cell            # cell (the 2F-85 boxes above) | graspnet (0.01 x 0.06 m fingers)
+    voxel: 0.01
+    approach_corridor: 0.05
+    threshold: 0.01          # of the gripper volume, counted in voxels
+    empty_threshold: 0.0     # keep grasps with nothing between the fingers (0 = off)
+  evaluation_gripper:        # graspnetAPI's, for AP comparable with GraspNet-1Billion
+    finger_width: 0.01
+    height: 0.02
+    base_depth: 0.02
+  annotation:                # GraspNet-1Billion's label grid
+    point_spacing: 0.01
+    max_points: 1000
+    views: 300
+    angles: 12
+    depths: [0.01, 0.02, 0.03, 0.04]
+    max_width: 0.1
+    friction: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2]
+    cache: ../out/labels     # per-object labels, keyed by mesh hash and these parameters

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::{ConfigFile, Invalid, in_range, positive, resolve};
+use super::{ConfigFile, GraspingConfig, Invalid, in_range, positive, resolve};
 use crate::geometry::shapes::box_corners;
 use crate::geometry::{CameraIntrinsics, PoseSpec};
 
@@ -23,6 +23,7 @@ pub struct CellConfig {
     pub physics: PhysicsConfig,
     pub robot: RobotConfig,
     pub gripper: GripperConfig,
+    pub grasping: GraspingConfig,
 }
 
 /// The Robotiq 2F-85's drive, as its URCap sets it.
@@ -218,6 +219,7 @@ impl ConfigFile for CellConfig {
         resolve(base, &mut self.objects);
         resolve(base, &mut self.robot.urdf);
         resolve(base, &mut self.gripper.geometry);
+        self.grasping.resolve_paths(base);
     }
 
     fn validate(&self) -> Result<(), Invalid> {
@@ -267,7 +269,7 @@ impl ConfigFile for CellConfig {
         in_range("gripper.stroke", g.stroke, 0.01, 0.2)?;
         in_range("gripper.force", g.force, 20.0, 235.0)?;
         in_range("gripper.speed", g.speed, 0.02, 0.15)?;
-        Ok(())
+        self.grasping.validate()
     }
 }
 

@@ -2,7 +2,9 @@
 //! relative paths resolved against the file, `validate()` before use) and the cell config.
 
 mod cell;
+mod grasping;
 
+pub use grasping::{AnnotationConfig, EvaluationGripper, FilterConfig, FilterGripper, GraspingConfig};
 pub use cell::{
     BinConfig, CellConfig, DropZoneConfig, GripperConfig, PhysicsConfig, ScannerConfig, SeedConfig, TableConfig,
 };

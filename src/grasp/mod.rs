@@ -1,6 +1,9 @@
-//! Grasps: the GraspNet-convention `Grasp` type and its file formats (the gripper model,
-//! collision filter, annotation, evaluation and baseline predictor join with their issue).
+//! Grasps: the GraspNet-convention `Grasp` type and its files, gripper volumes, finger
+//! contacts and friction, collision filtering, NMS, annotation, AP evaluation and the
+//! baseline predictor.
 
+pub mod contact;
+pub mod gripper;
 pub mod nms;
 pub mod types;
 
