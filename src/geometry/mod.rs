@@ -4,6 +4,7 @@ pub mod camera;
 pub mod cloud;
 pub mod mesh;
 pub mod ply;
+pub mod sampling;
 pub mod pose;
 pub mod shapes;
 
