@@ -273,7 +273,49 @@ impl ConfigFile for CellConfig {
     }
 }
 
+/// A fixed obstacle of the cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Obstacle {
+    Table,
+    BinFloor,
+    /// A bin wall, named by the side of the bin (bin frame) it closes: `+x`, `-x`, `+y`, `-y`.
+    BinWall(&'static str),
+    ScannerHousing,
+}
+
+impl std::fmt::Display for Obstacle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Obstacle::Table => write!(f, "table"),
+            Obstacle::BinFloor => write!(f, "bin floor"),
+            Obstacle::BinWall(side) => write!(f, "bin wall {side}"),
+            Obstacle::ScannerHousing => write!(f, "scanner housing"),
+        }
+    }
+}
+
 impl CellConfig {
+    /// The cell's fixed boxes as (obstacle, half extents, pose in the base frame): the table
+    /// first, then the bin floor and walls, then (`with_housing`) the scanner housing.
+    pub fn obstacles(&self, with_housing: bool) -> Vec<(Obstacle, Vector3<f64>, Isometry3<f64>)> {
+        let t = &self.table;
+        let table_pose = Isometry3::translation(t.centre_xy[0], t.centre_xy[1], t.top_z - t.thickness / 2.0);
+        let table_half = Vector3::new(t.size[0] / 2.0, t.size[1] / 2.0, t.thickness / 2.0);
+        let mut out = vec![(Obstacle::Table, table_half, table_pose)];
+        let bin = self.bin.isometry();
+        // `BinConfig::slabs` order: floor, +x, -x, +y, -y.
+        let names = [Obstacle::BinFloor, Obstacle::BinWall("+x"), Obstacle::BinWall("-x")];
+        let names = names.into_iter().chain([Obstacle::BinWall("+y"), Obstacle::BinWall("-y")]);
+        for (obstacle, (half, centre)) in names.zip(self.bin.slabs()) {
+            out.push((obstacle, half, bin * Isometry3::translation(centre.x, centre.y, centre.z)));
+        }
+        if with_housing {
+            let (half, pose) = self.scanner.housing();
+            out.push((Obstacle::ScannerHousing, half, pose));
+        }
+        out
+    }
+
     fn validate_scanner(&self) -> Result<(), Invalid> {
         let s = &self.scanner;
         finite_pose("scanner.pose", &s.pose)?;

@@ -6,7 +6,7 @@ mod grasping;
 
 pub use grasping::{AnnotationConfig, EvaluationGripper, FilterConfig, FilterGripper, GraspingConfig};
 pub use cell::{
-    BinConfig, CellConfig, DropZoneConfig, GripperConfig, PhysicsConfig, ScannerConfig, SeedConfig, TableConfig,
+    BinConfig, CellConfig, DropZoneConfig, Obstacle, GripperConfig, PhysicsConfig, ScannerConfig, SeedConfig, TableConfig,
 };
 
 use std::path::{Path, PathBuf};

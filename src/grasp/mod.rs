@@ -2,6 +2,7 @@
 //! contacts and friction, collision filtering, NMS, annotation, AP evaluation and the
 //! baseline predictor.
 
+pub mod collision;
 pub mod contact;
 pub mod gripper;
 pub mod nms;

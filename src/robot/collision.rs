@@ -13,6 +13,7 @@ use rapier3d::parry::shape::{ConvexPolyhedron, Cuboid};
 
 use super::gripper_model::{GripperBox, GripperGeometry};
 use super::model::{DOF, FLANGE_LINK, RobotModel};
+pub use crate::config::Obstacle;
 use crate::config::{CellConfig, ConfigError};
 use crate::geometry::shapes::box_corners;
 
@@ -38,27 +39,6 @@ pub enum CollisionError {
     NoLinkOnJoint { joint: usize },
     #[error(transparent)]
     Geometry(#[from] ConfigError),
-}
-
-/// A fixed obstacle of the cell.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Obstacle {
-    Table,
-    BinFloor,
-    /// A bin wall, named by the side of the bin (bin frame) it closes: `+x`, `-x`, `+y`, `-y`.
-    BinWall(&'static str),
-    ScannerHousing,
-}
-
-impl std::fmt::Display for Obstacle {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Obstacle::Table => write!(f, "table"),
-            Obstacle::BinFloor => write!(f, "bin floor"),
-            Obstacle::BinWall(side) => write!(f, "bin wall {side}"),
-            Obstacle::ScannerHousing => write!(f, "scanner housing"),
-        }
-    }
 }
 
 /// Which robot part touches which obstacle.
@@ -336,20 +316,7 @@ impl ObstacleBox {
 
 /// Table (first: see `on_table`), bin floor and walls, scanner housing.
 fn cell_obstacles(cell: &CellConfig) -> Vec<ObstacleBox> {
-    let t = &cell.table;
-    let table_pose = Isometry3::translation(t.centre_xy[0], t.centre_xy[1], t.top_z - t.thickness / 2.0);
-    let table_half = Vector3::new(t.size[0] / 2.0, t.size[1] / 2.0, t.thickness / 2.0);
-    let mut out = vec![ObstacleBox::new(Obstacle::Table, table_half, table_pose)];
-    let bin = cell.bin.isometry();
-    // `BinConfig::slabs` order: floor, +x, -x, +y, -y.
-    let names = [Obstacle::BinFloor, Obstacle::BinWall("+x"), Obstacle::BinWall("-x")];
-    let names = names.into_iter().chain([Obstacle::BinWall("+y"), Obstacle::BinWall("-y")]);
-    for (obstacle, (half, centre)) in names.zip(cell.bin.slabs()) {
-        out.push(ObstacleBox::new(obstacle, half, bin * Isometry3::translation(centre.x, centre.y, centre.z)));
-    }
-    let (half, pose) = cell.scanner.housing();
-    out.push(ObstacleBox::new(Obstacle::ScannerHousing, half, pose));
-    out
+    cell.obstacles(true).into_iter().map(|(obstacle, half, pose)| ObstacleBox::new(obstacle, half, pose)).collect()
 }
 
 /// R_i of each piece and joint, from the model at q = 0. Joint i's axis passes through a point `p_i`

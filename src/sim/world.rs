@@ -62,18 +62,10 @@ impl CellWorld {
         world.integration_parameters.contact_clustering = false;
         world.integration_parameters.contact_recycling = false;
         let p = cell.physics;
-        let t = &cell.table;
-        let table_centre = Isometry3::translation(t.centre_xy[0], t.centre_xy[1], t.top_z - t.thickness / 2.0);
-        let table = ColliderBuilder::cuboid(t.size[0] as f32 / 2.0, t.size[1] as f32 / 2.0, t.thickness as f32 / 2.0)
-            .position(pose_to_rapier(&table_centre))
-            .friction(p.friction as f32)
-            .restitution(p.restitution as f32);
-        world.insert_collider(table, None);
-        let bin_pose = cell.bin.isometry();
-        for (half, centre) in cell.bin.slabs() {
+        for (_, half, pose) in cell.obstacles(false) {
             let h = half.cast::<f32>();
             let slab = ColliderBuilder::cuboid(h.x, h.y, h.z)
-                .position(pose_to_rapier(&(bin_pose * Isometry3::translation(centre.x, centre.y, centre.z))))
+                .position(pose_to_rapier(&pose))
                 .friction(p.friction as f32)
                 .restitution(p.restitution as f32);
             world.insert_collider(slab, None);
