@@ -334,3 +334,32 @@ fn render_rejects_empty_cloud_and_bad_size() {
     assert!(err.to_string().contains("640 x 0"), "{err}");
     assert!(!path.exists());
 }
+
+#[test]
+fn the_scanner_port_sees_the_rigs_world_with_each_capture_seeded_like_the_scene() {
+    use binpick::assets::ObjectLibrary;
+    use binpick::cell::Scanner;
+    use binpick::robot::model::RobotModel;
+    use binpick::scene::{SceneSet, generate};
+    use binpick::sim::gripper::GripperSpec;
+    use binpick::sim::rig::SimRig;
+    use binpick::sim::scanner_port::SimScannerPort;
+
+    let cell = cell();
+    let library = ObjectLibrary::load(&cell.objects).unwrap();
+    let set = SceneSet::load(&binpick::config::project_file("scenes/paper-novel.yaml")).unwrap();
+    let scene = generate(&cell, &library, &set.expand(cell.seeds.scenes)[0]).unwrap();
+    let scanner = SimScanner::new(&cell);
+    let expected: Vec<PointCloud> = (0..2)
+        .map(|i| scanner.capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, i)).unwrap())
+        .collect();
+    let home = cell.robot.home_deg.map(f64::to_radians);
+    let spec = GripperSpec::from_cell(&cell).unwrap();
+    let rig = SimRig::new(scene.world, RobotModel::from_cell(&cell).unwrap(), &home, spec).unwrap();
+    let (rig, _arm, _gripper) = rig.into_ports();
+    let mut port = SimScannerPort::new(rig, &cell, scene.models, scene.state.seed);
+    let first = port.capture().unwrap();
+    assert_eq!(first.cloud, expected[0], "the objects where the rig left them, with the scene's first seed");
+    assert_eq!(port.capture().unwrap().cloud, expected[1], "the second capture gets the second seed");
+    assert!((first.viewpoint - Point3::from(cell.scanner.isometry().translation.vector)).norm() < 1e-12);
+}

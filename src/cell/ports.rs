@@ -1,7 +1,28 @@
-//! The `Arm` and `Gripper` ports: what the pick loop asks of an arm and a gripper, simulated
-//! or real. Safety limits wrap these same traits.
+//! The `Scanner`, `Arm` and `Gripper` ports: what the pick loop asks of a scanner, an arm and
+//! a gripper, simulated or real. Safety limits wrap these same traits. The grasp predictor's
+//! port is `grasp::GraspPredictor` (grasps know nothing of the cell).
 
+use nalgebra::Point3;
+
+use crate::geometry::PointCloud;
 use crate::robot::timing::TimedTrajectory;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScannerError {
+    #[error("scanner fault: {0}")]
+    Fault(String),
+}
+
+/// One capture: the cloud in the cell's base frame and the sensor origin it was seen from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Capture {
+    pub cloud: PointCloud,
+    pub viewpoint: Point3<f64>,
+}
+
+pub trait Scanner {
+    fn capture(&mut self) -> Result<Capture, ScannerError>;
+}
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ArmError {

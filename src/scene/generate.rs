@@ -120,11 +120,16 @@ impl Scene {
     /// Seed of the scanner noise of capture `index` of this scene: the cell's scanner seed
     /// mixed with the scene seed, so scenes and captures get unrelated noise.
     pub fn capture_seed(&self, cell: &CellConfig, index: u64) -> u64 {
-        let mut rng = ChaCha8Rng::seed_from_u64(cell.seeds.scanner);
-        rng.set_stream(self.state.seed);
-        rng.set_word_pos(u128::from(index) * 2);
-        rng.random()
+        capture_seed(cell.seeds.scanner, self.state.seed, index)
     }
+}
+
+/// Seed of the scanner noise of capture `index` of the scene seeded `scene_seed`.
+pub fn capture_seed(scanner_seed: u64, scene_seed: u64, index: u64) -> u64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(scanner_seed);
+    rng.set_stream(scene_seed);
+    rng.set_word_pos(u128::from(index) * 2);
+    rng.random()
 }
 
 impl ConfigFile for SceneState {

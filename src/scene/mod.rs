@@ -3,5 +3,5 @@
 pub mod generate;
 pub mod spec;
 
-pub use generate::{LostObject, PlacedObject, PoseRecord, Scene, SceneError, SceneState, generate};
+pub use generate::{LostObject, PlacedObject, PoseRecord, Scene, SceneError, SceneState, capture_seed, generate};
 pub use spec::{GeneratorSpec, Layout, SampleRule, SceneSet, SceneSpec};

@@ -7,6 +7,7 @@ mod frustum_grid;
 pub mod gripper;
 pub mod rig;
 pub mod scanner;
+pub mod scanner_port;
 pub mod world;
 
 pub use scanner::{ScanError, ScanObject, SimScanner};
