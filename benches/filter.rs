@@ -46,7 +46,10 @@ fn filter(c: &mut Criterion) {
             ));
             let x = tilt * -Vector3::z();
             let y = (tilt * Vector3::x()).normalize();
-            let spin = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(x), rng.random_range(0.0..3.14));
+            let spin = UnitQuaternion::from_axis_angle(
+                &nalgebra::Unit::new_normalize(x),
+                rng.random_range(0.0..std::f64::consts::PI),
+            );
             let r = Rotation3::from_basis_unchecked(&[x, spin * y, x.cross(&(spin * y))]);
             Grasp {
                 pose: Isometry3::from_parts(Translation3::from(at.coords), UnitQuaternion::from_rotation_matrix(&r)),

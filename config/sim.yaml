@@ -83,3 +83,12 @@ grasping:
     max_width: 0.1
     friction: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2]
     cache: ../out/labels     # per-object labels, keyed by mesh hash and these parameters
+
+# The pick-trial protocol of `binpick trials`.
+trials:
+  max_attempts: 7                # per scene (GraNet's real-robot protocol: 7 for 3-5 objects)
+  max_consecutive_failures: 0    # 0 = off; VGN / GIGA's clutter removal: 2
+  workspace_margin: 0.005        # the cloud is cropped to the bin's cavity grown by this
+  above_rim: 0.1
+  points: 12000                  # GraNet's input size
+  plan_tries: 20                 # grasps planned, best first, before an attempt gives up

@@ -65,9 +65,19 @@ enum Command {
         #[arg(long, num_args = 2, default_values_t = [1600, 700])]
         size: Vec<u32>,
     },
+    /// Predict grasps on a PLY cloud: crop to the bin, sample, collision-filter, NMS; grasps
+    /// as JSON (or .npy) and a picture of the best.
+    Predict(binpick::grasp::predict_cli::PredictOptions),
+    /// Pick trials in simulation (the main job): attempts per scene until the bin is empty or
+    /// the protocol ends it; SR and CR per scene; `trials merge` combines shards.
+    Trials(binpick::sim::campaign::TrialsOptions),
     /// Build or maintain the object library.
     #[command(subcommand)]
     Assets(AssetsCommand),
+    /// Ground-truth grasp labels: fill the per-object cache, or label a saved scene (--scene).
+    Annotate(binpick::grasp::annotate::AnnotateOptions),
+    /// AP of a grasp predictor on scene sets, as graspnetAPI computes it (Table I rows: seen / similar / novel).
+    Eval(binpick::grasp::eval::run::EvalOptions),
     /// Inverse kinematics of the UR5: every joint solution for a tool pose, and the one chosen.
     Ik {
         /// Target pose in the base frame: x y z (m) roll pitch yaw (degrees, URDF convention).
@@ -371,8 +381,16 @@ fn run(cli: Cli) -> Result<()> {
                 None => print!("{yaml}"),
             }
         }
+        Command::Trials(options) => print!("{}", binpick::sim::campaign::run(&options)?),
+        Command::Predict(options) => println!("{}", binpick::grasp::predict_cli::run(&options)?),
         Command::Assets(AssetsCommand::Import(options)) => print!("{}", binpick::assets::import::run(&options)?),
         Command::Assets(AssetsCommand::Robot(options)) => print!("{}", binpick::robot::description::run(&options)?),
+        Command::Annotate(options) => print!("{}", binpick::grasp::annotate::run(&options)?),
+        Command::Eval(options) => {
+            let report = binpick::grasp::eval::run::run(&options)?;
+            print!("{}", binpick::grasp::eval::report::markdown(&report));
+            println!("\nwrote {}/table.md, table.json, scenes.jsonl", options.out.display());
+        }
     }
     Ok(())
 }

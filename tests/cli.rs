@@ -107,3 +107,17 @@ fn plan_writes_a_trajectory_runs_it_in_a_scene_and_explains_rejections() {
     let (ok, _, err) = binpick(&["plan", "--grasp", "0.5", "0.0", "-0.04", "180", "0", "0", "--out", &path("bad")]);
     assert!(!ok && err.contains("grasp rejected"), "{err}");
 }
+
+#[test]
+fn trials_runs_the_papers_protocol_by_default_and_names_its_predictor() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("trials");
+    let (ok, stdout, stderr) = binpick(&["trials", "--limit", "1", "--out", out.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("| paper-novel | novel-a | 0 |") && stdout.contains("predictor: baseline"), "{stdout}");
+    for file in ["campaign.json", "attempts.jsonl", "scenes.jsonl", "scenes.csv", "summary.md"] {
+        assert!(out.join(file).exists(), "{file}");
+    }
+    let (ok, _, stderr) = binpick(&["trials", "--shard", "2/2", "--out", out.to_str().unwrap()]);
+    assert!(!ok && stderr.contains("--shard 2/2"), "{stderr}");
+}

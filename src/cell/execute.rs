@@ -21,9 +21,10 @@ pub struct PickExecution {
 }
 
 impl PickExecution {
-    /// The gripper held something from the grasp to the drop.
+    /// The gripper held something from the grasp to the drop: it closed on an object and had
+    /// not closed fully by the drop (fingers still settling on the object read as moving).
     pub fn carried(&self) -> bool {
-        self.at_grasp.object == ObjectStatus::Holding && self.at_drop.object == ObjectStatus::Holding
+        self.at_grasp.object == ObjectStatus::Holding && self.at_drop.object != ObjectStatus::AtPosition
     }
 }
 

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::{ConfigFile, GraspingConfig, Invalid, in_range, positive, resolve};
+use super::{ConfigFile, GraspingConfig, Invalid, TrialsConfig, in_range, positive, resolve};
 use crate::geometry::shapes::box_corners;
 use crate::geometry::{CameraIntrinsics, PoseSpec};
 
@@ -24,6 +24,7 @@ pub struct CellConfig {
     pub robot: RobotConfig,
     pub gripper: GripperConfig,
     pub grasping: GraspingConfig,
+    pub trials: TrialsConfig,
 }
 
 /// The Robotiq 2F-85's drive, as its URCap sets it.
@@ -269,7 +270,8 @@ impl ConfigFile for CellConfig {
         in_range("gripper.stroke", g.stroke, 0.01, 0.2)?;
         in_range("gripper.force", g.force, 20.0, 235.0)?;
         in_range("gripper.speed", g.speed, 0.02, 0.15)?;
-        self.grasping.validate()
+        self.grasping.validate()?;
+        self.trials.validate()
     }
 }
 

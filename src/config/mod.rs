@@ -3,11 +3,14 @@
 
 mod cell;
 mod grasping;
+mod trials;
 
-pub use grasping::{AnnotationConfig, EvaluationGripper, FilterConfig, FilterGripper, GraspingConfig};
 pub use cell::{
-    BinConfig, CellConfig, DropZoneConfig, Obstacle, GripperConfig, PhysicsConfig, ScannerConfig, SeedConfig, TableConfig,
+    BinConfig, CellConfig, DropZoneConfig, GripperConfig, Obstacle, PhysicsConfig, ScannerConfig, SeedConfig,
+    TableConfig,
 };
+pub use grasping::{AnnotationConfig, EvaluationGripper, FilterConfig, FilterGripper, GraspingConfig};
+pub use trials::TrialsConfig;
 
 use std::path::{Path, PathBuf};
 

@@ -2,10 +2,12 @@
 
 pub mod camera;
 pub mod cloud;
+pub mod knn;
 pub mod mesh;
+pub mod normals;
 pub mod ply;
-pub mod sampling;
 pub mod pose;
+pub mod sampling;
 pub mod shapes;
 
 pub use camera::CameraIntrinsics;

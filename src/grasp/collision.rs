@@ -1,14 +1,14 @@
 //! The collision filter between prediction and planning: graspnet-baseline's model-free
 //! detector (cloud points counted inside the gripper's volumes, in voxels) plus the
 //! gripper's boxes against the bin and table as parry shapes. parry's glam types stay in
-//! this module (`to_parry`).
+//! this module (poses cross over by `robot::collision::to_parry`).
 //!
 //! A grasp collides with the cloud when the voxelised points inside its fingers, palm and
 //! approach corridor exceed `threshold` times the volume of those boxes counted in voxels
 //! (`volume / voxel^3`), as graspnet-baseline's `ModelFreeCollisionDetector::detect`.
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use rapier3d::math::{Pose, Rotation, Vector};
+use rapier3d::math::{Pose, Vector};
 use rapier3d::parry::query::intersection_test;
 use rapier3d::parry::shape::Cuboid;
 use rayon::prelude::*;
@@ -18,6 +18,7 @@ use super::gripper::{GraspBox, JawGripper, Part};
 use crate::config::{CellConfig, ConfigError, FilterConfig, FilterGripper, Obstacle};
 use crate::geometry::PointCloud;
 use crate::geometry::sampling::voxel_down_sample;
+use crate::robot::collision::to_parry;
 use crate::robot::gripper_model::GripperGeometry;
 
 /// Grid cells hold this many voxels along each side.
@@ -316,15 +317,6 @@ impl PointGrid {
         }
         count
     }
-}
-
-/// nalgebra pose to parry's glam pose (f32).
-fn to_parry(pose: &Isometry3<f64>) -> Pose {
-    let (t, q) = (pose.translation.vector, pose.rotation.quaternion());
-    Pose::from_parts(
-        Vector::new(t.x as f32, t.y as f32, t.z as f32),
-        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
-    )
 }
 
 #[cfg(test)]

@@ -2,11 +2,19 @@
 //! contacts and friction, collision filtering, NMS, annotation, AP evaluation and the
 //! baseline predictor.
 
+pub mod annotate;
+pub mod baseline;
 pub mod collision;
+pub mod command;
 pub mod contact;
+pub mod eval;
 pub mod gripper;
 pub mod nms;
+pub mod picture;
+pub mod predict_cli;
+pub mod predictor;
 pub mod types;
+pub mod views;
 
 pub use nms::{NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
-pub use types::{GRASPNET_FLOATS, Grasp, GraspError, read_npy, write_json, write_npy};
+pub use types::{GRASPNET_FLOATS, Grasp, GraspError, read_json, read_npy, write_json, write_npy};

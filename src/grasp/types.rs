@@ -124,6 +124,30 @@ pub fn write_json(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
         .map_err(|e| GraspError::Io { path: e.path, error: e.error })
 }
 
+/// Reads a JSON array of grasps: each either a [`Grasp`] as [`write_json`] writes it, or a
+/// graspnetAPI row of 17 numbers.
+pub fn read_json(path: &Path) -> Result<Vec<Grasp>, GraspError> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Entry {
+        Row([f64; GRASPNET_FLOATS]),
+        Grasp(Grasp),
+    }
+    let text = std::fs::read_to_string(path).map_err(|error| GraspError::Io { path: path.into(), error })?;
+    let bad = |message: String| GraspError::Format { path: path.into(), message };
+    let entries: Vec<Entry> = serde_json::from_str(&text).map_err(|e| {
+        bad(format!("expected a JSON array of grasps or of {GRASPNET_FLOATS}-number graspnetAPI rows: {e}"))
+    })?;
+    entries
+        .into_iter()
+        .enumerate()
+        .map(|(i, entry)| match entry {
+            Entry::Row(row) => Grasp::from_graspnet(&row).map_err(|e| bad(format!("grasp {i}: {e}"))),
+            Entry::Grasp(g) => Ok(g),
+        })
+        .collect()
+}
+
 /// Grasps as an `(N, 17)` little-endian float64 `.npy` (format 1.0), the array
 /// `graspnetAPI.GraspGroup` holds: `np.load(path)` reads it.
 pub fn write_npy(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
@@ -247,8 +271,15 @@ mod tests {
         assert!((back[0].matrix() - grasps[0].matrix()).abs().max() < 1e-12);
         let json = dir.path().join("g.json");
         write_json(&json, &grasps).unwrap();
-        let parsed: Vec<Grasp> = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-        assert_eq!(parsed, grasps);
+        assert_eq!(read_json(&json).unwrap(), grasps);
+        let rows: Vec<Vec<f64>> = grasps.iter().map(|g| g.to_graspnet().to_vec()).collect();
+        std::fs::write(&json, serde_json::to_string(&rows).unwrap()).unwrap();
+        let from_rows = read_json(&json).unwrap();
+        assert!(
+            (from_rows[0].matrix() - grasps[0].matrix()).abs().max() < 1e-12 && from_rows[0].score == grasps[0].score
+        );
+        std::fs::write(&json, "[[1, 2, 3]]").unwrap();
+        assert!(read_json(&json).unwrap_err().to_string().contains("17-number"));
         std::fs::write(&npy, &bytes[..bytes.len() - 3]).unwrap();
         assert!(read_npy(&npy).unwrap_err().to_string().contains("whole rows"));
         std::fs::write(&npy, b"not numpy").unwrap();

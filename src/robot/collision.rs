@@ -378,7 +378,7 @@ fn set_reach(model: &RobotModel, pieces: &mut [Piece]) -> Result<(), CollisionEr
 }
 
 /// nalgebra pose to parry's glam pose (f32).
-fn to_parry(pose: &Isometry3<f64>) -> Pose {
+pub(crate) fn to_parry(pose: &Isometry3<f64>) -> Pose {
     let (t, q) = (pose.translation.vector, pose.rotation.quaternion());
     Pose::from_parts(
         Vector::new(t.x as f32, t.y as f32, t.z as f32),

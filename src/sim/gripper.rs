@@ -47,8 +47,11 @@ impl GripperSpec {
     }
 }
 
-/// Pads slower than this (m/s) count as stopped.
-const STOPPED_SPEED: f64 = 1e-3;
+/// Pads whose opening changed slower than this (m/s) over the last `SPEED_WINDOW` steps
+/// count as stopped. A window, not one step: pads squeezing an object jitter by more than a
+/// step's worth of 1 mm/s in the contact solver while going nowhere.
+const STOPPED_SPEED: f64 = 5e-3;
+const SPEED_WINDOW: usize = 8;
 /// Within this of the end of travel (m) the pads count as at position.
 const AT_POSITION: f64 = 1e-3;
 /// Damping of the force-based velocity motors (N s/m): high, so the force limit sets the grip.
@@ -66,8 +69,8 @@ pub struct SimGripper {
     pads: [RigidBodyHandle; 2],
     joints: [ImpulseJointHandle; 2],
     command: Command,
-    /// Opening at the last `update`, and the status it gave.
-    last_opening: f64,
+    /// Openings at the last `SPEED_WINDOW` updates (oldest first), and the status the last gave.
+    recent: std::collections::VecDeque<f64>,
     status: ObjectStatus,
 }
 
@@ -116,7 +119,8 @@ impl SimGripper {
             pads[i] = pad;
         }
         let status = ObjectStatus::AtPosition;
-        Some(Self { spec, palm, pads, joints, command: Command::Open, last_opening: spec.stroke, status })
+        let recent = std::collections::VecDeque::from([spec.stroke]);
+        Some(Self { spec, palm, pads, joints, command: Command::Open, recent, status })
     }
 
     /// Moves the TCP to `tcp` over the next step (the palm is kinematic; the fingers follow).
@@ -161,8 +165,12 @@ impl SimGripper {
     /// include what the contacts cancel, so they are no measure). Call after every world step.
     pub fn update(&mut self, world: &CellWorld) -> ObjectStatus {
         let opening = self.opening(world);
-        let speed = (opening - self.last_opening).abs() / world.time_step();
-        self.last_opening = opening;
+        let oldest = self.recent.front().copied().unwrap_or(opening);
+        let speed = (opening - oldest).abs() / (self.recent.len() as f64 * world.time_step());
+        if self.recent.len() == SPEED_WINDOW {
+            self.recent.pop_front();
+        }
+        self.recent.push_back(opening);
         self.status = match self.command {
             _ if speed > STOPPED_SPEED => ObjectStatus::Moving,
             Command::Close if opening > AT_POSITION => ObjectStatus::Holding,

@@ -2,9 +2,11 @@
 //! and the simulated arm and gripper.
 
 pub mod arm;
+pub mod campaign;
 mod convert;
 mod frustum_grid;
 pub mod gripper;
+pub mod referee;
 pub mod rig;
 pub mod scanner;
 pub mod scanner_port;

@@ -1,0 +1,74 @@
+//! Ground-truth labels: one object's full grid (300 views x 12 angles x 4 depths per grasp
+//! point) and one scene's collision labels for a settled 10-object pile of seen objects
+//! (issue 3 budgets: the whole library under an hour on 2 cores, a scene under 10 s).
+
+use std::sync::Arc;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+
+use binpick::assets::{ObjectLibrary, Split};
+use binpick::config::load_cell;
+use binpick::grasp::annotate::{
+    LabelParams, SceneLabelOptions, SceneLabels, SceneObject, annotate_object, load_or_annotate,
+};
+use binpick::scene::{Layout, SampleRule, SceneSpec, generate};
+
+fn annotate(c: &mut Criterion) {
+    let cell = load_cell(None).expect("embedded cell config");
+    let library = ObjectLibrary::load(&cell.objects).expect("committed object library");
+    let params = LabelParams::from_config(&cell.grasping.annotation).expect("label grid");
+    let mut group = c.benchmark_group("annotate");
+    group.sample_size(10);
+    for id in ["ycb-057_racquetball", "rnd-015"] {
+        let model = library.model(id).expect("library object");
+        let points = annotate_object(id, &model.mesh, &params, None).expect("labels").len();
+        println!("{id}: {points} grasp points x {} candidates", params.per_point());
+        group.bench_function(format!("object_{id}"), |b| {
+            b.iter(|| annotate_object(id, &model.mesh, &params, None).unwrap())
+        });
+    }
+
+    let spec = SceneSpec {
+        name: "bench-seen-pile".into(),
+        seed: Some(11),
+        layout: Layout::Pile,
+        objects: Vec::new(),
+        sample: Some(SampleRule { split: Split::Seen, count: [10, 10] }),
+    };
+    let scene = generate(&cell, &library, &spec).expect("scene");
+    let objects: Vec<SceneObject> = scene
+        .state
+        .objects
+        .iter()
+        .map(|o| {
+            let model = &scene.models[&o.label];
+            // From the configured cache (filled on the first run).
+            let (labels, _) = load_or_annotate(&cell.grasping.annotation.cache, &o.id, &model.mesh, &params, None)
+                .expect("object labels");
+            SceneObject {
+                label: o.label,
+                id: o.id.clone(),
+                mesh: &model.mesh,
+                pose: o.pose.isometry(),
+                labels: Arc::new(labels),
+            }
+        })
+        .collect();
+    let options = SceneLabelOptions::new(cell.grasping.evaluation_gripper);
+    let labels = SceneLabels::new(objects.clone(), Some(&cell.bin), options).expect("scene labels");
+    let points: usize = labels.objects.iter().map(|o| o.points.len()).sum();
+    let (colliding, valid) =
+        labels.objects.iter().map(|o| o.collision_counts()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+    println!(
+        "scene: {} objects, {points} grasp points, {valid} valid candidates, {colliding} colliding, {} model points",
+        objects.len(),
+        labels.model.points.len()
+    );
+    group.bench_function("scene_collision_10_objects", |b| {
+        b.iter(|| SceneLabels::new(objects.clone(), Some(&cell.bin), options).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, annotate);
+criterion_main!(benches);

@@ -1,0 +1,328 @@
+//! One pick attempt over the ports: capture, workspace crop, predict, collision filter, NMS,
+//! plan the first executable grasp in score order, execute, and read the gripper. Every
+//! failure ends the attempt with a reason; nothing here panics on what a port returns.
+
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use super::execute::{ExecuteError, PickExecution, execute_pick};
+use super::ports::{Arm, Gripper, Scanner};
+use super::workspace::Workspace;
+use crate::config::CellConfig;
+use crate::grasp::collision::{CollisionFilter, Rejection};
+use crate::grasp::gripper::JawGripper;
+use crate::grasp::predictor::{GraspPredictor, Observation};
+use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
+use crate::robot::plan::PickPlanner;
+
+/// What the loop needs besides the ports: the cell, its planner and the crop.
+pub struct AttemptSetup<'a> {
+    pub cell: &'a CellConfig,
+    pub planner: &'a PickPlanner,
+    /// The filter's gripper (see `CollisionFilter::from_cell`).
+    pub gripper: JawGripper,
+    /// The pads' reach past the TCP (`gripper.geometry`), for the grasp's TCP pose.
+    pub fingertip_past_tcp: f64,
+    pub workspace: Workspace,
+    /// Grasps planned at most, best first, before the attempt gives up.
+    pub plan_tries: usize,
+}
+
+/// The ports one attempt drives.
+pub struct AttemptPorts<'a> {
+    pub scanner: &'a mut dyn Scanner,
+    pub predictor: &'a dyn GraspPredictor,
+    pub arm: &'a mut dyn Arm,
+    pub gripper: &'a mut dyn Gripper,
+}
+
+/// How an attempt ended, as far as the ports can tell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "end", rename_all = "snake_case")]
+pub enum AttemptEnd {
+    /// The gripper held something from the grasp to the drop zone.
+    Carried,
+    /// The gripper closed on nothing.
+    EmptyGrasp,
+    /// Held at the grasp, gone at the drop zone.
+    DroppedOnTheWay,
+    /// Nothing to plan: the predictor gave no grasp, or none survived the filter.
+    NoGrasp {
+        predicted: usize,
+        reason: String,
+    },
+    /// No grasp of those tried gives an executable motion; the best one's reason.
+    NoPlan {
+        tried: usize,
+        reason: String,
+    },
+    ScannerFailed {
+        reason: String,
+    },
+    PredictorFailed {
+        reason: String,
+    },
+    /// The arm or gripper faulted during the pick.
+    ExecutionFailed {
+        reason: String,
+    },
+}
+
+/// Wall time per stage, seconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    pub scan: f64,
+    pub predict: f64,
+    pub filter: f64,
+    pub plan: f64,
+    pub execute: f64,
+}
+
+/// Grasps at each stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct GraspCounts {
+    pub cloud_points: usize,
+    pub predicted: usize,
+    pub too_wide: usize,
+    pub collision_free: usize,
+    pub after_nms: usize,
+    /// Grasps the planner rejected before the chosen one.
+    pub plan_rejected: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AttemptReport {
+    pub end: AttemptEnd,
+    /// The grasp executed, in GraspNet's convention.
+    pub chosen: Option<Grasp>,
+    /// The best grasp that reached the planner (the chosen one, or the first rejected).
+    pub best_candidate: Option<Grasp>,
+    pub counts: GraspCounts,
+    pub times: StageTimes,
+}
+
+fn seconds(since: Instant) -> f64 {
+    Duration::as_secs_f64(&since.elapsed())
+}
+
+/// Runs one attempt. `seed` picks the workspace sample.
+pub fn run_attempt(setup: &AttemptSetup, ports: &mut AttemptPorts, seed: u64) -> AttemptReport {
+    let mut report = AttemptReport {
+        end: AttemptEnd::Carried,
+        chosen: None,
+        best_candidate: None,
+        counts: GraspCounts::default(),
+        times: StageTimes::default(),
+    };
+    report.end = match attempt(setup, ports, seed, &mut report) {
+        Ok(end) | Err(end) => end,
+    };
+    report
+}
+
+fn attempt(
+    setup: &AttemptSetup,
+    ports: &mut AttemptPorts,
+    seed: u64,
+    report: &mut AttemptReport,
+) -> Result<AttemptEnd, AttemptEnd> {
+    let started = Instant::now();
+    let capture = ports.scanner.capture().map_err(|e| AttemptEnd::ScannerFailed { reason: e.to_string() })?;
+    let cloud = setup.workspace.crop(&capture.cloud, &setup.cell.bin, seed);
+    report.counts.cloud_points = cloud.len();
+    report.times.scan = seconds(started);
+
+    let started = Instant::now();
+    let observation = Observation { cloud: &cloud, viewpoint: capture.viewpoint };
+    let predicted =
+        ports.predictor.predict(&observation).map_err(|e| AttemptEnd::PredictorFailed { reason: e.to_string() })?;
+    report.counts.predicted = predicted.len();
+    report.times.predict = seconds(started);
+
+    // The gripper opens fully before every grasp: test the fingers where they will be.
+    let started = Instant::now();
+    let stroke = setup.cell.gripper.stroke;
+    let opened: Vec<Grasp> =
+        predicted.iter().filter(|g| g.width <= stroke).map(|g| Grasp { width: stroke, ..*g }).collect();
+    report.counts.too_wide = predicted.len() - opened.len();
+    let filter = CollisionFilter::new(&cloud, setup.gripper, &setup.cell.grasping.filter, Some(setup.cell));
+    let filtered = filter.filter(opened);
+    report.counts.collision_free = filtered.kept.len();
+    let mut candidates = nms(&filtered.kept, NMS_TRANSLATION, NMS_ROTATION_DEG);
+    candidates.truncate(setup.plan_tries);
+    report.counts.after_nms = candidates.len();
+    report.best_candidate = candidates.first().copied();
+    report.times.filter = seconds(started);
+    if candidates.is_empty() {
+        let reason = no_grasp_reason(report.counts, filtered.rejected.first().map(|(_, why)| why));
+        return Err(AttemptEnd::NoGrasp { predicted: predicted.len(), reason });
+    }
+
+    let started = Instant::now();
+    let current = ports.arm.configuration().map_err(|e| AttemptEnd::ExecutionFailed { reason: e.to_string() })?;
+    let tcp_poses: Vec<_> = candidates.iter().map(|g| g.tcp_pose(setup.fingertip_past_tcp)).collect();
+    let picked = setup.planner.plan_first(&tcp_poses, &current);
+    report.times.plan = seconds(started);
+    let picked = picked.map_err(|rejected| AttemptEnd::NoPlan {
+        tried: rejected.len(),
+        reason: rejected.first().map_or_else(|| "no grasp tried".into(), |(_, why)| why.to_string()),
+    })?;
+    report.counts.plan_rejected = picked.rejected.len();
+    report.chosen = Some(candidates[picked.index]);
+
+    let started = Instant::now();
+    let execution = execute_pick(ports.arm, ports.gripper, &picked.plan);
+    report.times.execute = seconds(started);
+    Ok(match execution {
+        Err(e @ (ExecuteError::Arm(_) | ExecuteError::Gripper(_))) => {
+            AttemptEnd::ExecutionFailed { reason: e.to_string() }
+        }
+        Ok(run) => end_of(&run),
+    })
+}
+
+fn end_of(run: &PickExecution) -> AttemptEnd {
+    if run.carried() {
+        AttemptEnd::Carried
+    } else if run.at_grasp.object == super::ports::ObjectStatus::Holding {
+        AttemptEnd::DroppedOnTheWay
+    } else {
+        AttemptEnd::EmptyGrasp
+    }
+}
+
+fn no_grasp_reason(counts: GraspCounts, first_rejection: Option<&Rejection>) -> String {
+    match (counts.predicted, counts.predicted - counts.too_wide, first_rejection) {
+        (0, ..) => format!("the predictor found no grasp in {} points", counts.cloud_points),
+        (n, 0, _) => format!("all {n} grasps are wider than the gripper's stroke"),
+        (_, n, Some(why)) => format!("all {n} grasps collide; the best: {why}"),
+        (_, n, None) => format!("none of {n} grasps is left"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+    use super::*;
+    use crate::cell::doubles::{GripperCall, RecordingArm, RecordingGripper};
+    use crate::cell::ports::{Capture, GripperState, ObjectStatus, ScannerError};
+    use crate::config::load_cell;
+    use crate::geometry::PointCloud;
+    use crate::grasp::predictor::{PredictError, RecordingPredictor};
+    use crate::robot::gripper_model::GripperGeometry;
+
+    /// A scanner that returns one fixed cloud, or fails.
+    struct FixedScanner(Result<Capture, ScannerError>);
+
+    impl Scanner for FixedScanner {
+        fn capture(&mut self) -> Result<Capture, ScannerError> {
+            self.0.clone()
+        }
+    }
+
+    struct Fixture {
+        cell: CellConfig,
+        planner: PickPlanner,
+        geometry: GripperGeometry,
+        home: [f64; 6],
+    }
+
+    impl Fixture {
+        fn new() -> Self {
+            let cell = load_cell(None).unwrap();
+            let planner = PickPlanner::new(&cell).unwrap();
+            let geometry = GripperGeometry::load(&cell.gripper.geometry).unwrap();
+            let home = cell.robot.home_deg.map(f64::to_radians);
+            Self { cell, planner, geometry, home }
+        }
+
+        fn setup(&self) -> AttemptSetup<'_> {
+            let tcp_z = self.cell.robot.flange_to_tcp.isometry().translation.z;
+            AttemptSetup {
+                cell: &self.cell,
+                planner: &self.planner,
+                gripper: JawGripper::from_geometry(&self.geometry, tcp_z),
+                fingertip_past_tcp: self.geometry.fingertip_past_tcp,
+                workspace: Workspace::default(),
+                plan_tries: 20,
+            }
+        }
+
+        /// A small cube of points on the bin floor at the bin centre, seen from the scanner.
+        fn capture(&self) -> Capture {
+            let centre = self.cell.bin.isometry() * Point3::new(0.0, 0.0, self.cell.bin.inner_box().0.z);
+            let points = (0..400)
+                .map(|i| {
+                    (centre + Vector3::new((i % 20) as f64 * 0.002 - 0.02, (i / 20) as f64 * 0.002 - 0.02, 0.04)).cast()
+                })
+                .collect();
+            let viewpoint = self.cell.scanner.isometry().translation.vector.into();
+            Capture { cloud: PointCloud::from_points(points), viewpoint }
+        }
+
+        /// A top-down grasp over the bin centre, `above` the floor.
+        fn grasp(&self, above: f64, score: f64) -> Grasp {
+            let at = self.cell.bin.isometry() * Point3::new(0.0, 0.0, self.cell.bin.inner_box().0.z + above);
+            let x = -Vector3::z();
+            let r = Rotation3::from_basis_unchecked(&[x, Vector3::y(), x.cross(&Vector3::y())]);
+            let pose = Isometry3::from_parts(Translation3::from(at.coords), UnitQuaternion::from_rotation_matrix(&r));
+            Grasp { pose, width: 0.05, height: 0.02, depth: 0.02, score, object: None }
+        }
+    }
+
+    fn holding() -> RecordingGripper {
+        RecordingGripper::closing_on(GripperState { opening: 0.04, object: ObjectStatus::Holding })
+    }
+
+    #[test]
+    fn an_attempt_plans_the_best_grasp_and_carries_what_the_gripper_holds() {
+        let f = Fixture::new();
+        // The best grasp puts its fingertips into the bin floor: filtered; the next is taken.
+        let predictor = RecordingPredictor::answering(vec![f.grasp(0.01, 0.9), f.grasp(0.04, 0.8)]);
+        let (mut arm, mut gripper) = (RecordingArm::at(f.home), holding());
+        let mut scanner = FixedScanner(Ok(f.capture()));
+        let mut ports =
+            AttemptPorts { scanner: &mut scanner, predictor: &predictor, arm: &mut arm, gripper: &mut gripper };
+        let report = run_attempt(&f.setup(), &mut ports, 1);
+        assert_eq!(report.end, AttemptEnd::Carried, "{report:?}");
+        assert_eq!(report.chosen.map(|g| g.score), Some(0.8));
+        assert_eq!(report.chosen.map(|g| g.width), Some(f.cell.gripper.stroke), "planned fully open");
+        assert_eq!((report.counts.predicted, report.counts.collision_free), (2, 1));
+        assert_eq!(gripper.calls, [GripperCall::Close, GripperCall::State, GripperCall::Open]);
+        assert_eq!(predictor.observations()[0].cloud.len(), 400, "the predictor saw the cropped cloud");
+    }
+
+    #[test]
+    fn every_failure_ends_the_attempt_with_its_reason() {
+        let f = Fixture::new();
+        let setup = f.setup();
+        let run =
+            |scanner: Result<Capture, ScannerError>, predictor: &RecordingPredictor, gripper: &mut RecordingGripper| {
+                let (mut scanner, mut arm) = (FixedScanner(scanner), RecordingArm::at(f.home));
+                run_attempt(&setup, &mut AttemptPorts { scanner: &mut scanner, predictor, arm: &mut arm, gripper }, 1)
+            };
+        let none = run(Ok(f.capture()), &RecordingPredictor::answering(vec![]), &mut holding());
+        assert!(matches!(&none.end, AttemptEnd::NoGrasp { predicted: 0, reason } if reason.contains("no grasp")));
+        let wide = RecordingPredictor::answering(vec![Grasp { width: 0.12, ..f.grasp(0.04, 0.5) }]);
+        let wide = run(Ok(f.capture()), &wide, &mut holding());
+        assert!(matches!(&wide.end, AttemptEnd::NoGrasp { reason, .. } if reason.contains("wider")), "{wide:?}");
+        let mut failing = RecordingPredictor::answering(vec![]);
+        failing.fail_with = Some(PredictError::EmptyCloud);
+        assert!(matches!(run(Ok(f.capture()), &failing, &mut holding()).end, AttemptEnd::PredictorFailed { .. }));
+        let fault = run(Err(ScannerError::Fault("no frame".into())), &failing, &mut holding());
+        assert!(matches!(&fault.end, AttemptEnd::ScannerFailed { reason } if reason.contains("no frame")));
+        // A grasp 2 m off the table cannot be reached.
+        let far = Grasp {
+            pose: Isometry3::translation(3.0, 0.0, 0.05) * f.grasp(0.04, 0.5).pose.rotation,
+            ..f.grasp(0.04, 0.5)
+        };
+        let far = run(Ok(f.capture()), &RecordingPredictor::answering(vec![far]), &mut holding());
+        assert!(matches!(&far.end, AttemptEnd::NoPlan { tried: 1, .. }), "{far:?}");
+        let mut empty = RecordingGripper::closing_on(GripperState { opening: 0.0, object: ObjectStatus::AtPosition });
+        let closed_on_nothing =
+            run(Ok(f.capture()), &RecordingPredictor::answering(vec![f.grasp(0.04, 0.5)]), &mut empty);
+        assert_eq!(closed_on_nothing.end, AttemptEnd::EmptyGrasp);
+    }
+}

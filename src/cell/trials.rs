@@ -1,0 +1,240 @@
+//! The pick-trial protocol: attempts on one scene until the bin is empty, the attempt budget
+//! is spent, or too many attempts failed in a row; the referee (the simulator's ground
+//! truth, or a person) says what each attempt removed. SR = successful attempts / attempts;
+//! CR = objects removed to the drop zone / objects at the start.
+
+use serde::{Deserialize, Serialize};
+
+use super::attempt::{AttemptEnd, AttemptPorts, AttemptReport, AttemptSetup, run_attempt};
+use crate::config::TrialsConfig;
+
+/// Object labels by where the objects are after an attempt.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Census {
+    pub in_bin: Vec<u32>,
+    pub in_drop_zone: Vec<u32>,
+    /// Neither: on the table, on the floor, hanging in the gripper.
+    pub elsewhere: Vec<u32>,
+}
+
+/// Who decides what an attempt achieved.
+pub trait Referee {
+    /// Where the objects are now.
+    fn census(&mut self) -> Census;
+    /// After an attempt: where the objects went; then those outside the bin are taken away
+    /// and the bin comes to rest.
+    fn clear_outside_bin(&mut self) -> Census;
+}
+
+/// The ports one scene runs on: an attempt's, and the referee.
+pub struct TrialPorts<'a> {
+    pub attempt: AttemptPorts<'a>,
+    pub referee: &'a mut dyn Referee,
+}
+
+/// Which scene run an attempt belongs to.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct RunKey {
+    /// Position in the campaign (scene sets in order, scenes in order, rounds in order).
+    pub index: usize,
+    pub set: String,
+    pub scene: String,
+    pub round: u32,
+    pub seed: u64,
+}
+
+/// One line of `attempts.jsonl`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AttemptRecord<'a> {
+    #[serde(flatten)]
+    pub run: &'a RunKey,
+    pub attempt: u32,
+    pub predictor: &'a str,
+    #[serde(flatten)]
+    pub report: &'a AttemptReport,
+    /// Ground truth: at least one object reached the drop zone.
+    pub success: bool,
+    /// Objects (library ids) that reached the drop zone, and that left the bin elsewhere.
+    pub removed: Vec<String>,
+    pub knocked_out: Vec<String>,
+    pub left_in_bin: usize,
+}
+
+/// Why a scene's trial ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrialEnd {
+    BinEmpty,
+    AttemptBudget,
+    ConsecutiveFailures,
+    /// The scanner, arm or gripper faulted: the cell stops safely rather than go on.
+    CellFault,
+}
+
+/// One line of `scenes.jsonl`: a finished scene run, with counts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneResult {
+    #[serde(flatten)]
+    pub run: RunKey,
+    pub predictor: String,
+    pub objects: usize,
+    pub attempts: u32,
+    pub successes: u32,
+    /// Objects removed to the drop zone.
+    pub removed: usize,
+    /// Objects that left the bin anywhere else.
+    pub knocked_out: usize,
+    pub ended_by: TrialEnd,
+}
+
+impl SceneResult {
+    pub fn success_rate(&self) -> f64 {
+        if self.attempts == 0 { 0.0 } else { f64::from(self.successes) / f64::from(self.attempts) }
+    }
+
+    pub fn completion_rate(&self) -> f64 {
+        if self.objects == 0 { 1.0 } else { self.removed as f64 / self.objects as f64 }
+    }
+}
+
+/// Seed of attempt `attempt` of a run: its workspace sample.
+fn attempt_seed(run: &RunKey, attempt: u32) -> u64 {
+    run.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (u64::from(run.round) << 32) ^ u64::from(attempt)
+}
+
+/// Runs the protocol on one scene. `ids` names object labels for the log; `log` gets every
+/// attempt as it ends (an error there stops the scene: the log must not lose attempts).
+pub fn run_scene<E>(
+    setup: &AttemptSetup,
+    protocol: &TrialsConfig,
+    run: &RunKey,
+    mut ports: TrialPorts,
+    ids: &dyn Fn(u32) -> String,
+    mut log: impl FnMut(&AttemptRecord) -> Result<(), E>,
+) -> Result<SceneResult, E> {
+    let start = ports.referee.census();
+    let mut result = SceneResult {
+        run: run.clone(),
+        predictor: ports.attempt.predictor.name().to_string(),
+        objects: start.in_bin.len(),
+        attempts: 0,
+        successes: 0,
+        removed: 0,
+        knocked_out: 0,
+        ended_by: TrialEnd::BinEmpty,
+    };
+    let mut in_bin = start.in_bin.len();
+    let mut failures_in_a_row = 0;
+    while in_bin > 0 {
+        if result.attempts >= protocol.max_attempts {
+            result.ended_by = TrialEnd::AttemptBudget;
+            break;
+        }
+        if protocol.max_consecutive_failures > 0 && failures_in_a_row >= protocol.max_consecutive_failures {
+            result.ended_by = TrialEnd::ConsecutiveFailures;
+            break;
+        }
+        let seed = attempt_seed(run, result.attempts);
+        let report = run_attempt(setup, &mut ports.attempt, seed);
+        let after = ports.referee.clear_outside_bin();
+        let success = !after.in_drop_zone.is_empty();
+        let record = AttemptRecord {
+            run,
+            attempt: result.attempts,
+            predictor: &result.predictor,
+            report: &report,
+            success,
+            removed: after.in_drop_zone.iter().map(|&l| ids(l)).collect(),
+            knocked_out: after.elsewhere.iter().map(|&l| ids(l)).collect(),
+            left_in_bin: after.in_bin.len(),
+        };
+        log(&record)?;
+        result.attempts += 1;
+        result.successes += u32::from(success);
+        result.removed += after.in_drop_zone.len();
+        result.knocked_out += after.elsewhere.len();
+        failures_in_a_row = if success { 0 } else { failures_in_a_row + 1 };
+        in_bin = after.in_bin.len();
+        if matches!(report.end, AttemptEnd::ScannerFailed { .. } | AttemptEnd::ExecutionFailed { .. }) {
+            tracing::warn!(scene = %run.scene, end = ?report.end, "the cell faulted: the scene stops here");
+            result.ended_by = TrialEnd::CellFault;
+            break;
+        }
+    }
+    Ok(result)
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Point3;
+
+    use super::*;
+    use crate::cell::doubles::{RecordingArm, RecordingGripper};
+    use crate::cell::ports::{Capture, GripperState, ObjectStatus, Scanner, ScannerError};
+    use crate::cell::workspace::Workspace;
+    use crate::config::{CellConfig, load_cell};
+    use crate::geometry::PointCloud;
+    use crate::grasp::gripper::JawGripper;
+    use crate::grasp::predictor::RecordingPredictor;
+    use crate::robot::plan::PickPlanner;
+
+    /// Two objects that never leave the bin.
+    struct Stubborn;
+
+    impl Referee for Stubborn {
+        fn census(&mut self) -> Census {
+            Census { in_bin: vec![1, 2], ..Census::default() }
+        }
+        fn clear_outside_bin(&mut self) -> Census {
+            self.census()
+        }
+    }
+
+    struct Scripted(Result<(), ScannerError>);
+
+    impl Scanner for Scripted {
+        fn capture(&mut self) -> Result<Capture, ScannerError> {
+            self.0.clone()?;
+            let cloud = PointCloud::from_points(vec![Point3::new(0.5, 0.0, 0.05); 10]);
+            Ok(Capture { cloud, viewpoint: Point3::new(0.5, 0.0, 1.0) })
+        }
+    }
+
+    fn run_with(cell: &CellConfig, protocol: TrialsConfig, scanner: Result<(), ScannerError>) -> (SceneResult, usize) {
+        let planner = PickPlanner::new(cell).unwrap();
+        let setup = AttemptSetup {
+            cell,
+            planner: &planner,
+            gripper: JawGripper::graspnet(),
+            fingertip_past_tcp: 0.01,
+            workspace: Workspace::default(),
+            plan_tries: 5,
+        };
+        let key = RunKey { index: 0, set: "s".into(), scene: "x".into(), round: 0, seed: 1 };
+        let predictor = RecordingPredictor::answering(vec![]);
+        let mut gripper = RecordingGripper::closing_on(GripperState { opening: 0.0, object: ObjectStatus::AtPosition });
+        let (mut scanner, mut arm) = (Scripted(scanner), RecordingArm::at([0.0; 6]));
+        let attempt =
+            AttemptPorts { scanner: &mut scanner, predictor: &predictor, arm: &mut arm, gripper: &mut gripper };
+        let ports = TrialPorts { attempt, referee: &mut Stubborn };
+        let mut lines = 0;
+        let result = run_scene(&setup, &protocol, &key, ports, &|l| l.to_string(), |_| {
+            lines += 1;
+            Ok::<(), ()>(())
+        });
+        (result.unwrap(), lines)
+    }
+
+    #[test]
+    fn scenes_end_by_budget_by_failures_in_a_row_or_by_a_fault() {
+        let cell = load_cell(None).unwrap();
+        let (r, lines) = run_with(&cell, cell.trials, Ok(()));
+        assert_eq!((r.attempts, lines, r.ended_by, r.objects), (7, 7, TrialEnd::AttemptBudget, 2));
+        assert_eq!((r.success_rate(), r.completion_rate()), (0.0, 0.0));
+        let vgn = TrialsConfig { max_consecutive_failures: 2, ..cell.trials };
+        let (r, _) = run_with(&cell, vgn, Ok(()));
+        assert_eq!((r.attempts, r.ended_by), (2, TrialEnd::ConsecutiveFailures));
+        let (r, lines) = run_with(&cell, cell.trials, Err(ScannerError::Fault("no frame".into())));
+        assert_eq!((r.attempts, lines, r.ended_by), (1, 1, TrialEnd::CellFault));
+    }
+}

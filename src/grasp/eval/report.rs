@@ -1,0 +1,166 @@
+//! What `binpick eval` writes: one record per scene (JSON lines), the Table I style rows
+//! (seen / similar / novel) averaged over every view of the scenes of that split, and the
+//! table as Markdown and JSON.
+
+use serde::{Deserialize, Serialize};
+
+use super::metrics::{SplitRow, TableSum};
+use super::{EvalConfig, SceneResult};
+
+/// The splits as rows, in the paper's order; scenes mixing splits get a `mixed` row.
+pub const SPLITS: [&str; 3] = ["seen", "similar", "novel"];
+pub const MIXED: &str = "mixed";
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObjectRecord {
+    pub label: u32,
+    pub id: String,
+    pub split: String,
+}
+
+/// One captured view of a scene, predicted and evaluated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViewRecord {
+    pub capture: u64,
+    pub points: usize,
+    pub predict_ms: f64,
+    /// The predictor failed on this view: it counts as a view without grasps (AP 0).
+    pub predict_error: Option<String>,
+    pub result: SceneResult,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneRecord {
+    pub set: String,
+    pub scene: String,
+    pub seed: u64,
+    /// The split of all its objects, or `mixed`.
+    pub split: String,
+    pub objects: Vec<ObjectRecord>,
+    pub views: Vec<ViewRecord>,
+    /// The scene could not be generated, restored or scanned: it is left out of the table.
+    pub error: Option<String>,
+}
+
+/// The whole report, as `table.json` holds it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalReport {
+    pub predictor: String,
+    pub scene_sets: Vec<String>,
+    pub rows: Vec<SplitRow>,
+    pub failed_scenes: Vec<String>,
+    pub predict_errors: usize,
+    pub config: EvalConfig,
+}
+
+/// The split a scene's objects share, or [`MIXED`] (also for a scene with no objects).
+pub fn scene_split(objects: &[ObjectRecord]) -> String {
+    match objects.first() {
+        Some(first) if objects.iter().all(|o| o.split == first.split) => first.split.clone(),
+        _ => MIXED.into(),
+    }
+}
+
+/// Rows for seen, similar and novel (always, empty ones without figures) and `mixed` when
+/// any scene mixes splits: every view of every scene of the split weighs the same.
+pub fn split_rows(records: &[SceneRecord], levels: &[f64]) -> Vec<SplitRow> {
+    let mut names: Vec<&str> = SPLITS.to_vec();
+    if records.iter().any(|r| r.error.is_none() && r.split == MIXED) {
+        names.push(MIXED);
+    }
+    names
+        .into_iter()
+        .map(|name| {
+            let mut sum = TableSum::default();
+            let mut scenes = 0;
+            for r in records.iter().filter(|r| r.error.is_none() && r.split == name) {
+                scenes += 1;
+                for v in &r.views {
+                    sum.add(&v.result.precision);
+                }
+            }
+            SplitRow { split: name.into(), scenes, views: sum.count, summary: sum.summary(levels) }
+        })
+        .collect()
+}
+
+/// The rows as a Markdown table in percent, as the paper's Table I.
+pub fn markdown(report: &EvalReport) -> String {
+    let mut s = format!(
+        "# AP evaluation (graspnetAPI protocol)\n\npredictor `{}`, scene sets: {}\n\n",
+        report.predictor,
+        report.scene_sets.join(", ")
+    );
+    s.push_str("| split | scenes | views | AP | AP_0.8 | AP_0.4 |\n|---|---:|---:|---:|---:|---:|\n");
+    let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2}", 100.0 * v));
+    for row in &report.rows {
+        let s_ = row.summary.as_ref();
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            row.split,
+            row.scenes,
+            row.views,
+            pct(s_.map(|x| x.ap)),
+            pct(s_.and_then(|x| x.ap_08)),
+            pct(s_.and_then(|x| x.ap_04)),
+        ));
+    }
+    if !report.failed_scenes.is_empty() {
+        s.push_str(&format!("\nLeft out (could not be built or scanned): {}\n", report.failed_scenes.join(", ")));
+    }
+    if report.predict_errors > 0 {
+        s.push_str(&format!("\n{} views failed in the predictor and count as AP 0.\n", report.predict_errors));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grasp::eval::metrics::{ApSummary, precision_table};
+
+    fn record(split: &str, scores: &[f64]) -> SceneRecord {
+        let levels = EvalConfig::default().friction;
+        let precision = precision_table(scores, &levels, 50);
+        let summary = ApSummary::from_table(&precision, &levels);
+        let result = SceneResult { input: 0, non_finite: 0, after_nms: 0, outcomes: Vec::new(), precision, summary };
+        SceneRecord {
+            set: "s".into(),
+            scene: "x".into(),
+            seed: 0,
+            split: split.into(),
+            objects: Vec::new(),
+            views: vec![ViewRecord { capture: 0, points: 0, predict_ms: 0.0, predict_error: None, result }],
+            error: None,
+        }
+    }
+
+    #[test]
+    fn rows_average_the_views_of_their_split_only() {
+        let levels = EvalConfig::default().friction;
+        let records = [record("novel", &[0.2; 50]), record("novel", &[]), record("seen", &[-1.0; 50])];
+        let rows = split_rows(&records, &levels);
+        assert_eq!(rows.iter().map(|r| r.split.as_str()).collect::<Vec<_>>(), SPLITS);
+        let novel = rows[2].summary.as_ref().unwrap();
+        assert!((novel.ap - 0.5).abs() < 1e-12, "one perfect, one empty view: {}", novel.ap);
+        assert_eq!((rows[2].scenes, rows[0].summary.as_ref().unwrap().ap), (2, 0.0));
+        assert!(rows[1].summary.is_none());
+        let report = EvalReport {
+            predictor: "p".into(),
+            scene_sets: vec!["s".into()],
+            rows,
+            failed_scenes: vec!["bad".into()],
+            predict_errors: 0,
+            config: EvalConfig::default(),
+        };
+        let md = markdown(&report);
+        assert!(md.contains("| novel | 2 | 2 | 50.00 | 50.00 | 50.00 |") && md.contains("bad"), "{md}");
+    }
+
+    #[test]
+    fn a_scene_split_is_its_objects_split_or_mixed() {
+        let o = |split: &str| ObjectRecord { label: 1, id: "a".into(), split: split.into() };
+        assert_eq!(scene_split(&[o("novel"), o("novel")]), "novel");
+        assert_eq!(scene_split(&[o("novel"), o("seen")]), MIXED);
+    }
+}

@@ -1,0 +1,359 @@
+//! `binpick eval`: for every scene of the given scene sets, generate (or restore) it, capture
+//! clouds with the simulated scanner, predict, and evaluate with graspnetAPI's protocol;
+//! scenes run in parallel. Writes `scenes.jsonl`, `table.md`, `table.json` and the predicted
+//! grasps as graspnetAPI `.npy` dumps (`grasps/<set>/<scene>/<capture>.npy`), which
+//! `--grasps` reads back.
+
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
+
+use super::oracle::oracle_grasps;
+use super::report::{EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows};
+use super::{EvalConfig, EvalError, EvalObject, ObjectEvalModel, SceneModel, bin_points, evaluate_scene};
+use crate::assets::ObjectLibrary;
+use crate::config::{self, CellConfig, ConfigError};
+use crate::files::{WriteError, write_atomically};
+use crate::grasp::annotate::scene::{SceneLabelOptions, SceneLabels, SceneObject};
+use crate::grasp::annotate::{AnnotateError, LabelParams, ObjectLabels, load_or_annotate, scene_grasps};
+use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
+use crate::grasp::predictor::{GraspPredictor, Observation};
+use crate::grasp::{Grasp, read_npy, write_npy};
+use crate::scene::{Scene, SceneSet, SceneSpec, SceneState};
+use crate::sim::SimScanner;
+
+/// Grasps per object the oracle constructs.
+const ORACLE_PER_OBJECT: usize = 20;
+
+/// Which grasps are evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PredictorChoice {
+    /// The antipodal baseline sampler on the scanned cloud (`grasp::baseline`).
+    Baseline,
+    /// Grasps built from the true object models and poses: the protocol's ceiling check, not a predictor.
+    Oracle,
+    /// The scene's ground-truth labels (`grasp::annotate`, one grasp per annotated point;
+    /// objects missing from the label cache are annotated first, which takes a while).
+    GroundTruth,
+}
+
+/// Command-line options of `binpick eval`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct EvalOptions {
+    /// Scene set YAML; repeat for several (e.g. seen, similar, novel).
+    #[arg(long, required = true)]
+    pub scenes: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value_t = PredictorChoice::Baseline)]
+    pub predictor: PredictorChoice,
+    /// Evaluate dumped grasps instead of predicting: `<DIR>/<set>/<scene>/<capture>.npy`
+    /// (graspnetAPI's 17-float rows, as this command writes them under `--out`/grasps).
+    #[arg(long)]
+    pub grasps: Option<PathBuf>,
+    /// Cell config (default: the embedded config/sim.yaml).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    #[arg(long, default_value = "out/eval")]
+    pub out: PathBuf,
+    /// Evaluate only the first N scenes of each set.
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Folder of settled scenes (`binpick scene --all --out DIR`): `<DIR>/<scene>.yaml` is
+    /// restored instead of generated when it exists.
+    #[arg(long)]
+    pub saved: Option<PathBuf>,
+    /// Captures (views) per scene, each with its own scanner noise (graspnetAPI: 256 views).
+    #[arg(long, default_value_t = 1)]
+    pub captures: u64,
+    /// Voxel of the object model points, metres (graspnetAPI: 0.008).
+    #[arg(long, default_value_t = 0.008)]
+    pub model_voxel: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EvalRunError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Asset(#[from] crate::assets::AssetError),
+    #[error(transparent)]
+    Eval(#[from] EvalError),
+    #[error(transparent)]
+    Baseline(#[from] BadBaselineConfig),
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    #[error(transparent)]
+    Annotate(#[from] AnnotateError),
+    #[error("--{option} {value}: {reason}")]
+    BadOption { option: &'static str, value: String, reason: &'static str },
+    #[error("no scenes to evaluate in {0}")]
+    NoScenes(String),
+}
+
+enum Source {
+    Predictor(Box<dyn GraspPredictor>),
+    Oracle,
+    GroundTruth(LabelParams),
+    Dumped(PathBuf),
+}
+
+impl Source {
+    fn name(&self) -> String {
+        match self {
+            Source::Predictor(p) => p.name().to_string(),
+            Source::Oracle => "oracle".into(),
+            Source::GroundTruth(_) => "ground truth".into(),
+            Source::Dumped(dir) => format!("dumped grasps from {}", dir.display()),
+        }
+    }
+}
+
+/// What every scene's evaluation shares.
+struct Context<'a> {
+    cell: &'a CellConfig,
+    library: &'a ObjectLibrary,
+    scanner: SimScanner,
+    config: EvalConfig,
+    environment: Vec<Point3<f64>>,
+    models: Mutex<HashMap<String, Arc<ObjectEvalModel>>>,
+    labels: Mutex<HashMap<String, Arc<ObjectLabels>>>,
+    source: Source,
+    options: &'a EvalOptions,
+}
+
+/// Runs the whole evaluation and writes its files; the report is also returned.
+pub fn run(options: &EvalOptions) -> Result<EvalReport, EvalRunError> {
+    let cell = config::load_cell(options.config.as_deref())?;
+    let library = ObjectLibrary::load(&cell.objects)?;
+    let source = match (&options.grasps, options.predictor) {
+        (Some(dir), _) => Source::Dumped(dir.clone()),
+        (None, PredictorChoice::Oracle) => Source::Oracle,
+        (None, PredictorChoice::GroundTruth) => {
+            Source::GroundTruth(LabelParams::from_config(&cell.grasping.annotation)?)
+        }
+        (None, PredictorChoice::Baseline) => {
+            Source::Predictor(Box::new(BaselinePredictor::new(BaselineConfig::default())?))
+        }
+    };
+    run_with(options, &cell, &library, source)
+}
+
+/// [`run`] with any predictor (tests hand in doubles).
+pub fn run_with_predictor(
+    options: &EvalOptions,
+    cell: &CellConfig,
+    library: &ObjectLibrary,
+    predictor: Box<dyn GraspPredictor>,
+) -> Result<EvalReport, EvalRunError> {
+    run_with(options, cell, library, Source::Predictor(predictor))
+}
+
+fn run_with(
+    options: &EvalOptions,
+    cell: &CellConfig,
+    library: &ObjectLibrary,
+    source: Source,
+) -> Result<EvalReport, EvalRunError> {
+    if options.captures == 0 || options.captures > 256 {
+        return Err(EvalRunError::BadOption {
+            option: "captures",
+            value: options.captures.to_string(),
+            reason: "must be 1..=256",
+        });
+    }
+    let config = EvalConfig { model_voxel: options.model_voxel, ..EvalConfig::from_cell(cell) };
+    config.validate().map_err(EvalError::Config)?;
+    let mut jobs: Vec<(String, SceneSpec)> = Vec::new();
+    let mut set_names = Vec::new();
+    for path in &options.scenes {
+        let set = SceneSet::load(path)?;
+        let specs = set.expand(cell.seeds.scenes);
+        let take = options.limit.unwrap_or(specs.len());
+        jobs.extend(specs.into_iter().take(take).map(|s| (set.name.clone(), s)));
+        set_names.push(set.name);
+    }
+    if jobs.is_empty() {
+        let sets = options.scenes.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ");
+        return Err(EvalRunError::NoScenes(sets));
+    }
+    std::fs::create_dir_all(&options.out).map_err(|error| WriteError { path: options.out.clone(), error })?;
+    let ctx = Context {
+        cell,
+        library,
+        scanner: SimScanner::new(cell),
+        environment: bin_points(&cell.bin, config.environment_spacing),
+        config,
+        models: Mutex::new(HashMap::new()),
+        labels: Mutex::new(HashMap::new()),
+        source,
+        options,
+    };
+    let bar = ProgressBar::new(jobs.len() as u64).with_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} scenes {elapsed} (eta {eta}) {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let records: Vec<SceneRecord> = jobs
+        .par_iter()
+        .map(|(set, spec)| {
+            let record = evaluate_spec(&ctx, set, spec);
+            bar.set_message(spec.name.clone());
+            bar.inc(1);
+            record
+        })
+        .collect();
+    bar.finish_and_clear();
+    for r in records.iter().filter(|r| r.error.is_some()) {
+        tracing::warn!(scene = %r.scene, error = r.error.as_deref().unwrap_or_default(), "scene left out");
+    }
+    let predict_errors = records.iter().flat_map(|r| &r.views).filter(|v| v.predict_error.is_some()).count();
+    let report = EvalReport {
+        predictor: ctx.source.name(),
+        scene_sets: set_names,
+        rows: split_rows(&records, &ctx.config.friction),
+        failed_scenes: records.iter().filter(|r| r.error.is_some()).map(|r| format!("{}/{}", r.set, r.scene)).collect(),
+        predict_errors,
+        config: ctx.config.clone(),
+    };
+    let out = &options.out;
+    write_atomically(&out.join("scenes.jsonl"), |w| {
+        for r in &records {
+            serde_json::to_writer(&mut *w, r).map_err(std::io::Error::other)?;
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })?;
+    write_atomically(&out.join("table.md"), |w| w.write_all(markdown(&report).as_bytes()))?;
+    write_atomically(&out.join("table.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, &report).map_err(std::io::Error::other)
+    })?;
+    Ok(report)
+}
+
+/// The grasp dump of one view: `<root>/<set>/<scene>/<capture>.npy`.
+fn dump_path(root: &Path, set: &str, scene: &str, capture: u64) -> PathBuf {
+    root.join(set).join(scene).join(format!("{capture:04}.npy"))
+}
+
+/// One scene, every capture; failures end up in the record, never as a panic.
+fn evaluate_spec(ctx: &Context, set: &str, spec: &SceneSpec) -> SceneRecord {
+    let mut record = SceneRecord {
+        set: set.into(),
+        scene: spec.name.clone(),
+        seed: spec.seed.unwrap_or(ctx.cell.seeds.scenes),
+        split: String::new(),
+        objects: Vec::new(),
+        views: Vec::new(),
+        error: None,
+    };
+    if let Err(e) = fill_record(ctx, spec, &mut record) {
+        record.error = Some(e);
+    }
+    record
+}
+
+fn load_scene(ctx: &Context, spec: &SceneSpec) -> Result<Scene, String> {
+    let saved = ctx.options.saved.as_ref().map(|d| d.join(format!("{}.yaml", spec.name))).filter(|p| p.exists());
+    match saved {
+        Some(path) => {
+            let state: SceneState = config::load(&path).map_err(|e| e.to_string())?;
+            Scene::restore(ctx.cell, ctx.library, state).map_err(|e| e.to_string())
+        }
+        None => crate::scene::generate(ctx.cell, ctx.library, spec).map_err(|e| e.to_string()),
+    }
+}
+
+fn eval_model(ctx: &Context, id: &str, mesh: &crate::geometry::TriMesh) -> Result<Arc<ObjectEvalModel>, String> {
+    let cached = ctx.models.lock().unwrap_or_else(|e| e.into_inner()).get(id).cloned();
+    if let Some(model) = cached {
+        return Ok(model);
+    }
+    // Built outside the lock: two threads may build the same model once each, harmlessly.
+    let model = Arc::new(ObjectEvalModel::new(id, mesh, ctx.config.model_voxel).map_err(|e| e.to_string())?);
+    ctx.models.lock().unwrap_or_else(|e| e.into_inner()).insert(id.into(), model.clone());
+    Ok(model)
+}
+
+fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Result<(), String> {
+    let scene = load_scene(ctx, spec)?;
+    record.seed = scene.state.seed;
+    let scan_objects = scene.scan_objects().map_err(|e| e.to_string())?;
+    let mut objects = Vec::with_capacity(scan_objects.len());
+    for so in &scan_objects {
+        let info = &scene.models[&so.label].info;
+        objects.push(EvalObject { label: so.label, pose: so.pose, model: eval_model(ctx, &info.id, so.mesh)? });
+        record.objects.push(ObjectRecord { label: so.label, id: info.id.clone(), split: info.split.to_string() });
+    }
+    record.split = scene_split(&record.objects);
+    let model = SceneModel::new(&objects, ctx.environment.clone());
+    let viewpoint = Point3::from(ctx.cell.scanner.isometry().translation.vector);
+    let up = (viewpoint - ctx.cell.bin.isometry() * Point3::origin()).try_normalize(1e-9).unwrap_or_else(Vector3::z);
+    // Ground truth depends on the scene only, not on the capture.
+    let truth = match &ctx.source {
+        Source::GroundTruth(params) => Some(ground_truth(ctx, params, &scene, &scan_objects)),
+        _ => None,
+    };
+    for capture in 0..ctx.options.captures {
+        let cloud =
+            ctx.scanner.capture(&scan_objects, scene.capture_seed(ctx.cell, capture)).map_err(|e| e.to_string())?;
+        let started = Instant::now();
+        let predicted: Result<Vec<Grasp>, String> = match &ctx.source {
+            Source::Predictor(p) => p.predict(&Observation { cloud: &cloud, viewpoint }).map_err(|e| e.to_string()),
+            Source::Oracle => {
+                Ok(oracle_grasps(&model, &objects, &ctx.config, ORACLE_PER_OBJECT, &up, record.seed ^ capture))
+            }
+            Source::GroundTruth(_) => truth.clone().unwrap_or_else(|| Ok(Vec::new())),
+            Source::Dumped(dir) => {
+                read_npy(&dump_path(dir, &record.set, &record.scene, capture)).map_err(|e| e.to_string())
+            }
+        };
+        let predict_ms = started.elapsed().as_secs_f64() * 1e3;
+        let (grasps, predict_error) = match predicted {
+            Ok(g) => (g, None),
+            Err(e) => (Vec::new(), Some(e)),
+        };
+        if !matches!(ctx.source, Source::Dumped(_)) && predict_error.is_none() {
+            let path = dump_path(&ctx.options.out.join("grasps"), &record.set, &record.scene, capture);
+            let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).map_err(|e| e.to_string());
+            written.and_then(|()| write_npy(&path, &grasps).map_err(|e| e.to_string()))?;
+        }
+        let result = evaluate_scene(&model, &objects, &grasps, &ctx.config).map_err(|e| e.to_string())?;
+        if result.non_finite > 0 {
+            tracing::warn!(scene = %record.scene, capture, count = result.non_finite, "non-finite grasps dropped");
+        }
+        record.views.push(ViewRecord { capture, points: cloud.len(), predict_ms, predict_error, result });
+    }
+    Ok(())
+}
+
+/// One ground-truth grasp per annotated grasp point of every object, collision-checked in the scene.
+fn ground_truth(
+    ctx: &Context,
+    params: &LabelParams,
+    scene: &Scene,
+    scan_objects: &[crate::sim::ScanObject],
+) -> Result<Vec<Grasp>, String> {
+    let mut objects = Vec::with_capacity(scan_objects.len());
+    for so in scan_objects {
+        let id = &scene.models[&so.label].info.id;
+        let cached = ctx.labels.lock().unwrap_or_else(|e| e.into_inner()).get(id).cloned();
+        let labels = match cached {
+            Some(l) => l,
+            None => {
+                let dir = &ctx.cell.grasping.annotation.cache;
+                let (l, _) = load_or_annotate(dir, id, so.mesh, params, None).map_err(|e| e.to_string())?;
+                let l = Arc::new(l);
+                ctx.labels.lock().unwrap_or_else(|e| e.into_inner()).insert(id.clone(), l.clone());
+                l
+            }
+        };
+        objects.push(SceneObject { label: so.label, id: id.clone(), mesh: so.mesh, pose: so.pose, labels });
+    }
+    let options = SceneLabelOptions::new(ctx.config.gripper);
+    let labels = SceneLabels::new(objects, Some(&ctx.cell.bin), options).map_err(|e| e.to_string())?;
+    Ok(scene_grasps(&labels, 1))
+}

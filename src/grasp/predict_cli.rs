@@ -1,0 +1,250 @@
+//! `binpick predict`: a PLY cloud in, grasps out. Reads the cloud, crops it to the cell's
+//! bin, runs a predictor, drops grasps that collide (gripper fully open, as it comes down)
+//! with the cloud or the cell, applies NMS, keeps the best N and writes them as JSON (or
+//! `.npy`) with a picture.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use nalgebra::Point3;
+
+use super::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
+use super::collision::CollisionFilter;
+use super::picture::render_grasps_png;
+use super::predictor::{Observation, PredictError};
+use super::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
+use crate::geometry::ply::{Unit, read_cloud};
+
+/// Which predictor `binpick predict` runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum PredictorKind {
+    /// The antipodal sampler (`grasp::baseline`).
+    #[default]
+    Baseline,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct PredictOptions {
+    /// PLY point cloud in the cell's base frame (`binpick scan` writes one).
+    pub cloud: PathBuf,
+    #[arg(long, value_enum, default_value_t)]
+    pub predictor: PredictorKind,
+    /// Grasps file: JSON, or graspnetAPI's (N, 17) array when it ends in `.npy`
+    /// (default: the cloud's path with `.grasps.json`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Picture of the cloud with the kept grasps (default: the output's path with `.png`).
+    #[arg(long)]
+    pub picture: Option<PathBuf>,
+    /// Grasps kept after filtering and NMS, best first.
+    #[arg(long, default_value_t = 50)]
+    pub top: usize,
+    /// Cell config (default: the embedded config/sim.yaml): bin, scanner pose, collision filter.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Length unit of the PLY coordinates.
+    #[arg(long, value_enum, default_value_t)]
+    pub unit: Unit,
+    /// Sensor origin in the cloud's frame: x y z, metres (default: the config's scanner).
+    #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
+    pub viewpoint: Option<Vec<f64>>,
+    /// Seed of the predictor's sampling.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Keep the whole cloud instead of cropping it to the bin (and 0.1 m above its rim).
+    #[arg(long)]
+    pub no_crop: bool,
+    /// Skip the collision filter.
+    #[arg(long)]
+    pub no_filter: bool,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum PredictCliError {
+    #[error(transparent)]
+    Cloud(#[from] crate::geometry::ply::PlyError),
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    #[error("{path}: {error}")]
+    Predict { path: PathBuf, error: PredictError },
+    #[error(
+        "{path}: no points left after cropping to the bin (of {points}); pass --no-crop for clouds of other scenes"
+    )]
+    EmptyCrop { path: PathBuf, points: usize },
+    #[error("--top must be 1 or more")]
+    ZeroTop,
+    #[error(transparent)]
+    Write(#[from] super::GraspError),
+    #[error(transparent)]
+    Picture(#[from] super::picture::PictureError),
+    #[error("creating {path}: {error}")]
+    CreateDir { path: PathBuf, error: std::io::Error },
+}
+
+/// What `binpick predict` did, for the terminal.
+#[derive(Debug, Clone)]
+pub struct PredictSummary {
+    pub predictor: String,
+    pub points: usize,
+    pub cropped: usize,
+    pub sampling: Option<SamplingStats>,
+    pub predicted: usize,
+    pub collision_free: Option<usize>,
+    /// The most common rejection reasons with their counts.
+    pub rejections: Vec<(String, usize)>,
+    pub after_nms: usize,
+    pub kept: Vec<Grasp>,
+    pub predict_time: Duration,
+    pub filter_time: Duration,
+    pub total_time: Duration,
+    pub written: Vec<PathBuf>,
+}
+
+impl fmt::Display for PredictSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{} points, {} after cropping to the bin", self.points, self.cropped)?;
+        if let Some(s) = &self.sampling {
+            writeln!(
+                f,
+                "{}: {} voxels, {} antipodal pairs from {} seeds, {} edge grasps from {} seeds",
+                self.predictor, s.downsampled, s.pairs, s.seeds, s.edge_grasps, s.edge_seeds
+            )?;
+        }
+        writeln!(f, "{} grasps sampled in {:.1} ms", self.predicted, self.predict_time.as_secs_f64() * 1e3)?;
+        match self.collision_free {
+            Some(free) => {
+                writeln!(f, "{free} collision-free in {:.1} ms", self.filter_time.as_secs_f64() * 1e3)?;
+                for (why, n) in &self.rejections {
+                    writeln!(f, "  {n:>6} rejected: {why}")?;
+                }
+            }
+            None => writeln!(f, "collision filter skipped")?,
+        }
+        writeln!(f, "{} after NMS, {} kept", self.after_nms, self.kept.len())?;
+        if let Some(best) = self.kept.first() {
+            let t = best.pose.translation.vector;
+            writeln!(
+                f,
+                "best: score {:.3} at ({:.3}, {:.3}, {:.3}) width {:.1} mm depth {:.1} mm",
+                best.score,
+                t.x,
+                t.y,
+                t.z,
+                best.width * 1e3,
+                best.depth * 1e3
+            )?;
+        }
+        for path in &self.written {
+            writeln!(f, "wrote {}", path.display())?;
+        }
+        write!(f, "total {:.1} ms", self.total_time.as_secs_f64() * 1e3)
+    }
+}
+
+/// Rejection reasons without their counts, so equal causes group ("the palm hits the bin").
+fn reason_key(why: &super::collision::Rejection) -> String {
+    use super::collision::Rejection;
+    match why {
+        Rejection::Cloud { part, .. } => format!("cloud points in the {}", part.name()),
+        other => other.to_string(),
+    }
+}
+
+pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> {
+    let started = Instant::now();
+    if options.top == 0 {
+        return Err(PredictCliError::ZeroTop);
+    }
+    let cell = crate::config::load_cell(options.config.as_deref())?;
+    let mut cloud = read_cloud(&options.cloud, options.unit)?;
+    let points = cloud.len();
+    if !options.no_crop {
+        let copy = cloud.points.clone();
+        cloud.retain_indices(|i| cell.bin.contains(&copy[i].cast(), 0.0, 0.1));
+        if cloud.is_empty() && points > 0 {
+            return Err(PredictCliError::EmptyCrop { path: options.cloud.clone(), points });
+        }
+    }
+    let viewpoint = match &options.viewpoint {
+        Some(v) => Point3::new(v[0], v[1], v[2]),
+        None => Point3::from(cell.scanner.isometry().translation.vector),
+    };
+    let observation = Observation { cloud: &cloud, viewpoint };
+    let predict_error = |error| PredictCliError::Predict { path: options.cloud.clone(), error };
+    let t = Instant::now();
+    let (name, grasps, sampling) = match options.predictor {
+        PredictorKind::Baseline => {
+            let config = BaselineConfig { seed: options.seed, ..Default::default() };
+            let predictor = BaselinePredictor::new(config).expect("the default baseline config is valid");
+            let (candidates, stats) = predictor.sample(&observation).map_err(predict_error)?;
+            ("baseline", candidates.into_iter().map(|c| c.grasp).collect::<Vec<_>>(), Some(stats))
+        }
+    };
+    let predict_time = t.elapsed();
+    let predicted = grasps.len();
+    let t = Instant::now();
+    let (grasps, collision_free, rejections) = if options.no_filter {
+        (grasps, None, Vec::new())
+    } else {
+        // As the pick loop does: the 2F-85 comes down fully open, so the fingers are tested
+        // at the stroke; grasps wider than the stroke cannot close on anything.
+        let filter = CollisionFilter::from_cell(&cloud, &cell)?;
+        let stroke = cell.gripper.stroke;
+        let mut counts: std::collections::BTreeMap<String, usize> = Default::default();
+        let (narrow, wide): (Vec<Grasp>, Vec<Grasp>) = grasps.into_iter().partition(|g| g.width <= stroke);
+        if !wide.is_empty() {
+            counts.insert(format!("wider than the {:.0} mm stroke", stroke * 1e3), wide.len());
+        }
+        let open: Vec<Grasp> = narrow.iter().map(|g| Grasp { width: stroke, ..*g }).collect();
+        let mut kept = Vec::new();
+        for (grasp, verdict) in narrow.into_iter().zip(filter.check_all(&open)) {
+            match verdict {
+                Ok(()) => kept.push(grasp),
+                Err(why) => *counts.entry(reason_key(&why)).or_default() += 1,
+            }
+        }
+        let mut rejections: Vec<(String, usize)> = counts.into_iter().collect();
+        rejections.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+        rejections.truncate(5);
+        let free = kept.len();
+        (kept, Some(free), rejections)
+    };
+    let filter_time = t.elapsed();
+    let mut kept = nms(&grasps, NMS_TRANSLATION, NMS_ROTATION_DEG);
+    let after_nms = kept.len();
+    kept.truncate(options.top);
+    let out = options.out.clone().unwrap_or_else(|| default_out(&options.cloud));
+    let picture = options.picture.clone().unwrap_or_else(|| out.with_extension("png"));
+    for path in [&out, &picture] {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|error| PredictCliError::CreateDir { path: dir.into(), error })?;
+        }
+    }
+    if out.extension().is_some_and(|e| e == "npy") {
+        super::write_npy(&out, &kept)?;
+    } else {
+        super::write_json(&out, &kept)?;
+    }
+    render_grasps_png(&picture, &cloud, &kept, [1600, 700])?;
+    Ok(PredictSummary {
+        predictor: name.into(),
+        points,
+        cropped: cloud.len(),
+        sampling,
+        predicted,
+        collision_free,
+        rejections,
+        after_nms,
+        kept,
+        predict_time,
+        filter_time,
+        total_time: started.elapsed(),
+        written: vec![out, picture],
+    })
+}
+
+/// The default output path for a cloud, as `run` chooses it.
+pub fn default_out(cloud: &Path) -> PathBuf {
+    cloud.with_extension("grasps.json")
+}

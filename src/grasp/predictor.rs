@@ -1,0 +1,159 @@
+//! The `GraspPredictor` port: a point cloud and its sensor origin in, scored 6-DoF grasps out.
+//! The baseline antipodal sampler and GraNet implement it; a recording double serves tests.
+
+use std::sync::Mutex;
+
+use nalgebra::Point3;
+
+use super::Grasp;
+use crate::geometry::PointCloud;
+
+/// What a predictor looks at: the cloud (any frame; grasps come back in it) and the sensor
+/// origin in that frame, which tells the visible side of every surface.
+#[derive(Debug, Clone, Copy)]
+pub struct Observation<'a> {
+    pub cloud: &'a PointCloud,
+    pub viewpoint: Point3<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PredictError {
+    #[error("the cloud has no points")]
+    EmptyCloud,
+    #[error("none of the cloud's {points} points is finite")]
+    NoFinitePoints { points: usize },
+    #[error("only {finite} finite points after sampling; the predictor needs at least {needed}")]
+    TooFewPoints { finite: usize, needed: usize },
+    #[error("the cloud's normals or labels do not match its {points} points")]
+    InconsistentCloud { points: usize },
+    #[error("the viewpoint ({x}, {y}, {z}) is not finite")]
+    BadViewpoint { x: f64, y: f64, z: f64 },
+    #[error("predictor `{predictor}` failed: {message}")]
+    Failed { predictor: String, message: String },
+}
+
+/// Cloud in, scored grasps out. Predictors are shared across threads (one per scene in a
+/// rayon pool), so `predict` takes `&self`.
+pub trait GraspPredictor: Send + Sync {
+    fn name(&self) -> &str;
+    /// Grasps in the cloud's frame, any order; scores comparable within one call.
+    fn predict(&self, observation: &Observation) -> Result<Vec<Grasp>, PredictError>;
+}
+
+/// The checks every predictor starts with: points, channels, a finite viewpoint. Returns the
+/// number of finite points.
+pub fn check_observation(observation: &Observation) -> Result<usize, PredictError> {
+    let cloud = observation.cloud;
+    if cloud.is_empty() {
+        return Err(PredictError::EmptyCloud);
+    }
+    if !cloud.channels_consistent() {
+        return Err(PredictError::InconsistentCloud { points: cloud.len() });
+    }
+    let v = observation.viewpoint;
+    if !v.coords.iter().all(|c| c.is_finite()) {
+        return Err(PredictError::BadViewpoint { x: v.x, y: v.y, z: v.z });
+    }
+    let finite = cloud.points.iter().filter(|p| p.coords.iter().all(|c| c.is_finite())).count();
+    if finite == 0 {
+        return Err(PredictError::NoFinitePoints { points: cloud.len() });
+    }
+    Ok(finite)
+}
+
+/// What a [`RecordingPredictor`] was shown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedObservation {
+    pub cloud: PointCloud,
+    pub viewpoint: Point3<f64>,
+}
+
+/// A test double: records every observation and answers with scripted grasps (or an error).
+#[derive(Debug, Default)]
+pub struct RecordingPredictor {
+    pub answer: Vec<Grasp>,
+    /// Fail every call with this error instead.
+    pub fail_with: Option<PredictError>,
+    observations: Mutex<Vec<RecordedObservation>>,
+}
+
+impl RecordingPredictor {
+    pub fn answering(answer: Vec<Grasp>) -> Self {
+        Self { answer, fail_with: None, observations: Mutex::new(Vec::new()) }
+    }
+
+    /// The observations received so far, in call order.
+    pub fn observations(&self) -> Vec<RecordedObservation> {
+        self.observations.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+}
+
+impl GraspPredictor for RecordingPredictor {
+    fn name(&self) -> &str {
+        "recording"
+    }
+
+    fn predict(&self, observation: &Observation) -> Result<Vec<Grasp>, PredictError> {
+        let record = RecordedObservation { cloud: observation.cloud.clone(), viewpoint: observation.viewpoint };
+        self.observations.lock().unwrap_or_else(|e| e.into_inner()).push(record);
+        match &self.fail_with {
+            Some(e) => Err(e.clone()),
+            None => Ok(self.answer.clone()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Isometry3, Vector3};
+
+    fn grasp() -> Grasp {
+        Grasp {
+            pose: Isometry3::translation(0.5, 0.0, 0.05),
+            width: 0.04,
+            height: 0.02,
+            depth: 0.02,
+            score: 0.7,
+            object: None,
+        }
+    }
+
+    #[test]
+    fn recording_predictor_records_and_answers_from_many_threads() {
+        use rayon::prelude::*;
+        let predictor = RecordingPredictor::answering(vec![grasp()]);
+        let cloud = PointCloud::from_points(vec![Point3::new(0.0, 0.0, 0.0)]);
+        let answers: Vec<_> = (0..8)
+            .into_par_iter()
+            .map(|i| predictor.predict(&Observation { cloud: &cloud, viewpoint: Point3::new(0.0, 0.0, i as f64) }))
+            .collect();
+        assert!(answers.iter().all(|a| a.as_ref().unwrap() == &vec![grasp()]));
+        let mut heights: Vec<f64> = predictor.observations().iter().map(|o| o.viewpoint.z).collect();
+        heights.sort_by(f64::total_cmp);
+        assert_eq!(heights, (0..8).map(f64::from).collect::<Vec<_>>());
+        let failing = RecordingPredictor { fail_with: Some(PredictError::EmptyCloud), ..Default::default() };
+        assert_eq!(
+            failing.predict(&Observation { cloud: &cloud, viewpoint: Point3::origin() }),
+            Err(PredictError::EmptyCloud)
+        );
+        assert_eq!(failing.observations().len(), 1);
+    }
+
+    #[test]
+    fn bad_observations_are_named() {
+        let empty = PointCloud::default();
+        let nan = PointCloud::from_points(vec![Point3::new(f32::NAN, 0.0, 0.0); 3]);
+        let fine = PointCloud::from_points(vec![Point3::origin()]);
+        let mut broken = fine.clone();
+        broken.normals = Some(vec![Vector3::z(); 2]);
+        let check = |cloud: &PointCloud, v: Point3<f64>| check_observation(&Observation { cloud, viewpoint: v });
+        assert_eq!(check(&empty, Point3::origin()), Err(PredictError::EmptyCloud));
+        assert_eq!(check(&nan, Point3::origin()), Err(PredictError::NoFinitePoints { points: 3 }));
+        assert_eq!(check(&broken, Point3::origin()), Err(PredictError::InconsistentCloud { points: 1 }));
+        assert!(matches!(check(&fine, Point3::new(f64::NAN, 0.0, 0.0)), Err(PredictError::BadViewpoint { .. })));
+        assert_eq!(check(&fine, Point3::origin()), Ok(1));
+        let message = check(&nan, Point3::origin()).unwrap_err().to_string();
+        assert!(message.contains("3 points") && message.contains("finite"), "{message}");
+    }
+}

@@ -1,0 +1,353 @@
+//! `binpick trials` in simulation: builds the simulated adapters (scanner, arm, gripper,
+//! referee) for every scene run of the campaign, drives the trial protocol over them, and
+//! writes the run directory (logs, tables, the config used). Resumable and shardable.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use super::gripper::GripperSpec;
+use super::referee::SimReferee;
+use super::rig::SimRig;
+use super::scanner_port::SimScannerPort;
+use crate::assets::ObjectLibrary;
+use crate::cell::attempt::{AttemptPorts, AttemptSetup};
+use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
+use crate::cell::trial_report::{Totals, csv, markdown};
+use crate::cell::trials::{RunKey, SceneResult, TrialPorts, run_scene};
+use crate::cell::workspace::Workspace;
+use crate::config::{CellConfig, ConfigError, project_file};
+use crate::grasp::baseline::{BaselineConfig, BaselinePredictor};
+use crate::grasp::command::CommandPredictor;
+use crate::grasp::gripper::JawGripper;
+use crate::grasp::predictor::GraspPredictor;
+use crate::robot::gripper_model::GripperGeometry;
+use crate::robot::model::RobotModel;
+use crate::robot::plan::PickPlanner;
+use crate::scene::{SceneSet, SceneSpec, generate};
+
+/// Campaign description written to (and checked against on resume) `campaign.json`.
+const CAMPAIGN_FILE: &str = "campaign.json";
+
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Log(#[from] TrialLogError),
+    #[error("{0}")]
+    Setup(String),
+    #[error("{dir}: holds a different campaign ({what}); resume with the same options or use another --out")]
+    Mismatch { dir: PathBuf, what: String },
+    #[error("--shard {0}: give I/N with 0 <= I < N")]
+    BadShard(String),
+    #[error("merging: {0}")]
+    Merge(String),
+}
+
+/// The grasp predictors `binpick trials` can run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PredictorKind {
+    /// The antipodal sampler (`grasp::baseline`): the best shipped predictor until GraNet's
+    /// weights ship.
+    #[default]
+    Baseline,
+    /// An external program per attempt (`--command`).
+    Command,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct TrialsOptions {
+    #[command(subcommand)]
+    pub merge: Option<TrialsCommand>,
+    #[command(flatten)]
+    pub run: RunOptions,
+}
+
+#[derive(Debug, Clone, clap::Subcommand)]
+pub enum TrialsCommand {
+    /// Combine the run directories of shards into one summary.
+    Merge {
+        /// Shard run directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long, default_value = "runs/trials")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Debug, Clone, clap::Args, Serialize, Deserialize, PartialEq)]
+pub struct RunOptions {
+    /// Cell config (default: the embedded config/sim.yaml).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Scene set YAML; repeat for several (default: scenes/paper-novel.yaml).
+    #[arg(long)]
+    pub scenes: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value_t)]
+    pub predictor: PredictorKind,
+    /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
+    /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
+    #[arg(long)]
+    pub command: Option<String>,
+    /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.
+    #[arg(long, default_value_t = 1)]
+    pub rounds: u32,
+    /// Seed of scenes whose spec gives none (default: the config's seeds.scenes).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Scenes per set at most.
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
+    #[arg(long)]
+    #[serde(skip)]
+    pub shard: Option<String>,
+    #[arg(long, default_value = "runs/trials")]
+    #[serde(skip)]
+    pub out: PathBuf,
+}
+
+/// One scene run of the campaign.
+struct Planned {
+    key: RunKey,
+    spec: SceneSpec,
+}
+
+/// `binpick trials`: returns the summary to print.
+pub fn run(options: &TrialsOptions) -> Result<String, CampaignError> {
+    match &options.merge {
+        Some(TrialsCommand::Merge { dirs, out }) => merge(dirs, out),
+        None => run_campaign(&options.run),
+    }
+}
+
+fn parse_shard(text: Option<&str>) -> Result<(usize, usize), CampaignError> {
+    let Some(text) = text else { return Ok((0, 1)) };
+    let bad = || CampaignError::BadShard(text.into());
+    let (i, n) = text.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if n == 0 || i >= n { Err(bad()) } else { Ok((i, n)) }
+}
+
+fn scene_sets(options: &RunOptions) -> Vec<PathBuf> {
+    if options.scenes.is_empty() { vec![project_file("scenes/paper-novel.yaml")] } else { options.scenes.clone() }
+}
+
+/// Every scene run of the campaign, in order.
+fn plan_campaign(options: &RunOptions, cell: &CellConfig) -> Result<Vec<Planned>, CampaignError> {
+    let mut planned = Vec::new();
+    for path in scene_sets(options) {
+        let set = SceneSet::load(&path)?;
+        let set_name = path.file_stem().map_or_else(|| "scenes".into(), |s| s.to_string_lossy().into_owned());
+        let specs = set.expand(options.seed.unwrap_or(cell.seeds.scenes));
+        for spec in specs.into_iter().take(options.limit.unwrap_or(usize::MAX)) {
+            for round in 0..options.rounds {
+                let seed = spec.seed.unwrap_or(cell.seeds.scenes).wrapping_add(u64::from(round));
+                let key = RunKey { index: planned.len(), set: set_name.clone(), scene: spec.name.clone(), round, seed };
+                planned.push(Planned { key, spec: SceneSpec { seed: Some(seed), ..spec.clone() } });
+            }
+        }
+    }
+    Ok(planned)
+}
+
+fn make_predictor(options: &RunOptions) -> Result<Box<dyn GraspPredictor>, CampaignError> {
+    match (options.predictor, &options.command) {
+        (PredictorKind::Baseline, None) => BaselinePredictor::new(BaselineConfig::default())
+            .map(|p| Box::new(p) as Box<dyn GraspPredictor>)
+            .map_err(|e| CampaignError::Setup(e.to_string())),
+        (PredictorKind::Command, Some(command)) => Ok(Box::new(CommandPredictor::new(command))),
+        (PredictorKind::Command, None) => Err(CampaignError::Setup("--predictor command needs --command".into())),
+        (PredictorKind::Baseline, Some(_)) => {
+            Err(CampaignError::Setup("--command goes with --predictor command".into()))
+        }
+    }
+}
+
+/// What `campaign.json` holds: the options that decide the results, and the config used.
+#[derive(Debug, Serialize)]
+struct CampaignRecord {
+    options: RunOptions,
+    config: CellConfig,
+}
+
+fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignError> {
+    let path = dir.join(CAMPAIGN_FILE);
+    let io = |e: std::io::Error| CampaignError::Log(TrialLogError::Io { path: path.clone(), error: e });
+    let now = serde_json::to_value(record).unwrap_or_default();
+    match std::fs::read_to_string(&path) {
+        Ok(text) => {
+            let earlier: serde_json::Value = serde_json::from_str(&text).map_err(|e| CampaignError::Mismatch {
+                dir: dir.into(),
+                what: format!("unreadable {CAMPAIGN_FILE}: {e}"),
+            })?;
+            if earlier["options"] != now["options"] {
+                let what = format!("options {}", earlier["options"]);
+                return Err(CampaignError::Mismatch { dir: dir.into(), what });
+            }
+            if earlier["config"] != now["config"] {
+                return Err(CampaignError::Mismatch { dir: dir.into(), what: "another cell config".into() });
+            }
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            std::fs::create_dir_all(dir).map_err(io)?;
+            let text = serde_json::to_string_pretty(record).unwrap_or_default();
+            crate::files::write_atomically(&path, |out| std::io::Write::write_all(out, text.as_bytes()))
+                .map_err(|e| io(e.error))
+        }
+        Err(e) => Err(io(e)),
+    }
+}
+
+fn run_campaign(options: &RunOptions) -> Result<String, CampaignError> {
+    let cell = crate::config::load_cell(options.config.as_deref())?;
+    let (shard, shards) = parse_shard(options.shard.as_deref())?;
+    let library = ObjectLibrary::load(&cell.objects).map_err(|e| CampaignError::Setup(e.to_string()))?;
+    let predictor = make_predictor(options)?;
+    check_campaign(&options.out, &CampaignRecord { options: options.clone(), config: cell.clone() })?;
+    let planned: Vec<Planned> =
+        plan_campaign(options, &cell)?.into_iter().filter(|p| p.key.index % shards == shard).collect();
+    let mut log = TrialLog::open(&options.out)?;
+    let planner = PickPlanner::new(&cell).map_err(|e| CampaignError::Setup(e.to_string()))?;
+    let geometry = GripperGeometry::load(&cell.gripper.geometry)?;
+    let tcp_z = cell.robot.flange_to_tcp.isometry().translation.z;
+    let setup = AttemptSetup {
+        cell: &cell,
+        planner: &planner,
+        gripper: match cell.grasping.filter.gripper {
+            crate::config::FilterGripper::Cell => JawGripper::from_geometry(&geometry, tcp_z),
+            crate::config::FilterGripper::Graspnet => JawGripper::graspnet(),
+        },
+        fingertip_past_tcp: geometry.fingertip_past_tcp,
+        workspace: Workspace {
+            margin: cell.trials.workspace_margin,
+            above_rim: cell.trials.above_rim,
+            points: cell.trials.points,
+        },
+        plan_tries: cell.trials.plan_tries,
+    };
+    let todo: Vec<&Planned> = planned.iter().filter(|p| !log.finished.contains_key(&p.key.index)).collect();
+    let bar = indicatif::ProgressBar::new(todo.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scene runs {elapsed} (eta {eta}) {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let started = Instant::now();
+    for p in todo {
+        bar.set_message(format!("{} round {}", p.key.scene, p.key.round));
+        let result = run_one(&cell, &library, &setup, predictor.as_ref(), p, &mut log)?;
+        tracing::info!(scene = %p.key.scene, round = p.key.round, sr = result.success_rate(), cr = result.completion_rate(), "scene done");
+        log.scene(result)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let mine: Vec<SceneResult> = planned.iter().filter_map(|p| log.finished.get(&p.key.index).cloned()).collect();
+    let summary = write_tables(&options.out, &mine)?;
+    Ok(format!(
+        "{summary}\npredictor: {}; {} scene runs in {:.1} s; run directory {}\n",
+        predictor.name(),
+        mine.len(),
+        started.elapsed().as_secs_f64(),
+        options.out.display()
+    ))
+}
+
+fn run_one(
+    cell: &CellConfig,
+    library: &ObjectLibrary,
+    setup: &AttemptSetup,
+    predictor: &dyn GraspPredictor,
+    p: &Planned,
+    log: &mut TrialLog,
+) -> Result<SceneResult, CampaignError> {
+    let setup_error = |e: &dyn std::fmt::Display| CampaignError::Setup(format!("scene `{}`: {e}", p.key.scene));
+    let scene = generate(cell, library, &p.spec).map_err(|e| setup_error(&e))?;
+    let home = cell.robot.home_deg.map(f64::to_radians);
+    let model = RobotModel::from_cell(cell).map_err(|e| setup_error(&e))?;
+    let spec = GripperSpec::from_cell(cell)?;
+    let rig = SimRig::new(scene.world, model, &home, spec).map_err(|e| setup_error(&e))?;
+    let (rig, mut arm, mut gripper) = rig.into_ports();
+    let mut scanner = SimScannerPort::new(rig.clone(), cell, scene.models, scene.state.seed);
+    let mut referee = SimReferee::new(rig, cell);
+    let ids: std::collections::HashMap<u32, String> =
+        scene.state.objects.iter().map(|o| (o.label, o.id.clone())).collect();
+    let id_of = |label: u32| ids.get(&label).cloned().unwrap_or_else(|| format!("label {label}"));
+    let attempt = AttemptPorts { scanner: &mut scanner, predictor, arm: &mut arm, gripper: &mut gripper };
+    let ports = TrialPorts { attempt, referee: &mut referee };
+    Ok(run_scene(setup, &cell.trials, &p.key, ports, &id_of, |record| log.attempt(record))?)
+}
+
+/// Writes `scenes.csv` and `summary.md`; returns the summary.
+fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, CampaignError> {
+    let summary = markdown(results);
+    for (name, text) in [("scenes.csv", csv(results)), ("summary.md", summary.clone())] {
+        let path = dir.join(name);
+        crate::files::write_atomically(&path, |out| std::io::Write::write_all(out, text.as_bytes()))
+            .map_err(|e| TrialLogError::Io { path, error: e.error })?;
+    }
+    let t = Totals::of(results);
+    Ok(format!("{summary}\nmean SR {:.1} %, mean CR {:.1} %", t.mean_sr * 100.0, t.mean_cr * 100.0))
+}
+
+/// `binpick trials merge`: the union of the shards' finished scene runs and attempts.
+fn merge(dirs: &[PathBuf], out: &Path) -> Result<String, CampaignError> {
+    let mut campaigns = Vec::new();
+    let mut results: std::collections::BTreeMap<usize, SceneResult> = Default::default();
+    let mut attempts: Vec<(usize, String)> = Vec::new();
+    for dir in dirs {
+        let text = std::fs::read_to_string(dir.join(CAMPAIGN_FILE))
+            .map_err(|e| CampaignError::Merge(format!("{}: {e}", dir.join(CAMPAIGN_FILE).display())))?;
+        campaigns.push(text);
+        for r in read_lines::<SceneResult>(&dir.join(SCENES_FILE))? {
+            if let Some(other) = results.get(&r.run.index).filter(|o| **o != r) {
+                return Err(CampaignError::Merge(format!(
+                    "scene run {} differs between shards: {other:?} vs {r:?}",
+                    r.run.index
+                )));
+            }
+            results.insert(r.run.index, r);
+        }
+        let path = dir.join(ATTEMPTS_FILE);
+        for line in read_raw_lines(&path)? {
+            let key: RunKey = serde_json::from_str(&line)
+                .map_err(|e| CampaignError::Merge(format!("{}: a line without its scene run: {e}", path.display())))?;
+            attempts.push((key.index, line));
+        }
+    }
+    if campaigns.windows(2).any(|w| w[0] != w[1]) {
+        return Err(CampaignError::Merge("the shards ran different campaigns (campaign.json differs)".into()));
+    }
+    std::fs::create_dir_all(out).map_err(|e| CampaignError::Merge(format!("{}: {e}", out.display())))?;
+    attempts.sort_by_key(|(index, _)| *index);
+    let write = |name: &str, text: String| {
+        let path = out.join(name);
+        crate::files::write_atomically(&path, |o| std::io::Write::write_all(o, text.as_bytes()))
+            .map_err(|e| CampaignError::Log(TrialLogError::Io { path, error: e.error }))
+    };
+    write(CAMPAIGN_FILE, campaigns.first().cloned().unwrap_or_default())?;
+    write(ATTEMPTS_FILE, attempts.iter().map(|(_, l)| format!("{l}\n")).collect())?;
+    write(
+        SCENES_FILE,
+        results.values().map(|r| format!("{}\n", serde_json::to_string(r).unwrap_or_default())).collect(),
+    )?;
+    let results: Vec<SceneResult> = results.into_values().collect();
+    Ok(format!("{}\nmerged {} shards into {}\n", write_tables(out, &results)?, dirs.len(), out.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_bad_ones_are_named() {
+        assert_eq!(parse_shard(Some("3/16")).unwrap(), (3, 16));
+        assert_eq!(parse_shard(None).unwrap(), (0, 1));
+        for bad in ["16/16", "1", "a/2", "0/0"] {
+            assert!(parse_shard(Some(bad)).unwrap_err().to_string().contains(bad));
+        }
+    }
+}

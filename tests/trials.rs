@@ -1,0 +1,179 @@
+//! The closed loop in simulation: `binpick trials` clears a bin, ends scenes by its rules
+//! with the right reasons, resumes after a kill with the same result, and shards merge to
+//! the unsharded campaign.
+
+use std::path::{Path, PathBuf};
+
+use binpick::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, read_lines};
+use binpick::cell::trials::{SceneResult, TrialEnd};
+use binpick::grasp::{Grasp, write_npy};
+use binpick::sim::campaign::{PredictorKind, RunOptions, TrialsCommand, TrialsOptions, run};
+use nalgebra::Isometry3;
+
+fn options(out: &Path, scenes: Vec<PathBuf>) -> RunOptions {
+    RunOptions {
+        config: None,
+        scenes,
+        predictor: PredictorKind::Baseline,
+        command: None,
+        rounds: 1,
+        seed: None,
+        limit: None,
+        shard: None,
+        out: out.into(),
+    }
+}
+
+fn trials(run_options: RunOptions) -> String {
+    run(&TrialsOptions { merge: None, run: run_options }).unwrap()
+}
+
+fn results(dir: &Path) -> Vec<SceneResult> {
+    read_lines(&dir.join(SCENES_FILE)).unwrap()
+}
+
+fn scene_set(dir: &Path, yaml: &str) -> PathBuf {
+    let path = dir.join("set.yaml");
+    std::fs::write(&path, yaml).unwrap();
+    path
+}
+
+fn attempts(dir: &Path) -> Vec<serde_json::Value> {
+    read_lines(&dir.join(ATTEMPTS_FILE)).unwrap()
+}
+
+#[test]
+fn the_loop_clears_a_one_object_bin() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = scene_set(
+        dir.path(),
+        "name: one\nscenes:\n  - { name: can, seed: 3, layout: packed, objects: [ycb-005_tomato_soup_can] }\n",
+    );
+    trials(options(&dir.path().join("run"), vec![set]));
+    let r = &results(&dir.path().join("run"))[0];
+    assert_eq!((r.objects, r.removed, r.ended_by), (1, 1, TrialEnd::BinEmpty), "{r:?}");
+    let log = attempts(&dir.path().join("run"));
+    assert_eq!(log.len() as u32, r.attempts);
+    assert_eq!(log.last().unwrap()["removed"][0], "ycb-005_tomato_soup_can");
+    assert_eq!(log.last().unwrap()["end"]["end"], "carried");
+}
+
+#[test]
+fn a_predictor_with_nothing_to_offer_ends_by_the_budget_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = scene_set(
+        dir.path(),
+        "name: two\nscenes:\n  - { name: pair, seed: 5, layout: pile, sample: { split: seen, count: [2, 2] } }\n",
+    );
+    let run_options = RunOptions {
+        predictor: PredictorKind::Command,
+        command: Some("echo '[]' > {grasps.json}".into()),
+        ..options(&dir.path().join("run"), vec![set])
+    };
+    trials(run_options);
+    let r = &results(&dir.path().join("run"))[0];
+    assert_eq!((r.attempts, r.successes, r.removed, r.ended_by), (7, 0, 0, TrialEnd::AttemptBudget), "{r:?}");
+    assert!(r.completion_rate() < 1.0);
+    for a in attempts(&dir.path().join("run")) {
+        assert_eq!(a["end"]["end"], "no_grasp");
+        assert!(a["end"]["reason"].as_str().unwrap().contains("no grasp"), "{a}");
+    }
+}
+
+#[test]
+fn an_unreachable_grasp_ends_attempts_with_the_planners_reason_and_a_failing_command_is_logged() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = scene_set(
+        dir.path(),
+        "name: one\nscenes:\n  - { name: box, seed: 2, layout: packed, objects: [ycb-003_cracker_box] }\n",
+    );
+    // Every attempt gets the same grasp, 3 m from the robot.
+    let far = dir.path().join("far.npy");
+    let grasp = Grasp {
+        pose: Isometry3::translation(3.0, 0.0, 0.1),
+        width: 0.05,
+        height: 0.02,
+        depth: 0.02,
+        score: 1.0,
+        object: None,
+    };
+    write_npy(&far, &[grasp]).unwrap();
+    let run_options = RunOptions {
+        predictor: PredictorKind::Command,
+        command: Some(format!("cp {} {{grasps}}", far.display())),
+        ..options(&dir.path().join("far"), vec![set.clone()])
+    };
+    trials(run_options);
+    let r = &results(&dir.path().join("far"))[0];
+    assert_eq!((r.removed, r.ended_by), (0, TrialEnd::AttemptBudget));
+    for a in attempts(&dir.path().join("far")) {
+        assert_eq!(a["end"]["end"], "no_plan", "{a}");
+        assert!(a["end"]["reason"].as_str().unwrap().contains("no joint solution"), "{a}");
+        // Executed exactly as the file says (opened to the stroke for the filter and planner).
+        assert_eq!(a["best_candidate"]["pose"]["translation"], serde_json::json!([3.0, 0.0, 0.1]));
+        assert_eq!(a["chosen"], serde_json::Value::Null);
+    }
+    let failing = RunOptions {
+        predictor: PredictorKind::Command,
+        command: Some("echo weights missing >&2; exit 1".into()),
+        ..options(&dir.path().join("failing"), vec![set])
+    };
+    trials(failing);
+    let a = &attempts(&dir.path().join("failing"))[0];
+    assert_eq!(a["end"]["end"], "predictor_failed");
+    assert!(a["end"]["reason"].as_str().unwrap().contains("weights missing"), "{a}");
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_same_result_and_shards_merge_to_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = binpick::config::project_file("scenes/paper-novel.yaml");
+    let whole = dir.path().join("whole");
+    let limited = |out: &Path| RunOptions { limit: Some(2), ..options(out, vec![set.clone()]) };
+    let summary = trials(limited(&whole));
+    let full = results(&whole);
+    assert_eq!(full.len(), 2);
+
+    // Kill after the first scene and a half: keep its line and part of the second's attempts.
+    let killed = dir.path().join("killed");
+    std::fs::create_dir_all(&killed).unwrap();
+    std::fs::copy(whole.join("campaign.json"), killed.join("campaign.json")).unwrap();
+    let scenes = std::fs::read_to_string(whole.join(SCENES_FILE)).unwrap();
+    std::fs::write(killed.join(SCENES_FILE), scenes.lines().next().unwrap().to_string() + "\n").unwrap();
+    let lines: Vec<String> =
+        std::fs::read_to_string(whole.join(ATTEMPTS_FILE)).unwrap().lines().map(String::from).collect();
+    let first_scene = lines.iter().filter(|l| l.contains("\"index\":0")).count();
+    let cut = lines[..first_scene + 2].join("\n") + "\n{\"index\":1,\"set";
+    std::fs::write(killed.join(ATTEMPTS_FILE), cut).unwrap();
+    let resumed = trials(limited(&killed));
+    assert_eq!(results(&killed), full);
+    let strip_times = |dir: &Path| {
+        attempts(dir)
+            .into_iter()
+            .map(|mut a| {
+                a.as_object_mut().unwrap().remove("times");
+                a
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(strip_times(&killed), strip_times(&whole), "same attempts, apart from wall times");
+    let table = |s: &str| s.lines().filter(|l| l.starts_with('|')).map(String::from).collect::<Vec<_>>();
+    assert_eq!(table(&resumed), table(&summary));
+
+    let shards: Vec<PathBuf> = (0..2).map(|i| dir.path().join(format!("shard-{i}"))).collect();
+    for (i, shard) in shards.iter().enumerate() {
+        trials(RunOptions { shard: Some(format!("{i}/2")), ..limited(shard) });
+        assert_eq!(results(shard).len(), 1);
+    }
+    let merged = dir.path().join("merged");
+    run(&TrialsOptions {
+        merge: Some(TrialsCommand::Merge { dirs: shards, out: merged.clone() }),
+        run: limited(&merged),
+    })
+    .unwrap();
+    assert_eq!(results(&merged), full);
+    assert_eq!(
+        std::fs::read_to_string(merged.join("summary.md")).unwrap(),
+        std::fs::read_to_string(whole.join("summary.md")).unwrap()
+    );
+}
