@@ -19,6 +19,7 @@ fn options(out: &Path, scenes: Vec<PathBuf>) -> RunOptions {
         rounds: 1,
         seed: None,
         limit: None,
+        pictures: false,
         shard: None,
         out: out.into(),
     }
@@ -49,9 +50,11 @@ fn the_loop_clears_a_one_object_bin() {
         dir.path(),
         "name: one\nscenes:\n  - { name: can, seed: 3, layout: packed, objects: [ycb-005_tomato_soup_can] }\n",
     );
-    trials(options(&dir.path().join("run"), vec![set]));
+    trials(RunOptions { pictures: true, ..options(&dir.path().join("run"), vec![set]) });
     let r = &results(&dir.path().join("run"))[0];
     assert_eq!((r.objects, r.removed, r.ended_by), (1, 1, TrialEnd::BinEmpty), "{r:?}");
+    let last = format!("can-r0-a{}-carried.png", r.attempts - 1);
+    assert!(dir.path().join("run/pictures").join(&last).exists(), "{last}");
     let log = attempts(&dir.path().join("run"));
     assert_eq!(log.len() as u32, r.attempts);
     assert_eq!(log.last().unwrap()["removed"][0], "ycb-005_tomato_soup_can");

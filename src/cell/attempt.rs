@@ -10,6 +10,7 @@ use super::execute::{ExecuteError, PickExecution, execute_pick};
 use super::ports::{Arm, Gripper, Scanner};
 use super::workspace::Workspace;
 use crate::config::CellConfig;
+use crate::geometry::PointCloud;
 use crate::grasp::collision::{CollisionFilter, Rejection};
 use crate::grasp::gripper::JawGripper;
 use crate::grasp::predictor::{GraspPredictor, Observation};
@@ -100,6 +101,9 @@ pub struct AttemptReport {
     pub best_candidate: Option<Grasp>,
     pub counts: GraspCounts,
     pub times: StageTimes,
+    /// The cropped cloud the predictor saw (for pictures; not logged).
+    #[serde(skip)]
+    pub cloud: Option<PointCloud>,
 }
 
 fn seconds(since: Instant) -> f64 {
@@ -114,6 +118,7 @@ pub fn run_attempt(setup: &AttemptSetup, ports: &mut AttemptPorts, seed: u64) ->
         best_candidate: None,
         counts: GraspCounts::default(),
         times: StageTimes::default(),
+        cloud: None,
     };
     report.end = match attempt(setup, ports, seed, &mut report) {
         Ok(end) | Err(end) => end,
@@ -154,6 +159,7 @@ fn attempt(
     report.counts.after_nms = candidates.len();
     report.best_candidate = candidates.first().copied();
     report.times.filter = seconds(started);
+    report.cloud = Some(cloud.clone());
     if candidates.is_empty() {
         let reason = no_grasp_reason(report.counts, filtered.rejected.first().map(|(_, why)| why));
         return Err(AttemptEnd::NoGrasp { predicted: predicted.len(), reason });
@@ -206,21 +212,12 @@ mod tests {
     use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
     use super::*;
-    use crate::cell::doubles::{GripperCall, RecordingArm, RecordingGripper};
+    use crate::cell::doubles::{GripperCall, RecordingArm, RecordingGripper, RecordingScanner};
     use crate::cell::ports::{Capture, GripperState, ObjectStatus, ScannerError};
     use crate::config::load_cell;
     use crate::geometry::PointCloud;
     use crate::grasp::predictor::{PredictError, RecordingPredictor};
     use crate::robot::gripper_model::GripperGeometry;
-
-    /// A scanner that returns one fixed cloud, or fails.
-    struct FixedScanner(Result<Capture, ScannerError>);
-
-    impl Scanner for FixedScanner {
-        fn capture(&mut self) -> Result<Capture, ScannerError> {
-            self.0.clone()
-        }
-    }
 
     struct Fixture {
         cell: CellConfig,
@@ -282,7 +279,7 @@ mod tests {
         // The best grasp puts its fingertips into the bin floor: filtered; the next is taken.
         let predictor = RecordingPredictor::answering(vec![f.grasp(0.01, 0.9), f.grasp(0.04, 0.8)]);
         let (mut arm, mut gripper) = (RecordingArm::at(f.home), holding());
-        let mut scanner = FixedScanner(Ok(f.capture()));
+        let mut scanner = RecordingScanner::answering(Ok(f.capture()));
         let mut ports =
             AttemptPorts { scanner: &mut scanner, predictor: &predictor, arm: &mut arm, gripper: &mut gripper };
         let report = run_attempt(&f.setup(), &mut ports, 1);
@@ -292,6 +289,7 @@ mod tests {
         assert_eq!((report.counts.predicted, report.counts.collision_free), (2, 1));
         assert_eq!(gripper.calls, [GripperCall::Close, GripperCall::State, GripperCall::Open]);
         assert_eq!(predictor.observations()[0].cloud.len(), 400, "the predictor saw the cropped cloud");
+        assert_eq!(scanner.captures, 1);
     }
 
     #[test]
@@ -300,7 +298,7 @@ mod tests {
         let setup = f.setup();
         let run =
             |scanner: Result<Capture, ScannerError>, predictor: &RecordingPredictor, gripper: &mut RecordingGripper| {
-                let (mut scanner, mut arm) = (FixedScanner(scanner), RecordingArm::at(f.home));
+                let (mut scanner, mut arm) = (RecordingScanner::answering(scanner), RecordingArm::at(f.home));
                 run_attempt(&setup, &mut AttemptPorts { scanner: &mut scanner, predictor, arm: &mut arm, gripper }, 1)
             };
         let none = run(Ok(f.capture()), &RecordingPredictor::answering(vec![]), &mut holding());

@@ -1,6 +1,6 @@
 //! Test doubles of the ports that record what they were asked and answer as scripted.
 
-use super::ports::{Arm, ArmError, Gripper, GripperError, GripperState, ObjectStatus};
+use super::ports::{Arm, ArmError, Capture, Gripper, GripperError, GripperState, ObjectStatus, Scanner, ScannerError};
 use crate::robot::timing::TimedTrajectory;
 
 /// One call to a recording arm.
@@ -86,5 +86,25 @@ impl Gripper for RecordingGripper {
     fn state(&mut self) -> Result<GripperState, GripperError> {
         self.calls.push(GripperCall::State);
         Ok(self.state)
+    }
+}
+
+/// A scanner that answers every capture with a scripted one (or a fault) and counts captures.
+#[derive(Debug, Clone)]
+pub struct RecordingScanner {
+    pub answer: Result<Capture, ScannerError>,
+    pub captures: usize,
+}
+
+impl RecordingScanner {
+    pub fn answering(answer: Result<Capture, ScannerError>) -> Self {
+        Self { answer, captures: 0 }
+    }
+}
+
+impl Scanner for RecordingScanner {
+    fn capture(&mut self) -> Result<Capture, ScannerError> {
+        self.captures += 1;
+        self.answer.clone()
     }
 }

@@ -169,8 +169,8 @@ mod tests {
     use nalgebra::Point3;
 
     use super::*;
-    use crate::cell::doubles::{RecordingArm, RecordingGripper};
-    use crate::cell::ports::{Capture, GripperState, ObjectStatus, Scanner, ScannerError};
+    use crate::cell::doubles::{RecordingArm, RecordingGripper, RecordingScanner};
+    use crate::cell::ports::{Capture, GripperState, ObjectStatus, ScannerError};
     use crate::cell::workspace::Workspace;
     use crate::config::{CellConfig, load_cell};
     use crate::geometry::PointCloud;
@@ -190,16 +190,6 @@ mod tests {
         }
     }
 
-    struct Scripted(Result<(), ScannerError>);
-
-    impl Scanner for Scripted {
-        fn capture(&mut self) -> Result<Capture, ScannerError> {
-            self.0.clone()?;
-            let cloud = PointCloud::from_points(vec![Point3::new(0.5, 0.0, 0.05); 10]);
-            Ok(Capture { cloud, viewpoint: Point3::new(0.5, 0.0, 1.0) })
-        }
-    }
-
     fn run_with(cell: &CellConfig, protocol: TrialsConfig, scanner: Result<(), ScannerError>) -> (SceneResult, usize) {
         let planner = PickPlanner::new(cell).unwrap();
         let setup = AttemptSetup {
@@ -213,7 +203,9 @@ mod tests {
         let key = RunKey { index: 0, set: "s".into(), scene: "x".into(), round: 0, seed: 1 };
         let predictor = RecordingPredictor::answering(vec![]);
         let mut gripper = RecordingGripper::closing_on(GripperState { opening: 0.0, object: ObjectStatus::AtPosition });
-        let (mut scanner, mut arm) = (Scripted(scanner), RecordingArm::at([0.0; 6]));
+        let cloud = PointCloud::from_points(vec![Point3::new(0.5, 0.0, 0.05); 10]);
+        let capture = scanner.map(|()| Capture { cloud, viewpoint: Point3::new(0.5, 0.0, 1.0) });
+        let (mut scanner, mut arm) = (RecordingScanner::answering(capture), RecordingArm::at([0.0; 6]));
         let attempt =
             AttemptPorts { scanner: &mut scanner, predictor: &predictor, arm: &mut arm, gripper: &mut gripper };
         let ports = TrialPorts { attempt, referee: &mut Stubborn };

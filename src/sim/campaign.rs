@@ -21,6 +21,7 @@ use crate::config::{CellConfig, ConfigError, project_file};
 use crate::grasp::baseline::{BaselineConfig, BaselinePredictor};
 use crate::grasp::command::CommandPredictor;
 use crate::grasp::gripper::JawGripper;
+use crate::grasp::picture::render_grasps_png;
 use crate::grasp::predictor::GraspPredictor;
 use crate::robot::gripper_model::GripperGeometry;
 use crate::robot::model::RobotModel;
@@ -102,6 +103,11 @@ pub struct RunOptions {
     /// Scenes per set at most.
     #[arg(long)]
     pub limit: Option<usize>,
+    /// Also draw every attempt: `pictures/<scene>-r<round>-a<attempt>-<end>.png` in the run
+    /// directory, the cloud the predictor saw with the chosen (or best rejected) grasp.
+    #[arg(long)]
+    #[serde(skip)]
+    pub pictures: bool,
     /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
     #[arg(long)]
     #[serde(skip)]
@@ -239,7 +245,7 @@ fn run_campaign(options: &RunOptions) -> Result<String, CampaignError> {
     let started = Instant::now();
     for p in todo {
         bar.set_message(format!("{} round {}", p.key.scene, p.key.round));
-        let result = run_one(&cell, &library, &setup, predictor.as_ref(), p, &mut log)?;
+        let result = run_one(&cell, &library, &setup, predictor.as_ref(), p, &mut log, options.pictures)?;
         tracing::info!(scene = %p.key.scene, round = p.key.round, sr = result.success_rate(), cr = result.completion_rate(), "scene done");
         log.scene(result)?;
         bar.inc(1);
@@ -263,6 +269,7 @@ fn run_one(
     predictor: &dyn GraspPredictor,
     p: &Planned,
     log: &mut TrialLog,
+    pictures: bool,
 ) -> Result<SceneResult, CampaignError> {
     let setup_error = |e: &dyn std::fmt::Display| CampaignError::Setup(format!("scene `{}`: {e}", p.key.scene));
     let scene = generate(cell, library, &p.spec).map_err(|e| setup_error(&e))?;
@@ -278,7 +285,30 @@ fn run_one(
     let id_of = |label: u32| ids.get(&label).cloned().unwrap_or_else(|| format!("label {label}"));
     let attempt = AttemptPorts { scanner: &mut scanner, predictor, arm: &mut arm, gripper: &mut gripper };
     let ports = TrialPorts { attempt, referee: &mut referee };
-    Ok(run_scene(setup, &cell.trials, &p.key, ports, &id_of, |record| log.attempt(record))?)
+    let pictures = pictures.then(|| log.dir().join("pictures"));
+    Ok(run_scene(setup, &cell.trials, &p.key, ports, &id_of, |record| {
+        log.attempt(record)?;
+        if let Some(dir) = &pictures {
+            draw_attempt(dir, record);
+        }
+        Ok::<(), TrialLogError>(())
+    })?)
+}
+
+/// The picture of one attempt; a failure to draw is logged, not fatal: the run goes on.
+fn draw_attempt(dir: &Path, record: &crate::cell::trials::AttemptRecord) {
+    let report = record.report;
+    let Some(cloud) = &report.cloud else { return };
+    let end =
+        serde_json::to_value(&report.end).ok().and_then(|v| v["end"].as_str().map(String::from)).unwrap_or_default();
+    let name = format!("{}-r{}-a{}-{end}.png", record.run.scene, record.run.round, record.attempt);
+    let grasps: Vec<_> = report.chosen.or(report.best_candidate).into_iter().collect();
+    let drawn = std::fs::create_dir_all(dir)
+        .map_err(|e| e.to_string())
+        .and_then(|()| render_grasps_png(&dir.join(&name), cloud, &grasps, [1200, 600]).map_err(|e| e.to_string()));
+    if let Err(e) = drawn {
+        tracing::warn!(picture = %name, error = %e, "could not draw the attempt");
+    }
 }
 
 /// Writes `scenes.csv` and `summary.md`; returns the summary.
