@@ -261,10 +261,7 @@ fn scan(pick: &ScenePick, saved: Option<&Path>, out: &Path) -> Result<()> {
     for path in [&scene_path, &cloud_path, &picture_path] {
         println!("wrote {}", path.display());
     }
-    println!(
-        "{} points. (`binpick trials`, the pick loop, is not built yet: this is its scene + scan step.)",
-        cloud.len()
-    );
+    println!("{} points", cloud.len());
     Ok(())
 }
 

@@ -1,0 +1,34 @@
+# GraNet sizes, CPU-sized default (GraNetConfig; `GraNetConfig::paper()` holds the paper's).
+# Chosen so that a forward pass fits the 150 ms budget of DESIGN.md on 2 cores and training
+# fits this machine. Label-sized outputs (views, angles, value classes) and the gripper's
+# crop geometry stay as in the paper, so the labels and the evaluation are unchanged.
+
+points: 4096          # paper 12000: the scene graph's cost is linear in points
+k: 16                 # paper 32: the sparse hops and every EdgeConv's cost is linear in k
+hops: 4               # as the paper
+gfe_nodes: 2048       # paper 7000
+object_nodes: 1024    # paper 2048
+grasp_nodes: 256      # paper 512
+views: 300            # as the paper: the view labels are 300 views
+angles: 12            # as the paper: the labels' 12 in-plane angles
+value_classes: 10     # as the paper: the DoV classes
+dropout: 0.2
+
+crop:
+  samples: 64         # as the paper; 32 would halve the crop MLP's cost
+  radius: 0.05        # gripper geometry, as graspnet-baseline
+  behind: 0.02
+  depths: [0.01, 0.02, 0.03, 0.04]   # the labels' 4 depths
+
+# Hidden widths halved from the paper's (GRANET.md); only these are free choices.
+widths:
+  hop_hidden: 16      # paper 32
+  hop: 32             # paper 64 (H_local, h_global, H_pos: H is 96 wide, paper 192)
+  position: [16, 32]  # paper [32, 64]
+  features: 128       # paper 256
+  objectness: [64, 32, 8]     # paper [128, 64, 16]
+  value: [32, 16]             # paper [64, 32]
+  gpg: [256, 512, 256]        # paper [512, 1024, 512]
+  approach: 128               # paper 256
+  crop: [32, 64, 128]         # paper [64, 128, 256]
+  operation: [64, 64]         # paper [128, 128]

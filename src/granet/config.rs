@@ -1,0 +1,179 @@
+//! `GraNetConfig`: the network's sizes — the paper's (`paper()`) and the CPU-sized default
+//! shipped in `config/granet.yaml` (`cpu()`), loaded with `config::load` and validated.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::crop::CylinderCrop;
+use crate::config::{ConfigError, ConfigFile, Invalid, in_range, parse, project_file};
+
+/// The CPU-sized default, embedded so that it is at hand without the checkout.
+pub const DEFAULT_GRANET_YAML: &str = include_str!("../../config/granet.yaml");
+
+/// Every size of the network (GRANET.md names them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraNetConfig {
+    /// Input points sampled from the workspace crop.
+    pub points: usize,
+    /// Neighbours of every kNN graph (scene, GFE nodes, object nodes, grasp points).
+    pub k: usize,
+    /// SIGN hops p = 1..=hops.
+    pub hops: usize,
+    /// Nodes FPS keeps after the graph feature embedding.
+    pub gfe_nodes: usize,
+    /// Object nodes FPS picks for value prediction.
+    pub object_nodes: usize,
+    /// Grasp points: the top nodes by predicted value.
+    pub grasp_nodes: usize,
+    /// Approach views on the Fibonacci sphere.
+    pub views: usize,
+    /// In-plane angles i * pi / angles.
+    pub angles: usize,
+    /// Degree-of-value classes.
+    pub value_classes: usize,
+    pub dropout: f64,
+    pub crop: CropConfig,
+    pub widths: WidthConfig,
+}
+
+/// The cylinder crop around each grasp point (metres).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CropConfig {
+    pub samples: usize,
+    pub radius: f64,
+    /// How far behind the grasp point the cylinder starts.
+    pub behind: f64,
+    /// Where each crop ends ahead of the grasp point: one crop per gripper depth.
+    pub depths: Vec<f64>,
+}
+
+/// Hidden and output widths of the modules (inputs and label-sized outputs follow from the
+/// other fields: 3 coordinates in, 2 objectness classes, `value_classes`, `views`, 3 x `angles`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WidthConfig {
+    /// Per-hop MLP phi_p: 3 -> hop_hidden -> hop.
+    pub hop_hidden: usize,
+    /// Width of H_p, H_local, h_global and H_pos.
+    pub hop: usize,
+    /// Position encoding sigma: 3 -> position[0] -> position[1] -> hop.
+    pub position: [usize; 2],
+    /// Node features after the GFE EdgeConv, kept by every residual EdgeConv after it.
+    pub features: usize,
+    /// OPS hidden layers: features -> .. -> 2.
+    pub objectness: Vec<usize>,
+    /// VPS hidden layers: features -> .. -> value_classes.
+    pub value: Vec<usize>,
+    /// GPG MLP hidden layers: features -> .. -> features.
+    pub gpg: Vec<usize>,
+    /// Approach head: features -> approach -> views -> views.
+    pub approach: usize,
+    /// Crop MLP: 3 -> .. (the last is the crop feature width).
+    pub crop: Vec<usize>,
+    /// Operation head hidden layers: crop feature -> .. -> 3 x angles.
+    pub operation: Vec<usize>,
+}
+
+impl GraNetConfig {
+    /// The paper's sizes (GRANET.md).
+    pub fn paper() -> Self {
+        Self {
+            points: 12000,
+            k: 32,
+            hops: 4,
+            gfe_nodes: 7000,
+            object_nodes: 2048,
+            grasp_nodes: 512,
+            views: 300,
+            angles: 12,
+            value_classes: 10,
+            dropout: 0.2,
+            crop: CropConfig { samples: 64, radius: 0.05, behind: 0.02, depths: vec![0.01, 0.02, 0.03, 0.04] },
+            widths: WidthConfig {
+                hop_hidden: 32,
+                hop: 64,
+                position: [32, 64],
+                features: 256,
+                objectness: vec![128, 64, 16],
+                value: vec![64, 32],
+                gpg: vec![512, 1024, 512],
+                approach: 256,
+                crop: vec![64, 128, 256],
+                operation: vec![128, 128],
+            },
+        }
+    }
+
+    /// The CPU-sized default, `config/granet.yaml` as embedded at build time.
+    pub fn cpu() -> Result<Self, ConfigError> {
+        parse(DEFAULT_GRANET_YAML, Path::new("<embedded config/granet.yaml>"), &project_file("config"))
+    }
+
+    /// The crop in the form `granet::crop` takes.
+    pub fn cylinder_crop(&self) -> CylinderCrop {
+        CylinderCrop {
+            radius: self.crop.radius as f32,
+            behind: self.crop.behind as f32,
+            depths: self.crop.depths.iter().map(|&d| d as f32).collect(),
+            samples: self.crop.samples,
+        }
+    }
+}
+
+fn count(field: &str, value: usize, lo: usize, hi: usize) -> Result<(), Invalid> {
+    if (lo..=hi).contains(&value) { Ok(()) } else { Err(Invalid::new(field, value, format!("must be {lo}..={hi}"))) }
+}
+
+fn widths(field: &str, values: &[usize]) -> Result<(), Invalid> {
+    if values.iter().all(|w| (1..=65536).contains(w)) {
+        Ok(())
+    } else {
+        Err(Invalid::new(field, values, "every width must be 1..=65536"))
+    }
+}
+
+impl ConfigFile for GraNetConfig {
+    fn validate(&self) -> Result<(), Invalid> {
+        count("points", self.points, 16, 1_000_000)?;
+        count("gfe_nodes", self.gfe_nodes, 1, self.points)?;
+        count("object_nodes", self.object_nodes, 1, self.gfe_nodes)?;
+        count("grasp_nodes", self.grasp_nodes, 1, self.object_nodes)?;
+        // Every graph down to the grasp points' needs k neighbours.
+        count("k", self.k, 1, self.grasp_nodes.min(256))?;
+        count("hops", self.hops, 1, 16)?;
+        count("views", self.views, 1, 10_000)?;
+        count("angles", self.angles, 1, 360)?;
+        count("value_classes", self.value_classes, 2, 1000)?;
+        if !(self.dropout.is_finite() && (0.0..1.0).contains(&self.dropout)) {
+            return Err(Invalid::new("dropout", self.dropout, "must be in [0, 1)"));
+        }
+        let c = &self.crop;
+        count("crop.samples", c.samples, 1, 4096)?;
+        in_range("crop.radius", c.radius, 1e-4, 0.5)?;
+        in_range("crop.behind", c.behind, 0.0, 0.5)?;
+        if c.depths.is_empty()
+            || c.depths.iter().any(|d| !(d.is_finite() && *d > 0.0 && *d <= 0.5))
+            || c.depths.windows(2).any(|w| w[0] >= w[1])
+        {
+            return Err(Invalid::new("crop.depths", &c.depths, "must be non-empty, increasing, in (0, 0.5]"));
+        }
+        let w = &self.widths;
+        widths("widths.hop_hidden", &[w.hop_hidden])?;
+        widths("widths.hop", &[w.hop])?;
+        widths("widths.position", &w.position)?;
+        widths("widths.features", &[w.features])?;
+        widths("widths.objectness", &w.objectness)?;
+        widths("widths.value", &w.value)?;
+        widths("widths.gpg", &w.gpg)?;
+        widths("widths.approach", &[w.approach])?;
+        if w.crop.is_empty() {
+            return Err(Invalid::new("widths.crop", &w.crop, "needs at least one layer"));
+        }
+        widths("widths.crop", &w.crop)?;
+        widths("widths.operation", &w.operation)?;
+        Ok(())
+    }
+}
