@@ -7,7 +7,9 @@ pub mod config;
 pub mod crop;
 pub mod error;
 pub mod graph;
+pub mod modules;
 pub mod sampling;
+pub mod tensor;
 
 pub use config::{CropConfig, GraNetConfig, WidthConfig};
 pub use crop::{Crops, CylinderCrop, cylinder_crop};

@@ -1,7 +1,9 @@
 //! Real-cell adapters: the protocols of the UR5 controller (RTDE, the dashboard) and of the Robotiq gripper's
 //! URCap socket, each with an in-process emulator written from the protocol facts in `shared/CELL.md`, so the
-//! adapters are tested without a robot. The URScript control program and the `Arm` / `Gripper` ports come later.
+//! adapters are tested without a robot; the URScript control program (`urscript`) and the `Arm` adapter (`arm`).
 
+pub mod arm;
 pub mod dashboard;
 pub mod robotiq;
 pub mod rtde;
+pub mod urscript;

@@ -1,0 +1,181 @@
+//! The boundary between the graph machinery's row-major `Vec<f32>` / `u32` index slices and
+//! burn tensors: checked conversions both ways, the CPU device (burn's `flex` backend), and
+//! `Neighbours`, a kNN index table validated once so that gathers by it cannot go out of range.
+//!
+//! # Shapes
+//!
+//! - `matrix(data, rows, width)`: `data.len() == rows * width` -> `[rows, width]`
+//! - `Neighbours`: `[nodes, k]` indices into the same `nodes` rows, held flat as `[nodes * k]`
+
+use burn::prelude::*;
+
+use super::error::GranetError;
+use crate::geometry::knn::KnnGraph;
+
+/// The CPU device every CPU path of the network runs on (`flex`: pure Rust, SIMD, threads).
+pub fn cpu_device() -> Device {
+    Device::flex()
+}
+
+fn check_shape(what: &'static str, len: usize, rows: usize, width: usize) -> Result<(), GranetError> {
+    if rows == 0 || width == 0 {
+        return Err(GranetError::Empty { what });
+    }
+    if rows.checked_mul(width) != Some(len) {
+        return Err(GranetError::Shape { what, rows, width, got: len });
+    }
+    Ok(())
+}
+
+/// A `[rows, width]` float tensor from row-major `data`; empty or ragged input is an error.
+pub fn matrix(data: &[f32], rows: usize, width: usize, device: &Device) -> Result<Tensor<2>, GranetError> {
+    check_shape("matrix", data.len(), rows, width)?;
+    Ok(Tensor::from_data(TensorData::new(data.to_vec(), [rows, width]), device))
+}
+
+/// A tensor's values, row-major, as `f32` (it is read back from the device).
+pub fn to_vec<const D: usize>(tensor: Tensor<D>) -> Result<Vec<f32>, GranetError> {
+    let data = tensor
+        .try_into_data()
+        .map_err(|e| GranetError::Invalid { what: "tensor readback", reason: format!("{e:?}") })?;
+    // The default float dtype is f32 on the CPU; casting keeps this right on f16 / bf16 devices.
+    data.try_into_vec_as::<f32>()
+        .map_err(|e| GranetError::Invalid { what: "tensor readback", reason: format!("{e:?}") })
+}
+
+/// The kNN table of a graph on `nodes` nodes: `k` neighbour indices per node, each `< nodes`.
+///
+/// Built once per graph and shared by every EdgeConv on it; the indices are checked here so
+/// that the gathers (`Tensor::select`) never see an out-of-range index.
+#[derive(Debug, Clone)]
+pub struct Neighbours {
+    flat: Tensor<1, Int>,
+    /// Column j: every node's j-th neighbour, `[nodes]` each (for `max_gather`).
+    columns: Vec<Tensor<1, Int>>,
+    nodes: usize,
+    k: usize,
+}
+
+impl Neighbours {
+    /// From row-major indices (`indices.len() == nodes * k`, node `i`'s neighbours in
+    /// `indices[i * k..(i + 1) * k]`).
+    pub fn new(indices: &[u32], k: usize, device: &Device) -> Result<Self, GranetError> {
+        if k == 0 || indices.is_empty() {
+            return Err(GranetError::Empty { what: "neighbours" });
+        }
+        if !indices.len().is_multiple_of(k) {
+            return Err(GranetError::Shape {
+                what: "neighbours",
+                rows: indices.len() / k,
+                width: k,
+                got: indices.len(),
+            });
+        }
+        let nodes = indices.len() / k;
+        if let Some(&index) = indices.iter().find(|&&i| i as usize >= nodes) {
+            return Err(GranetError::IndexOutOfRange { what: "neighbours", index: index as usize, len: nodes });
+        }
+        let values: Vec<i64> = indices.iter().map(|&i| i64::from(i)).collect();
+        let columns = (0..k)
+            .map(|j| {
+                let column: Vec<i64> = values.iter().skip(j).step_by(k).copied().collect();
+                Tensor::from_data(TensorData::new(column, [nodes]), device)
+            })
+            .collect();
+        let flat = Tensor::from_data(TensorData::new(values, [indices.len()]), device);
+        Ok(Self { flat, columns, nodes, k })
+    }
+
+    /// From a kNN graph of `geometry::knn` (the same row-major layout).
+    pub fn from_knn(graph: &KnnGraph, device: &Device) -> Result<Self, GranetError> {
+        Self::new(&graph.indices, graph.k, device)
+    }
+
+    pub fn nodes(&self) -> usize {
+        self.nodes
+    }
+
+    pub fn k(&self) -> usize {
+        self.k
+    }
+
+    /// The indices as one `[nodes * k]` tensor, the form `Tensor::select` takes.
+    pub fn flat(&self) -> Tensor<1, Int> {
+        self.flat.clone()
+    }
+
+    /// Row-gathers `values` (`[nodes, c]`) by the table: `[nodes, k, c]`.
+    pub fn gather(&self, values: Tensor<2>) -> Tensor<3> {
+        let [_, width] = values.dims();
+        values.select(0, self.flat()).reshape([self.nodes, self.k, width])
+    }
+
+    /// max over each node's neighbours of their rows of `values` (`[nodes, c]` -> `[nodes, c]`):
+    /// `gather(values).max_dim(1)` as a running max over k column gathers, which never holds
+    /// the `[nodes, k, c]` tensor (half the time of gather-then-max on the CPU: memory traffic).
+    pub fn max_gather(&self, values: Tensor<2>) -> Tensor<2> {
+        let mut columns = self.columns.iter();
+        // `new` guarantees k >= 1.
+        let first = columns.next().map_or_else(|| values.clone(), |c| values.clone().select(0, c.clone()));
+        columns.fold(first, |acc, c| acc.max_pair(values.clone().select(0, c.clone())))
+    }
+
+    /// An error unless `features` has one row per node and `width` columns.
+    pub fn check_features(&self, what: &'static str, features: &Tensor<2>, width: usize) -> Result<(), GranetError> {
+        let [rows, got] = features.dims();
+        if rows != self.nodes || got != width {
+            return Err(GranetError::Shape { what, rows: self.nodes, width, got: rows * got });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matrix_round_trips_row_major() {
+        let device = cpu_device();
+        let data: Vec<f32> = (0..6).map(|i| i as f32).collect();
+        let t = matrix(&data, 2, 3, &device).unwrap();
+        assert_eq!(t.dims(), [2, 3]);
+        // Row-major: element (1, 0) is the fourth value.
+        let row1 = t.clone().narrow(0, 1, 1);
+        assert_eq!(to_vec(row1).unwrap(), vec![3.0, 4.0, 5.0]);
+        assert_eq!(to_vec(t).unwrap(), data);
+    }
+
+    #[test]
+    fn matrix_rejects_ragged_and_empty() {
+        let device = cpu_device();
+        assert!(matches!(matrix(&[1.0; 5], 2, 3, &device), Err(GranetError::Shape { got: 5, .. })));
+        assert!(matches!(matrix(&[], 0, 3, &device), Err(GranetError::Empty { .. })));
+    }
+
+    #[test]
+    fn neighbours_are_validated() {
+        let device = cpu_device();
+        let n = Neighbours::new(&[0, 1, 1, 0], 2, &device).unwrap();
+        assert_eq!((n.nodes(), n.k()), (2, 2));
+        assert!(matches!(
+            Neighbours::new(&[0, 2, 1, 0], 2, &device),
+            Err(GranetError::IndexOutOfRange { index: 2, .. })
+        ));
+        assert!(matches!(Neighbours::new(&[0, 1, 1], 2, &device), Err(GranetError::Shape { .. })));
+        assert!(matches!(Neighbours::new(&[], 2, &device), Err(GranetError::Empty { .. })));
+        assert!(matches!(Neighbours::new(&[0], 0, &device), Err(GranetError::Empty { .. })));
+    }
+
+    #[test]
+    fn gather_picks_rows() {
+        let device = cpu_device();
+        let values = matrix(&[10.0, 11.0, 20.0, 21.0, 30.0, 31.0], 3, 2, &device).unwrap();
+        let n = Neighbours::new(&[2, 1, 0, 0, 1, 2], 2, &device).unwrap();
+        let g = n.gather(values);
+        assert_eq!(g.dims(), [3, 2, 2]);
+        assert_eq!(to_vec(g).unwrap(), vec![30.0, 31.0, 20.0, 21.0, 10.0, 11.0, 10.0, 11.0, 20.0, 21.0, 30.0, 31.0]);
+        let values = matrix(&[1.0, 6.0, 5.0, 2.0, 3.0, 4.0], 3, 2, &device).unwrap();
+        assert_eq!(to_vec(n.max_gather(values)).unwrap(), vec![5.0, 4.0, 1.0, 6.0, 5.0, 4.0]);
+    }
+}
