@@ -2,6 +2,8 @@
 //! point) and one scene's collision labels for a settled 10-object pile of seen objects
 //! (issue 3 budgets: the whole library under an hour on 2 cores, a scene under 10 s).
 
+mod common;
+
 use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -11,7 +13,7 @@ use binpick::config::load_cell;
 use binpick::grasp::annotate::{
     LabelParams, SceneLabelOptions, SceneLabels, SceneObject, annotate_object, load_or_annotate,
 };
-use binpick::scene::{Layout, SampleRule, SceneSpec, generate};
+use binpick::scene::generate;
 
 fn annotate(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");
@@ -28,13 +30,7 @@ fn annotate(c: &mut Criterion) {
         });
     }
 
-    let spec = SceneSpec {
-        name: "bench-seen-pile".into(),
-        seed: Some(11),
-        layout: Layout::Pile,
-        objects: Vec::new(),
-        sample: Some(SampleRule { split: Split::Seen, count: [10, 10] }),
-    };
+    let spec = common::pile("bench-seen-pile", Split::Seen, 10, 11);
     let scene = generate(&cell, &library, &spec).expect("scene");
     let objects: Vec<SceneObject> = scene
         .state

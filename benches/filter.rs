@@ -1,6 +1,8 @@
 //! Collision filter: 1000 grasps against a 12000-point cloud of a settled 10-object YCB pile
 //! plus the bin and table (DESIGN.md budget: 5 ms; graspnet-baseline's numpy detector ~430 ms).
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use rand::seq::IndexedRandom;
@@ -12,19 +14,13 @@ use binpick::config::load_cell;
 use binpick::geometry::{BACKGROUND, PointCloud};
 use binpick::grasp::Grasp;
 use binpick::grasp::collision::CollisionFilter;
-use binpick::scene::{Layout, SampleRule, SceneSpec, generate};
+use binpick::scene::generate;
 use binpick::sim::SimScanner;
 
 fn filter(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");
     let library = ObjectLibrary::load(&cell.objects).expect("committed object library");
-    let spec = SceneSpec {
-        name: "bench-filter-pile".into(),
-        seed: Some(5),
-        layout: Layout::Pile,
-        objects: Vec::new(),
-        sample: Some(SampleRule { split: Split::Seen, count: [10, 10] }),
-    };
+    let spec = common::pile("bench-filter-pile", Split::Seen, 10, 5);
     let scene = generate(&cell, &library, &spec).expect("scene");
     let scan = SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), 3).expect("scan");
     let mut rng = ChaCha8Rng::seed_from_u64(1);

@@ -3,14 +3,14 @@
 //! takes 4096 of them): kNN + symmetric normalised adjacency + 4 SIGN hops, farthest point
 //! sampling, and the cylinder crop around 512 grasp points.
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
-use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use binpick::assets::ObjectLibrary;
-use binpick::config::{load_cell, project_file};
+use binpick::config::load_cell;
 use binpick::geometry::knn::{KnnIndex, knn_graph};
 use binpick::geometry::sampling::farthest_point_indices;
 use binpick::granet::{
@@ -18,8 +18,6 @@ use binpick::granet::{
     hop_features, positions_matrix,
 };
 use binpick::grasp::views::grasp_views;
-use binpick::scene::SceneSet;
-use binpick::sim::SimScanner;
 
 fn graph_stage(points: &[nalgebra::Point3<f32>], k: usize, hops: usize) -> Vec<Vec<f32>> {
     let a = Adjacency::knn(points, k, Normalisation::Symmetric).unwrap();
@@ -28,16 +26,7 @@ fn graph_stage(points: &[nalgebra::Point3<f32>], k: usize, hops: usize) -> Vec<V
 
 fn granet_graph(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");
-    let library = ObjectLibrary::load(&cell.objects).expect("committed object library");
-    let set = SceneSet::load(&project_file("scenes/paper-novel.yaml")).expect("scene set");
-    let spec = set.find(None, cell.seeds.scenes).expect("a scene");
-    let scene = binpick::scene::generate(&cell, &library, &spec).expect("scene");
-    let cloud = SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), 1).expect("scan");
-    let mut points: Vec<_> =
-        cloud.points.iter().copied().filter(|p| cell.bin.contains(&p.cast::<f64>(), 0.0, 0.05)).collect();
-    points.shuffle(&mut ChaCha8Rng::seed_from_u64(7));
-    points.truncate(12000);
-    assert_eq!(points.len(), 12000, "the scan holds fewer than 12000 bin points");
+    let points = common::scanned_bin_points(&cell, 12000);
     let (paper, cpu) = (GraNetConfig::paper(), GraNetConfig::cpu().expect("config/granet.yaml"));
     let small = &points[..cpu.points];
 

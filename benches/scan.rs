@@ -2,6 +2,8 @@
 //! with 8 synthetic objects of about 2k triangles each, and of a settled 10-object pile of
 //! real YCB meshes (DESIGN.md budget: 80 ms).
 
+mod common;
+
 use std::f64::consts::PI;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -10,7 +12,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use binpick::assets::{ObjectLibrary, Split};
 use binpick::config::load_cell;
 use binpick::geometry::shapes::{ellipsoid, tessellated_cuboid};
-use binpick::scene::{Layout, SampleRule, SceneSpec, generate};
+use binpick::scene::generate;
 use binpick::sim::{ScanObject, SimScanner};
 
 fn scan(c: &mut Criterion) {
@@ -39,13 +41,7 @@ fn scan(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("full_res_shadows_labels_8_objects", |b| b.iter(|| scanner.capture(&objects, 7).unwrap()));
     let library = ObjectLibrary::load(&cell.objects).expect("committed object library");
-    let spec = SceneSpec {
-        name: "bench-seen-pile".into(),
-        seed: Some(11),
-        layout: Layout::Pile,
-        objects: Vec::new(),
-        sample: Some(SampleRule { split: Split::Seen, count: [10, 10] }),
-    };
+    let spec = common::pile("bench-seen-pile", Split::Seen, 10, 11);
     let scene = generate(&cell, &library, &spec).expect("scene");
     let pile = scene.scan_objects().expect("scene objects");
     let triangles: usize = pile.iter().map(|o| o.mesh.triangles.len()).sum();

@@ -1,10 +1,12 @@
 //! Settling a 5-object pile of real library objects (DESIGN.md budget: 1 s wall).
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 
 use binpick::assets::{ObjectLibrary, Split};
 use binpick::config::load_cell;
-use binpick::scene::{Layout, SampleRule, SceneSpec, generate};
+use binpick::scene::generate;
 
 fn settle(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");
@@ -12,13 +14,7 @@ fn settle(c: &mut Criterion) {
     let mut group = c.benchmark_group("settle");
     group.sample_size(10);
     for split in [Split::Seen, Split::Novel] {
-        let spec = SceneSpec {
-            name: format!("bench-{split}"),
-            seed: Some(5),
-            layout: Layout::Pile,
-            objects: Vec::new(),
-            sample: Some(SampleRule { split, count: [5, 5] }),
-        };
+        let spec = common::pile(&format!("bench-{split}"), split, 5, 5);
         group.bench_function(format!("pile_5_{split}"), |b| b.iter(|| generate(&cell, &library, &spec).unwrap()));
     }
     group.finish();
