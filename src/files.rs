@@ -32,6 +32,11 @@ pub fn write_atomically(
     })
 }
 
+/// Writes `bytes` to `path` whole or not at all (see [`write_atomically`]).
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    write_atomically(path, |out| std::io::Write::write_all(out, bytes))
+}
+
 /// Writes `rgb` (row-major, 3 bytes a pixel) as an 8-bit RGB PNG.
 pub fn write_rgb_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), WriteError> {
     write_atomically(path, |out| {

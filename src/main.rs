@@ -1,6 +1,5 @@
 //! The `binpick` command line: parses arguments, loads config, calls the library.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
@@ -171,7 +170,7 @@ impl ScenePick {
                 let scene = binpick::scene::generate(&cell, &library, spec)?;
                 // Written whole: a killed run leaves no half file to skip later.
                 let yaml = yaml_serde::to_string(&scene.state)?;
-                binpick::files::write_atomically(&path, |out| out.write_all(yaml.as_bytes()))?;
+                binpick::files::write_bytes(&path, yaml.as_bytes())?;
             }
             bar.inc(1);
         }

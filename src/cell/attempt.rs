@@ -8,13 +8,14 @@ use serde::Serialize;
 
 use super::execute::{ExecuteError, PickExecution, execute_pick};
 use super::ports::{Arm, Gripper, Scanner};
-use super::workspace::Workspace;
-use crate::config::CellConfig;
+use crate::config::{CellConfig, ConfigError};
 use crate::geometry::PointCloud;
-use crate::grasp::collision::{CollisionFilter, Rejection};
+use crate::grasp::collision::{CollisionFilter, Rejection, filter_gripper};
 use crate::grasp::gripper::JawGripper;
 use crate::grasp::predictor::{GraspPredictor, Observation};
+use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
+use crate::robot::gripper_model::GripperGeometry;
 use crate::robot::plan::PickPlanner;
 
 /// What the loop needs besides the ports: the cell, its planner and the crop.
@@ -28,6 +29,22 @@ pub struct AttemptSetup<'a> {
     pub workspace: Workspace,
     /// Grasps planned at most, best first, before the attempt gives up.
     pub plan_tries: usize,
+}
+
+impl<'a> AttemptSetup<'a> {
+    /// Everything from the cell config: the filter's gripper, the pads' reach, the crop and
+    /// the planning budget of `trials`.
+    pub fn from_cell(cell: &'a CellConfig, planner: &'a PickPlanner) -> Result<Self, ConfigError> {
+        let geometry = GripperGeometry::load(&cell.gripper.geometry)?;
+        Ok(Self {
+            cell,
+            planner,
+            gripper: filter_gripper(cell, &geometry),
+            fingertip_past_tcp: geometry.fingertip_past_tcp,
+            workspace: Workspace::from_config(&cell.trials),
+            plan_tries: cell.trials.plan_tries,
+        })
+    }
 }
 
 /// The ports one attempt drives.
@@ -217,12 +234,10 @@ mod tests {
     use crate::config::load_cell;
     use crate::geometry::PointCloud;
     use crate::grasp::predictor::{PredictError, RecordingPredictor};
-    use crate::robot::gripper_model::GripperGeometry;
 
     struct Fixture {
         cell: CellConfig,
         planner: PickPlanner,
-        geometry: GripperGeometry,
         home: [f64; 6],
     }
 
@@ -230,21 +245,12 @@ mod tests {
         fn new() -> Self {
             let cell = load_cell(None).unwrap();
             let planner = PickPlanner::new(&cell).unwrap();
-            let geometry = GripperGeometry::load(&cell.gripper.geometry).unwrap();
             let home = cell.robot.home_deg.map(f64::to_radians);
-            Self { cell, planner, geometry, home }
+            Self { cell, planner, home }
         }
 
         fn setup(&self) -> AttemptSetup<'_> {
-            let tcp_z = self.cell.robot.flange_to_tcp.isometry().translation.z;
-            AttemptSetup {
-                cell: &self.cell,
-                planner: &self.planner,
-                gripper: JawGripper::from_geometry(&self.geometry, tcp_z),
-                fingertip_past_tcp: self.geometry.fingertip_past_tcp,
-                workspace: Workspace::default(),
-                plan_tries: 20,
-            }
+            AttemptSetup::from_cell(&self.cell, &self.planner).unwrap()
         }
 
         /// A small cube of points on the bin floor at the bin centre, seen from the scanner.

@@ -1,6 +1,6 @@
 //! The cell's ports — the traits the pick loop drives (`Scanner`, `Arm`, `Gripper`; the
-//! predictor's is `grasp::GraspPredictor`) — recording test doubles, the workspace crop, and
-//! the execution of a planned pick over the ports.
+//! predictor's is `grasp::GraspPredictor`) — recording test doubles, the execution of a
+//! planned pick, one attempt, and the trial protocol with its log and tables.
 
 pub mod attempt;
 pub mod doubles;
@@ -9,7 +9,6 @@ pub mod ports;
 pub mod trial_log;
 pub mod trial_report;
 pub mod trials;
-pub mod workspace;
 
 pub use execute::{PickExecution, execute_pick};
 pub use ports::{Arm, ArmError, Capture, Gripper, GripperError, GripperState, ObjectStatus, Scanner, ScannerError};

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::trials::{RunKey, SceneResult};
-use crate::files::{WriteError, write_atomically};
+use crate::files::{WriteError, write_bytes};
 
 pub const ATTEMPTS_FILE: &str = "attempts.jsonl";
 pub const SCENES_FILE: &str = "scenes.jsonl";
@@ -89,8 +89,7 @@ impl TrialLog {
 }
 
 fn rewrite(path: &Path, text: &str) -> Result<(), TrialLogError> {
-    write_atomically(path, |out| out.write_all(text.as_bytes()))
-        .map_err(|WriteError { path, error }| TrialLogError::Io { path, error })
+    write_bytes(path, text.as_bytes()).map_err(|WriteError { path, error }| TrialLogError::Io { path, error })
 }
 
 fn json_line(value: &impl Serialize) -> String {

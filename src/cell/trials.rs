@@ -171,11 +171,11 @@ mod tests {
     use super::*;
     use crate::cell::doubles::{RecordingArm, RecordingGripper, RecordingScanner};
     use crate::cell::ports::{Capture, GripperState, ObjectStatus, ScannerError};
-    use crate::cell::workspace::Workspace;
     use crate::config::{CellConfig, load_cell};
     use crate::geometry::PointCloud;
     use crate::grasp::gripper::JawGripper;
     use crate::grasp::predictor::RecordingPredictor;
+    use crate::grasp::workspace::Workspace;
     use crate::robot::plan::PickPlanner;
 
     /// Two objects that never leave the bin.
@@ -197,7 +197,7 @@ mod tests {
             planner: &planner,
             gripper: JawGripper::graspnet(),
             fingertip_past_tcp: 0.01,
-            workspace: Workspace::default(),
+            workspace: Workspace::from_config(&cell.trials),
             plan_tries: 5,
         };
         let key = RunKey { index: 0, set: "s".into(), scene: "x".into(), round: 0, seed: 1 };

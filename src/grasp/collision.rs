@@ -124,15 +124,8 @@ impl CollisionFilter {
     /// The filter the cell config asks for: its gripper (`grasping.filter.gripper`), the
     /// cell's bin and table.
     pub fn from_cell(cloud: &PointCloud, cell: &CellConfig) -> Result<Self, ConfigError> {
-        let config = &cell.grasping.filter;
-        let gripper = match config.gripper {
-            FilterGripper::Graspnet => JawGripper::graspnet(),
-            FilterGripper::Cell => JawGripper::from_geometry(
-                &GripperGeometry::load(&cell.gripper.geometry)?,
-                cell.robot.flange_to_tcp.isometry().translation.z,
-            ),
-        };
-        Ok(Self::new(cloud, gripper, config, Some(cell)))
+        let gripper = filter_gripper(cell, &GripperGeometry::load(&cell.gripper.geometry)?);
+        Ok(Self::new(cloud, gripper, &cell.grasping.filter, Some(cell)))
     }
 
     pub fn gripper(&self) -> &JawGripper {
@@ -232,6 +225,14 @@ impl CollisionFilter {
                 p.x.abs() < c.half_xy[0] && p.y.abs() < c.half_xy[1] && p.z > c.floor_z
             })
         })
+    }
+}
+
+/// The gripper `grasping.filter.gripper` names, the cell's given its loaded `geometry`.
+pub fn filter_gripper(cell: &CellConfig, geometry: &GripperGeometry) -> JawGripper {
+    match cell.grasping.filter.gripper {
+        FilterGripper::Graspnet => JawGripper::graspnet(),
+        FilterGripper::Cell => JawGripper::from_geometry(geometry, cell.robot.flange_to_tcp.isometry().translation.z),
     }
 }
 

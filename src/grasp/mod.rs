@@ -15,6 +15,7 @@ pub mod predict_cli;
 pub mod predictor;
 pub mod types;
 pub mod views;
+pub mod workspace;
 
 pub use nms::{NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 pub use types::{GRASPNET_FLOATS, Grasp, GraspError, read_json, read_npy, write_json, write_npy};

@@ -13,6 +13,7 @@ use super::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
 use super::collision::CollisionFilter;
 use super::picture::render_grasps_png;
 use super::predictor::{Observation, PredictError};
+use super::workspace::Workspace;
 use super::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 use crate::geometry::ply::{Unit, read_cloud};
 
@@ -160,8 +161,8 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
     let mut cloud = read_cloud(&options.cloud, options.unit)?;
     let points = cloud.len();
     if !options.no_crop {
-        let copy = cloud.points.clone();
-        cloud.retain_indices(|i| cell.bin.contains(&copy[i].cast(), 0.0, 0.1));
+        // The bin's cavity and 0.1 m above its rim, every point kept.
+        cloud = Workspace { margin: 0.0, above_rim: 0.1, points: usize::MAX }.crop(&cloud, &cell.bin, 0);
         if cloud.is_empty() && points > 0 {
             return Err(PredictCliError::EmptyCrop { path: options.cloud.clone(), points });
         }

@@ -19,7 +19,7 @@ use crate::sim::{CellWorld, ScanObject, SettleStats, SimError};
 /// How many times an object that left the bin is dropped again before it is removed.
 const MAX_REDROPS: u32 = 2;
 /// How far above the rim an object's centre may rest (on top of others) and still count as in the bin.
-const ABOVE_RIM_ALLOWANCE: f64 = 0.15;
+pub const ABOVE_RIM_ALLOWANCE: f64 = 0.15;
 /// Tries at a free spot on the floor for a packed object before it is dropped instead.
 const PACKED_TRIES: usize = 60;
 

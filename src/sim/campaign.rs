@@ -16,14 +16,11 @@ use crate::cell::attempt::{AttemptPorts, AttemptSetup};
 use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
 use crate::cell::trial_report::{Totals, csv, markdown};
 use crate::cell::trials::{RunKey, SceneResult, TrialPorts, run_scene};
-use crate::cell::workspace::Workspace;
 use crate::config::{CellConfig, ConfigError, project_file};
 use crate::grasp::baseline::{BaselineConfig, BaselinePredictor};
 use crate::grasp::command::CommandPredictor;
-use crate::grasp::gripper::JawGripper;
 use crate::grasp::picture::render_grasps_png;
 use crate::grasp::predictor::GraspPredictor;
-use crate::robot::gripper_model::GripperGeometry;
 use crate::robot::model::RobotModel;
 use crate::robot::plan::PickPlanner;
 use crate::scene::{SceneSet, SceneSpec, generate};
@@ -203,8 +200,7 @@ fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignErr
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             std::fs::create_dir_all(dir).map_err(io)?;
             let text = serde_json::to_string_pretty(record).unwrap_or_default();
-            crate::files::write_atomically(&path, |out| std::io::Write::write_all(out, text.as_bytes()))
-                .map_err(|e| io(e.error))
+            crate::files::write_bytes(&path, text.as_bytes()).map_err(|e| io(e.error))
         }
         Err(e) => Err(io(e)),
     }
@@ -220,23 +216,7 @@ fn run_campaign(options: &RunOptions) -> Result<String, CampaignError> {
         plan_campaign(options, &cell)?.into_iter().filter(|p| p.key.index % shards == shard).collect();
     let mut log = TrialLog::open(&options.out)?;
     let planner = PickPlanner::new(&cell).map_err(|e| CampaignError::Setup(e.to_string()))?;
-    let geometry = GripperGeometry::load(&cell.gripper.geometry)?;
-    let tcp_z = cell.robot.flange_to_tcp.isometry().translation.z;
-    let setup = AttemptSetup {
-        cell: &cell,
-        planner: &planner,
-        gripper: match cell.grasping.filter.gripper {
-            crate::config::FilterGripper::Cell => JawGripper::from_geometry(&geometry, tcp_z),
-            crate::config::FilterGripper::Graspnet => JawGripper::graspnet(),
-        },
-        fingertip_past_tcp: geometry.fingertip_past_tcp,
-        workspace: Workspace {
-            margin: cell.trials.workspace_margin,
-            above_rim: cell.trials.above_rim,
-            points: cell.trials.points,
-        },
-        plan_tries: cell.trials.plan_tries,
-    };
+    let setup = AttemptSetup::from_cell(&cell, &planner)?;
     let todo: Vec<&Planned> = planned.iter().filter(|p| !log.finished.contains_key(&p.key.index)).collect();
     let bar = indicatif::ProgressBar::new(todo.len() as u64).with_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scene runs {elapsed} (eta {eta}) {msg}")
@@ -316,8 +296,7 @@ fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, CampaignE
     let summary = markdown(results);
     for (name, text) in [("scenes.csv", csv(results)), ("summary.md", summary.clone())] {
         let path = dir.join(name);
-        crate::files::write_atomically(&path, |out| std::io::Write::write_all(out, text.as_bytes()))
-            .map_err(|e| TrialLogError::Io { path, error: e.error })?;
+        crate::files::write_bytes(&path, text.as_bytes()).map_err(|e| TrialLogError::Io { path, error: e.error })?;
     }
     let t = Totals::of(results);
     Ok(format!("{summary}\nmean SR {:.1} %, mean CR {:.1} %", t.mean_sr * 100.0, t.mean_cr * 100.0))
@@ -355,7 +334,7 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<String, CampaignError> {
     attempts.sort_by_key(|(index, _)| *index);
     let write = |name: &str, text: String| {
         let path = out.join(name);
-        crate::files::write_atomically(&path, |o| std::io::Write::write_all(o, text.as_bytes()))
+        crate::files::write_bytes(&path, text.as_bytes())
             .map_err(|e| CampaignError::Log(TrialLogError::Io { path, error: e.error }))
     };
     write(CAMPAIGN_FILE, campaigns.first().cloned().unwrap_or_default())?;

@@ -9,9 +9,8 @@ use nalgebra::Point3;
 use super::rig::SimRig;
 use crate::cell::trials::{Census, Referee};
 use crate::config::CellConfig;
+use crate::scene::generate::ABOVE_RIM_ALLOWANCE;
 
-/// How far over the rim an object's centre may rest (on others) and still be in the bin.
-const ABOVE_RIM: f64 = 0.15;
 /// Slack around the drop zone's box (m).
 const DROP_ZONE_SLACK: f64 = 0.05;
 
@@ -45,7 +44,7 @@ impl Referee for SimReferee {
         let mut census = Census::default();
         for o in rig.world.objects() {
             let Ok(p) = rig.world.object_position(o.label) else { continue };
-            let slot = if self.cell.bin.contains(&p, 0.0, ABOVE_RIM) {
+            let slot = if self.cell.bin.contains(&p, 0.0, ABOVE_RIM_ALLOWANCE) {
                 &mut census.in_bin
             } else if self.in_drop_zone(&p) {
                 &mut census.in_drop_zone

@@ -21,7 +21,7 @@ use sha2::{Digest, Sha256};
 use super::AnnotateError;
 use super::grid::{LabelParams, ObjectLabels};
 use super::object::annotate_object;
-use crate::files::write_atomically;
+use crate::files::write_bytes;
 use crate::geometry::TriMesh;
 
 pub const MAGIC: &[u8; 8] = b"BPGLABEL";
@@ -114,7 +114,7 @@ pub fn write_labels(path: &Path, labels: &ObjectLabels) -> Result<(), AnnotateEr
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|error| AnnotateError::Io { path: dir.into(), error })?;
     }
-    write_atomically(path, |out| std::io::Write::write_all(out, &file))?;
+    write_bytes(path, &file)?;
     Ok(())
 }
 

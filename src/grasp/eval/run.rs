@@ -19,7 +19,7 @@ use super::report::{EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown,
 use super::{EvalConfig, EvalError, EvalObject, ObjectEvalModel, SceneModel, bin_points, evaluate_scene};
 use crate::assets::ObjectLibrary;
 use crate::config::{self, CellConfig, ConfigError};
-use crate::files::{WriteError, write_atomically};
+use crate::files::{WriteError, write_atomically, write_bytes};
 use crate::grasp::annotate::scene::{SceneLabelOptions, SceneLabels, SceneObject};
 use crate::grasp::annotate::{AnnotateError, LabelParams, ObjectLabels, load_or_annotate, scene_grasps};
 use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
@@ -227,7 +227,7 @@ fn run_with(
         }
         Ok(())
     })?;
-    write_atomically(&out.join("table.md"), |w| w.write_all(markdown(&report).as_bytes()))?;
+    write_bytes(&out.join("table.md"), markdown(&report).as_bytes())?;
     write_atomically(&out.join("table.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &report).map_err(std::io::Error::other)
     })?;

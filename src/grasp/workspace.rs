@@ -5,7 +5,7 @@ use rand::SeedableRng;
 use rand::seq::index::sample;
 use rand_chacha::ChaCha8Rng;
 
-use crate::config::BinConfig;
+use crate::config::{BinConfig, TrialsConfig};
 use crate::geometry::PointCloud;
 
 /// How much of the scene the predictor sees.
@@ -19,13 +19,12 @@ pub struct Workspace {
     pub points: usize,
 }
 
-impl Default for Workspace {
-    fn default() -> Self {
-        Self { margin: 0.005, above_rim: 0.1, points: 12_000 }
-    }
-}
-
 impl Workspace {
+    /// The crop `trials` configures.
+    pub fn from_config(trials: &TrialsConfig) -> Self {
+        Self { margin: trials.workspace_margin, above_rim: trials.above_rim, points: trials.points }
+    }
+
     /// The finite points of `cloud` in the bin's workspace (with their normals and labels), at
     /// most `points` of them, chosen from `seed`; the kept points stay in cloud order.
     pub fn crop(&self, cloud: &PointCloud, bin: &BinConfig, seed: u64) -> PointCloud {
@@ -66,14 +65,18 @@ mod tests {
         points.push(Point3::new(2.0, 2.0, 0.0));
         let mut cloud = PointCloud::from_points(points);
         cloud.labels = Some((0..cloud.len() as u32).collect());
-        let all = Workspace { points: 10_000, ..Workspace::default() }.crop(&cloud, &cell.bin, 1);
+        let all = Workspace { points: 10_000, ..Workspace::from_config(&cell.trials) }.crop(&cloud, &cell.bin, 1);
         assert_eq!(all.len(), 5000, "the NaN point and the point off the bin are gone");
-        let few = Workspace { points: 1000, ..Workspace::default() }.crop(&cloud, &cell.bin, 1);
+        let few = Workspace { points: 1000, ..Workspace::from_config(&cell.trials) }.crop(&cloud, &cell.bin, 1);
         assert_eq!(few.len(), 1000);
         assert!(few.channels_consistent());
         let labels = few.labels.as_ref().unwrap();
         assert!(labels.windows(2).all(|w| w[0] < w[1]), "cloud order kept, no repeats");
-        assert_eq!(few, Workspace { points: 1000, ..Workspace::default() }.crop(&cloud, &cell.bin, 1), "seeded");
-        assert_ne!(few, Workspace { points: 1000, ..Workspace::default() }.crop(&cloud, &cell.bin, 2));
+        assert_eq!(
+            few,
+            Workspace { points: 1000, ..Workspace::from_config(&cell.trials) }.crop(&cloud, &cell.bin, 1),
+            "seeded"
+        );
+        assert_ne!(few, Workspace { points: 1000, ..Workspace::from_config(&cell.trials) }.crop(&cloud, &cell.bin, 2));
     }
 }
