@@ -12,6 +12,7 @@ grasp_nodes: 256      # paper 512
 views: 300            # as the paper: the view labels are 300 views
 angles: 12            # as the paper: the labels' 12 in-plane angles
 value_classes: 10     # as the paper: the DoV classes
+grasp_points: value   # value: GraNet's learned selection; fps: the paper's "without GPS" ablation
 dropout: 0.2
 
 crop:

@@ -37,6 +37,12 @@ pub struct Invalid {
     pub reason: String,
 }
 
+impl std::fmt::Display for Invalid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}: {}", self.field, self.value, self.reason)
+    }
+}
+
 impl Invalid {
     pub fn new(field: impl Into<String>, value: impl std::fmt::Debug, reason: impl Into<String>) -> Self {
         Self { field: field.into(), value: format!("{value:?}"), reason: reason.into() }

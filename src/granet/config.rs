@@ -6,6 +6,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::crop::CylinderCrop;
+use super::network::GraspPointSelection;
 use crate::config::{ConfigError, ConfigFile, Invalid, in_range, parse, project_file};
 
 /// The CPU-sized default, embedded so that it is at hand without the checkout.
@@ -33,6 +34,9 @@ pub struct GraNetConfig {
     pub angles: usize,
     /// Degree-of-value classes.
     pub value_classes: usize,
+    /// How GPS picks the grasp points: `value` (GraNet) or `fps` (the paper's ablation).
+    #[serde(default)]
+    pub grasp_points: GraspPointSelection,
     pub dropout: f64,
     pub crop: CropConfig,
     pub widths: WidthConfig,
@@ -90,6 +94,7 @@ impl GraNetConfig {
             views: 300,
             angles: 12,
             value_classes: 10,
+            grasp_points: GraspPointSelection::Value,
             dropout: 0.2,
             crop: CropConfig { samples: 64, radius: 0.05, behind: 0.02, depths: vec![0.01, 0.02, 0.03, 0.04] },
             widths: WidthConfig {
@@ -104,6 +109,32 @@ impl GraNetConfig {
                 crop: vec![64, 128, 256],
                 operation: vec![128, 128],
             },
+        }
+    }
+
+    /// A network small enough to train in seconds (tests, the overfit check): label-sized
+    /// outputs as the paper, everything else a fraction of the CPU default.
+    pub fn tiny() -> Self {
+        Self {
+            points: 768,
+            k: 8,
+            gfe_nodes: 384,
+            object_nodes: 192,
+            grasp_nodes: 48,
+            crop: CropConfig { samples: 16, ..Self::paper().crop },
+            widths: WidthConfig {
+                hop_hidden: 8,
+                hop: 16,
+                position: [8, 16],
+                features: 32,
+                objectness: vec![16],
+                value: vec![16],
+                gpg: vec![64],
+                approach: 32,
+                crop: vec![16, 32],
+                operation: vec![32],
+            },
+            ..Self::paper()
         }
     }
 

@@ -1,18 +1,32 @@
-//! GraNet's graph machinery in plain Rust (the network itself comes in burn on top of it):
-//! the scene graph's normalised adjacency and SIGN hop features, farthest point sampling,
-//! top-k selection and row gathers, the cylinder crop of the grasp-pose head, and the
-//! network's sizes. See `../shared/GRANET.md` for the network these serve.
+//! GraNet (GRANET.md) in burn: the graph machinery in plain Rust (the scene graph's
+//! normalised adjacency and SIGN hops, farthest point sampling, top-k, row gathers, the
+//! cylinder crop), the modules, the whole network with its loss, and the network's sizes.
 
 pub mod config;
 pub mod crop;
+pub mod decode;
 pub mod error;
+pub mod flops;
 pub mod graph;
+pub mod input;
+pub mod loss;
+pub mod model;
 pub mod modules;
+pub mod network;
+pub mod predictor;
 pub mod sampling;
+pub mod synthetic;
+pub mod targets;
 pub mod tensor;
 
 pub use config::{CropConfig, GraNetConfig, WidthConfig};
 pub use crop::{Crops, CylinderCrop, cylinder_crop};
 pub use error::GranetError;
 pub use graph::{Adjacency, Normalisation, hop_features, positions_matrix, propagate};
+pub use input::SceneInput;
+pub use loss::{GraNetLoss, LossValues, granet_loss};
+pub use model::{GranetModel, ModelError};
+pub use predictor::{GranetPredictor, GranetRun};
+pub use network::{GraNet, GraNetOutput, GraspPointSelection, Guide, STAGES};
 pub use sampling::{farthest_point_sample, gather_points, gather_rows, masked_farthest_point_sample, top_k};
+pub use targets::SceneTargets;

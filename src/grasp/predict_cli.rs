@@ -12,7 +12,8 @@ use nalgebra::Point3;
 use super::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
 use super::collision::CollisionFilter;
 use super::picture::render_grasps_png;
-use super::predictor::{Observation, PredictError};
+use super::predictor::{GraspPredictor, Observation, PredictError};
+use crate::granet::GranetPredictor;
 use super::workspace::Workspace;
 use super::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 use crate::geometry::ply::{Unit, read_cloud};
@@ -23,6 +24,8 @@ pub enum PredictorKind {
     /// The antipodal sampler (`grasp::baseline`).
     #[default]
     Baseline,
+    /// GraNet from a model folder (`--model`).
+    Granet,
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -50,6 +53,9 @@ pub struct PredictOptions {
     /// Sensor origin in the cloud's frame: x y z, metres (default: the config's scanner).
     #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
     pub viewpoint: Option<Vec<f64>>,
+    /// GraNet model folder (config.json + weights.bpk; default: models/granet-cpu).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Seed of the predictor's sampling.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -73,6 +79,8 @@ pub enum PredictCliError {
         "{path}: no points left after cropping to the bin (of {points}); pass --no-crop for clouds of other scenes"
     )]
     EmptyCrop { path: PathBuf, points: usize },
+    #[error(transparent)]
+    Model(#[from] crate::granet::ModelError),
     #[error("--top must be 1 or more")]
     ZeroTop,
     #[error(transparent)]
@@ -112,7 +120,8 @@ impl fmt::Display for PredictSummary {
                 self.predictor, s.downsampled, s.pairs, s.seeds, s.edge_grasps, s.edge_seeds
             )?;
         }
-        writeln!(f, "{} grasps sampled in {:.1} ms", self.predicted, self.predict_time.as_secs_f64() * 1e3)?;
+        let ms = self.predict_time.as_secs_f64() * 1e3;
+        writeln!(f, "{}: {} grasps predicted in {ms:.1} ms", self.predictor, self.predicted)?;
         match self.collision_free {
             Some(free) => {
                 writeln!(f, "{free} collision-free in {:.1} ms", self.filter_time.as_secs_f64() * 1e3)?;
@@ -180,6 +189,11 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
             let predictor = BaselinePredictor::new(config).expect("the default baseline config is valid");
             let (candidates, stats) = predictor.sample(&observation).map_err(predict_error)?;
             ("baseline", candidates.into_iter().map(|c| c.grasp).collect::<Vec<_>>(), Some(stats))
+        }
+        PredictorKind::Granet => {
+            let dir = options.model.clone().unwrap_or_else(crate::granet::predictor::default_model_dir);
+            let predictor = GranetPredictor::load(&dir, options.seed)?;
+            ("granet", predictor.predict(&observation).map_err(predict_error)?, None)
         }
     };
     let predict_time = t.elapsed();

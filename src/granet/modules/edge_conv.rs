@@ -47,9 +47,13 @@ pub struct EdgeConv {
 }
 
 impl EdgeConvConfig {
-    /// GFE's EdgeConv after FPS: H (3 x hop wide) -> features.
+    /// GFE's EdgeConv after FPS: H (3 x hop wide) -> features, without batch norm (DGL's
+    /// `EdgeConv` default). With a norm over one scene's nodes, h_global — the same on every
+    /// node — would be cancelled twice: by h_j - h_i, and by the norm subtracting the mean
+    /// of W_c h_global. Without it, W_c h_global shifts every node's pre-activation alike, and
+    /// the ReLU makes that count.
     pub fn gfe(c: &GraNetConfig) -> Self {
-        Self::new(3 * c.widths.hop, c.widths.features)
+        Self::new(3 * c.widths.hop, c.widths.features).with_norm(false)
     }
 
     pub fn init(&self, device: &Device) -> Result<EdgeConv, GranetError> {

@@ -1,11 +1,17 @@
 //! GraNet's burn modules (GRANET.md), each a `Module` with its `Config`, sized by
-//! `GraNetConfig`; they run on one graph at a time (`[nodes, channels]` features, a batch
-//! of scenes being their disjoint union with offset kNN indices).
+//! `GraNetConfig`; they run on one graph at a time (`[nodes, channels]` features; the
+//! network runs a batch scene by scene).
 
 pub mod edge_conv;
 pub mod gfe;
+pub mod gpg;
 pub mod mlp;
+pub mod ops;
+pub mod vps;
 
 pub use edge_conv::{EdgeConv, EdgeConvConfig, ResidualEdgeConv, ResidualEdgeConvConfig};
 pub use gfe::{Gfe, GfeConfig};
+pub use gpg::{Gpg, GpgConfig, Operation};
 pub use mlp::{Mlp, MlpConfig, Norm};
+pub use ops::{Ops, OpsConfig};
+pub use vps::{Vps, VpsConfig};

@@ -1,0 +1,56 @@
+//! Decoding GraNet's outputs into grasps (GRANET.md step 4, as graspnet-baseline): per grasp
+//! point the crop's view, per depth the angle of the largest angle logit and the score and
+//! width there, the depth of the best score; width x 1.2 clipped to 0.1 m, height 0.02 m;
+//! grasp points predicted as background are dropped.
+
+use nalgebra::{Isometry3, Translation3};
+
+use super::input::SceneInput;
+use super::network::GraNetOutput;
+use super::targets::argmax;
+use super::tensor::to_vec;
+use super::{GraNetConfig, GranetError};
+use crate::grasp::Grasp;
+use crate::grasp::views::{grasp_angle, grasp_rotation, grasp_views};
+
+/// graspnet-baseline's width margin and limit, and its finger height.
+pub const WIDTH_MARGIN: f64 = 1.2;
+pub const MAX_WIDTH: f64 = 0.1;
+pub const FINGER_HEIGHT: f64 = 0.02;
+
+/// The grasps of `output` (a forward over `input`), in the frame of the points `input` was
+/// made from, one per grasp point on an object.
+pub fn decode_grasps(output: &GraNetOutput, input: &SceneInput, config: &GraNetConfig) -> Result<Vec<Grasp>, GranetError> {
+    let objectness = to_vec(output.objectness.clone())?;
+    let op = &output.operation;
+    let (scores, logits, widths) = (to_vec(op.scores.clone())?, to_vec(op.angle_logits.clone())?, to_vec(op.widths.clone())?);
+    let (depths, angles) = (config.crop.depths.len(), config.angles);
+    let views = grasp_views(config.views);
+    let mut grasps = Vec::with_capacity(output.grasp_rows.len());
+    for (j, &row) in output.grasp_rows.iter().enumerate() {
+        let g = output.grasp_gfe_index[j] as usize;
+        if objectness[2 * g + 1] <= objectness[2 * g] {
+            continue;
+        }
+        // (score, depth, angle) of each depth's chosen angle; the best score wins.
+        let (score, d, a) = (0..depths)
+            .map(|d| {
+                let slot = (j * depths + d) * angles;
+                let a = argmax(&logits[slot..slot + angles]);
+                (scores[slot + a], d, a)
+            })
+            .fold((f32::NEG_INFINITY, 0, 0), |best, c| if c.0 > best.0 { c } else { best });
+        let width = f64::from(widths[(j * depths + d) * angles + a]) * WIDTH_MARGIN;
+        let rotation = grasp_rotation(&views[output.grasp_views[j] as usize], grasp_angle(a, angles));
+        let centre = (input.points[row as usize].coords + input.centre).cast::<f64>();
+        grasps.push(Grasp {
+            pose: Isometry3::from_parts(Translation3::from(centre), rotation.into()),
+            width: width.clamp(0.0, MAX_WIDTH),
+            height: FINGER_HEIGHT,
+            depth: config.crop.depths[d],
+            score: f64::from(score),
+            object: None,
+        });
+    }
+    Ok(grasps)
+}

@@ -1,0 +1,192 @@
+//! GraNet's loss (GRANET.md step 5): L = 0.5 L_GPS + 0.3 L_view + 0.2 (L_score + L_angle +
+//! L_width), with L_GPS = 0.5 CE(objectness) + 0.5 focal(DoV). Terms over an empty mask are
+//! 0 (still in the graph, so a batch without any grasp label trains the rest).
+//!
+//! - objectness: cross entropy over the GFE nodes;
+//! - DoV: focal loss (gamma 2) over the object nodes, class weights n / (classes present x
+//!   count of the class), so every class present weighs alike and the weights average 1;
+//! - view: mean squared error over the 300 views, grasp points on objects only;
+//! - per (grasp point, depth), the target angle is the labelled best of the crop's view: a
+//!   Huber loss (delta 1) on the score there, cross entropy of the angle logits, a Huber loss
+//!   on (width - label) / 0.1; only on object points whose crop took the labelled best view
+//!   and whose target score exceeds 0.1.
+
+use burn::prelude::*;
+use burn::tensor::activation::log_softmax;
+
+use super::input::SceneInput;
+use super::network::GraNetOutput;
+use super::targets::{SceneTargets, argmax};
+use super::tensor::to_vec;
+use super::{GraNetConfig, GranetError};
+
+/// GRANET.md's weights and constants.
+pub const GPS_WEIGHT: f32 = 0.5;
+pub const VIEW_WEIGHT: f32 = 0.3;
+pub const OPERATION_WEIGHT: f32 = 0.2;
+pub const FOCAL_GAMMA: f32 = 2.0;
+/// Grasp targets below this processed score are not trained on.
+pub const SCORE_THRESHOLD: f32 = 0.1;
+/// Widths are compared in units of the largest width.
+pub const MAX_WIDTH: f32 = 0.1;
+
+/// The total and every term, each a one-element tensor.
+#[derive(Debug, Clone)]
+pub struct GraNetLoss {
+    pub total: Tensor<1>,
+    pub objectness: Tensor<1>,
+    pub value: Tensor<1>,
+    pub view: Tensor<1>,
+    pub score: Tensor<1>,
+    pub angle: Tensor<1>,
+    pub width: Tensor<1>,
+}
+
+/// The terms read back, for logs.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LossValues {
+    pub total: f32,
+    pub objectness: f32,
+    pub value: f32,
+    pub view: f32,
+    pub score: f32,
+    pub angle: f32,
+    pub width: f32,
+}
+
+impl GraNetLoss {
+    pub fn values(&self) -> Result<LossValues, GranetError> {
+        let v = |t: &Tensor<1>| to_vec(t.clone()).map(|v| v[0]);
+        Ok(LossValues {
+            total: v(&self.total)?,
+            objectness: v(&self.objectness)?,
+            value: v(&self.value)?,
+            view: v(&self.view)?,
+            score: v(&self.score)?,
+            angle: v(&self.angle)?,
+            width: v(&self.width)?,
+        })
+    }
+}
+
+/// The loss of `output` (a forward over `input`) against `targets` (indexed by input point).
+pub fn granet_loss(
+    output: &GraNetOutput,
+    input: &SceneInput,
+    targets: &SceneTargets,
+    config: &GraNetConfig,
+) -> Result<GraNetLoss, GranetError> {
+    targets.check(input.len())?;
+    if (targets.views, targets.angles, targets.depths) != (config.views, config.angles, config.crop.depths.len()) {
+        return Err(GranetError::Invalid {
+            what: "loss targets",
+            reason: format!(
+                "{} views x {} angles x {} depths; the network has {} x {} x {}",
+                targets.views,
+                targets.angles,
+                targets.depths,
+                config.views,
+                config.angles,
+                config.crop.depths.len()
+            ),
+        });
+    }
+    let device = output.objectness.device();
+    let point = |row: u32| input.input_index(row) as usize;
+
+    let object_labels: Vec<i64> = output.gfe_rows.iter().map(|&r| i64::from(targets.objectness[point(r)])).collect();
+    let objectness = cross_entropy(output.objectness.clone(), &object_labels, &device);
+
+    let dov: Vec<i64> = output.object_rows.iter().map(|&r| i64::from(targets.dov[point(r)])).collect();
+    if let Some(&c) = dov.iter().find(|&&c| c as usize >= config.value_classes) {
+        return Err(GranetError::IndexOutOfRange { what: "DoV labels", index: c as usize, len: config.value_classes });
+    }
+    let value = focal_loss(output.value_logits.clone(), &dov, config.value_classes, &device);
+
+    // Views: object grasp points only.
+    let (n3, views) = (output.grasp_rows.len(), config.views);
+    let on_object: Vec<f32> = output.grasp_rows.iter().map(|&r| f32::from(u8::from(targets.objectness[point(r)]))).collect();
+    let mut view_labels = vec![0.0f32; n3 * views];
+    for (j, &r) in output.grasp_rows.iter().enumerate() {
+        if let Some(s) = targets.view_scores_of(point(r)) {
+            view_labels[j * views..(j + 1) * views].copy_from_slice(s);
+        }
+    }
+    let squared = (output.view_scores.clone() - floats([n3, views], view_labels, &device)).powi_scalar(2).mean_dim(1);
+    let view = masked_mean(squared.reshape([n3]), &on_object, &device);
+
+    // Operation: the labelled best angle per (grasp point, depth).
+    let (depths, angles) = (targets.depths, targets.angles);
+    let slots = n3 * depths;
+    let (mut best_angle, mut best_score, mut best_width, mut mask) =
+        (vec![0i64; slots], vec![0.0f32; slots], vec![0.0f32; slots], vec![0.0f32; slots]);
+    for (j, &r) in output.grasp_rows.iter().enumerate() {
+        let i = point(r);
+        let labelled_view = targets.best_view(i).map(|v| v as u32);
+        let Some((scores, widths)) = targets.grid(i) else { continue };
+        if !targets.objectness[i] || labelled_view != Some(output.grasp_views[j]) {
+            continue;
+        }
+        for d in 0..depths {
+            let row = &scores[d * angles..(d + 1) * angles];
+            let a = argmax(row);
+            let s = j * depths + d;
+            (best_angle[s], best_score[s], best_width[s]) = (a as i64, row[a], widths[d * angles + a]);
+            mask[s] = f32::from(u8::from(row[a] > SCORE_THRESHOLD));
+        }
+    }
+    let index = Tensor::<3, Int>::from_data(TensorData::new(best_angle, [n3, depths, 1]), &device);
+    let op = &output.operation;
+    let at_best = |t: &Tensor<3>| t.clone().gather(2, index.clone()).reshape([slots]);
+    let score = masked_mean(huber(at_best(&op.scores) - floats([slots], best_score, &device)), &mask, &device);
+    let angle_nll = log_softmax(op.angle_logits.clone(), 2).gather(2, index.clone()).reshape([slots]).neg();
+    let angle = masked_mean(angle_nll, &mask, &device);
+    let width_error = (at_best(&op.widths) - floats([slots], best_width, &device)).div_scalar(MAX_WIDTH);
+    let width = masked_mean(huber(width_error), &mask, &device);
+
+    let gps = (objectness.clone() + value.clone()).mul_scalar(0.5);
+    let total = gps.mul_scalar(GPS_WEIGHT)
+        + view.clone().mul_scalar(VIEW_WEIGHT)
+        + (score.clone() + angle.clone() + width.clone()).mul_scalar(OPERATION_WEIGHT);
+    Ok(GraNetLoss { total, objectness, value, view, score, angle, width })
+}
+
+fn floats<const D: usize>(shape: [usize; D], values: Vec<f32>, device: &Device) -> Tensor<D> {
+    Tensor::from_data(TensorData::new(values, shape), device)
+}
+
+fn label_column(labels: &[i64], device: &Device) -> Tensor<2, Int> {
+    Tensor::from_data(TensorData::new(labels.to_vec(), [labels.len(), 1]), device)
+}
+
+/// Mean cross entropy of `[n, c]` logits against class labels.
+fn cross_entropy(logits: Tensor<2>, labels: &[i64], device: &Device) -> Tensor<1> {
+    log_softmax(logits, 1).gather(1, label_column(labels, device)).neg().mean()
+}
+
+/// Class-balanced focal loss of `[n, c]` logits (see the module doc).
+fn focal_loss(logits: Tensor<2>, labels: &[i64], classes: usize, device: &Device) -> Tensor<1> {
+    let mut counts = vec![0usize; classes];
+    for &c in labels {
+        counts[c as usize] += 1;
+    }
+    let present = counts.iter().filter(|&&c| c > 0).count().max(1);
+    let n = labels.len();
+    let weights: Vec<f32> = labels.iter().map(|&c| n as f32 / (present * counts[c as usize]) as f32).collect();
+    let log_p = log_softmax(logits, 1).gather(1, label_column(labels, device)).reshape([n]);
+    let modulation = (log_p.clone().exp().neg() + 1.0).powf_scalar(FOCAL_GAMMA);
+    (modulation * log_p * floats([n], weights, device)).neg().mean()
+}
+
+/// Huber loss with delta 1, elementwise: 0.5 q^2 + (|x| - q) with q = min(|x|, 1).
+fn huber<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    let a = x.abs();
+    let q = a.clone().clamp_max(1.0);
+    q.clone().powi_scalar(2).mul_scalar(0.5) + (a - q)
+}
+
+/// sum(values x mask) / max(sum(mask), 1).
+fn masked_mean(values: Tensor<1>, mask: &[f32], device: &Device) -> Tensor<1> {
+    let count = mask.iter().sum::<f32>().max(1.0);
+    (values * floats([mask.len()], mask.to_vec(), device)).sum().div_scalar(count)
+}

@@ -1,0 +1,137 @@
+//! `Gpg`: GraNet's grasp pose generation (GRANET.md step 4, as graspnet-baseline): two
+//! residual EdgeConvs and an MLP over the grasp points' kNN graph, the approach head's 300
+//! view scores, and the operation head over cylinder crops of the raw input xyz (one crop
+//! per gripper depth, a shared MLP and a max over the samples) with 12 scores, 12 angle
+//! logits and 12 widths per (grasp point, depth). The crops themselves are graph work
+//! outside the module (`cylinder_crop`): they depend on the chosen approach, not on weights.
+//!
+//! # Shapes
+//!
+//! - `features`: `[n, features]`, `neighbours`: `[n, k]` -> `[n, features]`
+//! - `view_scores`: `[n, features]` -> `[n, views]`
+//! - `operation`: crops `[n * depths * samples, 3]` (slot order grasp, depth, sample) ->
+//!   `Operation` with scores, angle logits and widths, each `[n, depths, angles]`
+
+use burn::prelude::*;
+
+use super::edge_conv::{ResidualEdgeConv, ResidualEdgeConvConfig};
+use super::mlp::{Mlp, MlpConfig};
+use crate::granet::GraNetConfig;
+use crate::granet::error::GranetError;
+use crate::granet::tensor::Neighbours;
+
+#[derive(Config, Debug)]
+pub struct GpgConfig {
+    pub conv: ResidualEdgeConvConfig,
+    /// Residual EdgeConvs before the MLP (GRANET.md: 2).
+    #[config(default = 2)]
+    pub convs: usize,
+    /// features -> .. -> features.
+    pub mlp: MlpConfig,
+    /// features -> .. -> views.
+    pub approach: MlpConfig,
+    /// 3 -> .. -> crop feature.
+    pub crop: MlpConfig,
+    /// crop feature -> .. -> 3 x angles.
+    pub operation: MlpConfig,
+    pub angles: usize,
+    pub depths: usize,
+    pub samples: usize,
+}
+
+#[derive(Module, Debug)]
+pub struct Gpg {
+    convs: Vec<ResidualEdgeConv>,
+    mlp: Mlp,
+    approach: Mlp,
+    crop: Mlp,
+    operation: Mlp,
+    angles: usize,
+    depths: usize,
+    samples: usize,
+}
+
+/// The operation head's outputs, each `[n, depths, angles]`.
+#[derive(Debug, Clone)]
+pub struct Operation {
+    pub scores: Tensor<3>,
+    pub angle_logits: Tensor<3>,
+    /// Metres (the loss compares them to labels divided by the largest width).
+    pub widths: Tensor<3>,
+}
+
+impl GpgConfig {
+    pub fn granet(c: &GraNetConfig) -> Self {
+        Self::new(
+            ResidualEdgeConvConfig::granet(c),
+            MlpConfig::gpg(c),
+            MlpConfig::approach(c),
+            MlpConfig::crop(c),
+            MlpConfig::operation(c),
+            c.angles,
+            c.crop.depths.len(),
+            c.crop.samples,
+        )
+    }
+
+    pub fn init(&self, device: &Device) -> Result<Gpg, GranetError> {
+        let invalid = |reason: String| GranetError::Invalid { what: "gpg config", reason };
+        if self.angles == 0 || self.depths == 0 || self.samples == 0 {
+            return Err(invalid(format!(
+                "{} angles, {} depths, {} samples: all must be positive",
+                self.angles, self.depths, self.samples
+            )));
+        }
+        let convs = (0..self.convs).map(|_| self.conv.init(device)).collect::<Result<Vec<_>, _>>()?;
+        let (mlp, approach) = (self.mlp.init(device)?, self.approach.init(device)?);
+        let (crop, operation) = (self.crop.init(device)?, self.operation.init(device)?);
+        let width = self.conv.width;
+        if mlp.d_input() != width || mlp.d_output() != width || approach.d_input() != width {
+            return Err(invalid(format!(
+                "the MLP {:?} and the approach head {:?} must take (and the MLP keep) {width} features",
+                self.mlp.widths, self.approach.widths
+            )));
+        }
+        if crop.d_input() != 3 || operation.d_input() != crop.d_output() || operation.d_output() != 3 * self.angles {
+            return Err(invalid(format!(
+                "crop {:?} must take xyz and feed operation {:?}, which must give 3 x {} outputs",
+                self.crop.widths, self.operation.widths, self.angles
+            )));
+        }
+        Ok(Gpg { convs, mlp, approach, crop, operation, angles: self.angles, depths: self.depths, samples: self.samples })
+    }
+}
+
+impl Gpg {
+    pub fn views(&self) -> usize {
+        self.approach.d_output()
+    }
+
+    /// Grasp-point features: the residual EdgeConvs, then the MLP.
+    pub fn features(&self, g: Tensor<2>, neighbours: &Neighbours) -> Result<Tensor<2>, GranetError> {
+        let g = self.convs.iter().try_fold(g, |g, conv| conv.forward(g, neighbours))?;
+        self.mlp.forward(g)
+    }
+
+    /// The approach head: one score per view and grasp point.
+    pub fn view_scores(&self, features: Tensor<2>) -> Result<Tensor<2>, GranetError> {
+        self.approach.forward(features)
+    }
+
+    /// The operation head on the crops of `grasps` grasp points.
+    pub fn operation(&self, crops: Tensor<2>, grasps: usize) -> Result<Operation, GranetError> {
+        let (d, s, a) = (self.depths, self.samples, self.angles);
+        let [rows, width] = crops.dims();
+        if grasps == 0 || rows != grasps * d * s || width != 3 {
+            return Err(GranetError::Shape { what: "gpg crops", rows: grasps * d * s, width: 3, got: rows * width });
+        }
+        let c = self.crop.d_output();
+        let pooled = self.crop.forward(crops)?.reshape([grasps * d, s, c]).max_dim(1).reshape([grasps * d, c]);
+        let out = self.operation.forward(pooled)?.reshape([grasps, d, 3 * a]);
+        Ok(Operation {
+            scores: out.clone().narrow(2, 0, a),
+            angle_logits: out.clone().narrow(2, a, a),
+            widths: out.narrow(2, 2 * a, a),
+        })
+    }
+}
