@@ -2,7 +2,8 @@
 //! synthetic pile, at the CPU-sized config (DESIGN.md budget: 150 ms) and the paper's:
 //! criterion times the scene preparation (`SceneInput`: kNN graph, SIGN hops) plus the
 //! forward; before that, a table of each stage's median time over 10 passes, its FLOPs
-//! (`granet::flops`) and the achieved GFLOP/s.
+//! (`granet::flops`) and the achieved GFLOP/s. `BINPICK_GRANET_DEVICE=cuda` (in a build with
+//! `--features cuda`) runs it on a GPU.
 
 use std::time::Duration;
 
@@ -11,11 +12,18 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use binpick::granet::flops::stage_flops;
 use binpick::granet::model::GranetModel;
 use binpick::granet::synthetic::synthetic_scene;
-use binpick::granet::tensor::cpu_device;
+use binpick::granet::tensor::{cpu_device, device_named};
 use binpick::granet::{GraNetConfig, Guide, SceneInput};
 
 fn configs() -> [(&'static str, GraNetConfig); 2] {
     [("cpu", GraNetConfig::cpu().expect("embedded config")), ("paper", GraNetConfig::paper())]
+}
+
+fn device() -> burn::prelude::Device {
+    match std::env::var("BINPICK_GRANET_DEVICE") {
+        Ok(name) => device_named(&name).expect("BINPICK_GRANET_DEVICE"),
+        Err(_) => cpu_device(),
+    }
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -25,7 +33,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn stage_table() {
     for (name, config) in configs() {
-        let model = GranetModel::new(config.clone(), &cpu_device(), 1).expect("model");
+        let model = GranetModel::new(config.clone(), &device(), 1).expect("model");
         let (points, _) = synthetic_scene(&config, config.points, 10, 2);
         let (mut graph, mut stages) = (Vec::new(), vec![Vec::new(); binpick::granet::STAGES.len()]);
         for _ in 0..10 {
@@ -53,7 +61,7 @@ fn forward(c: &mut Criterion) {
     let mut group = c.benchmark_group("granet_forward");
     group.sample_size(10).measurement_time(Duration::from_secs(10)).warm_up_time(Duration::from_secs(2));
     for (name, config) in configs() {
-        let model = GranetModel::new(config.clone(), &cpu_device(), 1).expect("model");
+        let model = GranetModel::new(config.clone(), &device(), 1).expect("model");
         let (points, _) = synthetic_scene(&config, config.points, 10, 2);
         group.bench_function(name, |b| {
             b.iter(|| {

@@ -70,11 +70,20 @@ enum Command {
     /// Pick trials in simulation (the main job): attempts per scene until the bin is empty or
     /// the protocol ends it; SR and CR per scene; `trials merge` combines shards.
     Trials(binpick::sim::campaign::TrialsOptions),
+    /// Run the real UR5 cell (config/ur5_cell.yaml): one scene of the trial protocol, logged as
+    /// `trials` logs; --dry-run plans one attempt and moves nothing.
+    Cell(binpick::hw::real_cell::CellOptions),
     /// Build or maintain the object library.
     #[command(subcommand)]
     Assets(AssetsCommand),
     /// Ground-truth grasp labels: fill the per-object cache, or label a saved scene (--scene).
     Annotate(binpick::grasp::annotate::AnnotateOptions),
+    /// GraNet training data: `dataset generate` builds labelled samples from a scene set.
+    #[command(subcommand)]
+    Dataset(binpick::granet::dataset_cli::DatasetCommand),
+    /// Train GraNet on a dataset: checkpoints every epoch (an interrupted run resumes), loss and
+    /// AP curves, the model folder `--predictor granet --model` reads.
+    Train(binpick::granet::train::TrainOptions),
     /// AP of a grasp predictor on scene sets, as graspnetAPI computes it (Table I rows: seen / similar / novel).
     Eval(binpick::grasp::eval::run::EvalOptions),
     /// Inverse kinematics of the UR5: every joint solution for a tool pose, and the one chosen.
@@ -378,10 +387,19 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Trials(options) => print!("{}", binpick::sim::campaign::run(&options)?),
+        Command::Cell(options) => {
+            let (stdin, mut stdout) = (std::io::stdin(), std::io::stdout());
+            print!("{}", binpick::hw::real_cell::run(&options, &mut stdin.lock(), &mut stdout)?);
+        }
         Command::Predict(options) => println!("{}", binpick::grasp::predict_cli::run(&options)?),
         Command::Assets(AssetsCommand::Import(options)) => print!("{}", binpick::assets::import::run(&options)?),
         Command::Assets(AssetsCommand::Robot(options)) => print!("{}", binpick::robot::description::run(&options)?),
         Command::Annotate(options) => print!("{}", binpick::grasp::annotate::run(&options)?),
+        Command::Dataset(command) => print!("{}", binpick::granet::dataset_cli::run(&command)?),
+        Command::Train(options) => {
+            let history = binpick::granet::train::run(&options)?;
+            println!("trained {} epochs; model in {}", history.len(), options.out.display());
+        }
         Command::Eval(options) => {
             let report = binpick::grasp::eval::run::run(&options)?;
             print!("{}", binpick::grasp::eval::report::markdown(&report));

@@ -80,6 +80,11 @@ pub fn point_colours(cloud: &PointCloud, by: ColourBy) -> Vec<[u8; 3]> {
 /// by their normals when the cloud has them; each panel fits the cloud's extent. The file
 /// appears complete or not at all (temporary file + rename).
 pub fn render_cloud_png(path: &Path, cloud: &PointCloud, by: ColourBy, size: [u32; 2]) -> Result<(), RenderError> {
+    render_coloured_png(path, cloud, &point_colours(cloud, by), size)
+}
+
+/// [`render_cloud_png`] with one colour per point given (a per-point quantity on a ramp).
+pub fn render_coloured_png(path: &Path, cloud: &PointCloud, colours: &[[u8; 3]], size: [u32; 2]) -> Result<(), RenderError> {
     let [width, height] = size;
     if !(MIN_WIDTH..=MAX_SIDE).contains(&width) || !(MIN_HEIGHT..=MAX_SIDE).contains(&height) {
         return Err(RenderError::BadSize { path: path.into(), width, height });
@@ -90,14 +95,16 @@ pub fn render_cloud_png(path: &Path, cloud: &PointCloud, by: ColourBy, size: [u3
     if !cloud.points.iter().any(|p| p.coords.iter().all(|c| c.is_finite())) {
         return Err(RenderError::EmptyCloud { path: path.into() });
     }
+    if colours.len() != cloud.len() {
+        return Err(RenderError::InconsistentCloud { path: path.into(), points: cloud.len() });
+    }
     let mut image = vec![PAPER; (width * height) as usize];
-    let colours = point_colours(cloud, by);
     let left = width / 2;
     let top = Rotation3::identity();
     let oblique = Rotation3::from_axis_angle(&Vector3::x_axis(), -std::f32::consts::FRAC_PI_4)
         * Rotation3::from_axis_angle(&Vector3::z_axis(), -std::f32::consts::FRAC_PI_6);
-    draw_panel(&mut image, width, [0, left, height], cloud, &colours, &top);
-    draw_panel(&mut image, width, [left, width - left, height], cloud, &colours, &oblique);
+    draw_panel(&mut image, width, [0, left, height], cloud, colours, &top);
+    draw_panel(&mut image, width, [left, width - left, height], cloud, colours, &oblique);
     for y in 0..height {
         image[(y * width + left) as usize] = RULE;
     }

@@ -200,3 +200,40 @@ fn fingertips_in_the_bin_floor_collide_and_above_it_do_not() {
     assert_eq!(collides(0.005), [true, true], "fingertips 5 mm into the floor");
     assert_eq!(collides(0.03), [false, false], "2 cm clear of the floor");
 }
+
+#[test]
+fn view_scores_and_grasp_targets_are_in_the_scene_frame_of_a_turned_object() {
+    use binpick::granet::SceneTargets;
+    use binpick::grasp::views::{grasp_angle, grasp_rotation, grasp_views};
+    // One candidate that scores: object view 40, angle 3, depth 1 at mu 0.1 (another at mu 1.2
+    // sets mu_max and scores 0); the object turned well away from identity.
+    let (v, a, d) = (40, 3, 1);
+    let labels = hand_labels(&[Point3::new(0.0f32, 0.0, 0.0)], &[(0, v, a, d, 1), (0, 200, 0, 0, 12)], 0.03);
+    let tiny = cuboid([0.001; 3], [0.0; 3]);
+    let turn = Isometry3::rotation(Vector3::new(0.4, -1.1, 0.7));
+    let scene = SceneLabels::new(vec![object(3, &tiny, turn, &labels)], None, options()).unwrap();
+    let mut cloud = PointCloud::from_points(vec![Point3::new(0.001, 0.0, 0.0)]);
+    cloud.labels = Some(vec![3]);
+    let cloud_labels = CloudLabels::new(&scene, &cloud).unwrap();
+    let views = grasp_views(300);
+    // The row's best view is the one nearest the turned object view.
+    let scores = cloud_labels.point_view_scores(0);
+    let best = scores.iter().enumerate().max_by(|x, y| x.1.total_cmp(y.1)).unwrap().0;
+    let turned = turn.rotation * views[v];
+    assert!(views[best].dot(&turned) > 12f64.to_radians().cos(), "best view {best} is far from the turned view");
+    assert!(scores[best] > 0.0 && scores.iter().filter(|&&s| s > 0.0).count() <= 3);
+    // The target grid at that view scores the scene angle whose grasp frame is the turned candidate's.
+    let targets = SceneTargets::from_labels(&cloud_labels, &scene).unwrap();
+    assert_eq!(targets.best_view(0), Some(best));
+    let (grid, widths) = targets.grid(0).unwrap();
+    let slot = grid.iter().position(|&s| s > 0.0).expect("the candidate is in the grid");
+    assert_eq!(grid.iter().filter(|&&s| s > 0.0).count(), 1);
+    let (depth, angle) = (slot / 12, slot % 12);
+    assert_eq!(depth, d);
+    assert!((widths[slot] - 0.03).abs() < 1e-3);
+    let truth = turn.rotation.to_rotation_matrix() * grasp_rotation(&views[v], grasp_angle(a, 12));
+    let target = grasp_rotation(&views[best], grasp_angle(angle, 12));
+    // Closing axes agree up to the jaws' symmetry and the view and angle grids' spacing.
+    let closing = |r: &nalgebra::Rotation3<f64>| r * Vector3::y();
+    assert!(closing(&truth).dot(&closing(&target)).abs() > 20f64.to_radians().cos(), "scene angle {angle}");
+}

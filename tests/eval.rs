@@ -224,6 +224,7 @@ fn options(out: &std::path::Path, scenes: std::path::PathBuf) -> EvalOptions {
     EvalOptions {
         scenes: vec![scenes],
         predictor: PredictorChoice::Baseline,
+        model: None,
         grasps: None,
         config: None,
         out: out.into(),
@@ -231,6 +232,7 @@ fn options(out: &std::path::Path, scenes: std::path::PathBuf) -> EvalOptions {
         saved: None,
         captures: 1,
         model_voxel: 0.008,
+        no_collision_filter: false,
     }
 }
 

@@ -4,11 +4,13 @@
 
 use std::sync::Mutex;
 
+use binpick::geometry::PointCloud;
 use binpick::granet::model::{GranetModel, ModelError};
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
-use binpick::geometry::PointCloud;
-use binpick::granet::{GraNetConfig, GraNetOutput, GranetError, GranetPredictor, Guide, SceneInput, SceneTargets, granet_loss};
+use binpick::granet::{
+    GraNetConfig, GraNetOutput, GranetError, GranetPredictor, Guide, SceneInput, SceneTargets, granet_loss,
+};
 use binpick::grasp::predictor::Observation;
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, GradientsParams};
@@ -168,7 +170,14 @@ fn every_parameter_gets_a_gradient_from_the_full_loss() {
     let out = model.forward(&input, Guide::Labels(&targets)).unwrap();
     let loss = granet_loss(&out, &input, &targets, &config).unwrap();
     let terms = loss.values().unwrap();
-    for (name, v) in [("objectness", terms.objectness), ("value", terms.value), ("view", terms.view), ("score", terms.score), ("angle", terms.angle), ("width", terms.width)] {
+    for (name, v) in [
+        ("objectness", terms.objectness),
+        ("value", terms.value),
+        ("view", terms.view),
+        ("score", terms.score),
+        ("angle", terms.angle),
+        ("width", terms.width),
+    ] {
         assert!(v.is_finite() && v > 0.0, "the {name} term is {v}: every head should be trained");
     }
     let grads = loss.total.backward();
@@ -215,7 +224,8 @@ fn save_then_load_gives_identical_outputs() {
     let input = SceneInput::new(&points, &config, 0).unwrap();
     // One training step, so that weights and batch-norm statistics are not the initial ones.
     let mut model = GranetModel::new(config.clone(), &cpu_device().autodiff(), 51).unwrap();
-    let loss = granet_loss(&model.forward(&input, Guide::Labels(&targets)).unwrap(), &input, &targets, &config).unwrap();
+    let loss =
+        granet_loss(&model.forward(&input, Guide::Labels(&targets)).unwrap(), &input, &targets, &config).unwrap();
     let grads = GradientsParams::from_grads(loss.total.backward(), &model.network);
     model.network = AdamConfig::new().init().step(1e-2, model.network, grads);
     let trained = GranetModel { network: model.network.valid(), ..model };
@@ -226,7 +236,11 @@ fn save_then_load_gives_identical_outputs() {
     let before = values(&trained.forward(&input, Guide::Predicted).unwrap());
     assert_eq!(values(&loaded.forward(&input, Guide::Predicted).unwrap()), before);
     let fresh = GranetModel::new(config.clone(), &cpu_device(), 51).unwrap();
-    assert_ne!(values(&fresh.forward(&input, Guide::Predicted).unwrap()), before, "the step must have changed something");
+    assert_ne!(
+        values(&fresh.forward(&input, Guide::Predicted).unwrap()),
+        before,
+        "the step must have changed something"
+    );
 
     // A folder without weights, and weights that do not fit the config, are clear errors.
     let empty = tempfile::tempdir().unwrap();
@@ -280,10 +294,7 @@ fn bad_scenes_are_errors() {
     let _g = lock();
     let config = GraNetConfig::tiny();
     let (mut points, targets) = scene(&config, 71);
-    assert!(matches!(
-        SceneInput::new(&points[..100], &config, 0),
-        Err(GranetError::TooMany { len: 100, .. })
-    ));
+    assert!(matches!(SceneInput::new(&points[..100], &config, 0), Err(GranetError::TooMany { len: 100, .. })));
     let model = GranetModel::new(config.clone(), &cpu_device(), 1).unwrap();
     let input = SceneInput::new(&points, &config, 0).unwrap();
     let short = SceneTargets { dov: targets.dov[..10].to_vec(), ..targets.clone() };
@@ -312,7 +323,12 @@ fn the_predictor_decodes_grasps_on_the_cloud_and_predict_runs_it() {
     let run = predictor.run(&Observation { cloud: &cloud, viewpoint: Point3::new(0.5, 0.0, 1.0) }).unwrap();
     assert_eq!(run.input.len(), config.points);
     let objectness = to_vec(run.output.objectness.clone()).unwrap();
-    let on_object = run.output.grasp_gfe_index.iter().filter(|&&g| objectness[2 * g as usize + 1] > objectness[2 * g as usize]).count();
+    let on_object = run
+        .output
+        .grasp_gfe_index
+        .iter()
+        .filter(|&&g| objectness[2 * g as usize + 1] > objectness[2 * g as usize])
+        .count();
     assert_eq!(run.grasps.len(), on_object, "one grasp per grasp point predicted on an object");
     assert!(on_object > config.grasp_nodes / 2, "{on_object} of {} grasp points on objects", config.grasp_nodes);
     for g in &run.grasps {
@@ -335,6 +351,10 @@ fn the_predictor_decodes_grasps_on_the_cloud_and_predict_runs_it() {
     assert!(ok && text.contains("granet:"), "{text}");
     let grasps: Vec<binpick::grasp::Grasp> = serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap();
     assert!(!grasps.is_empty(), "{text}");
-    let (ok, text) = binpick(&["predict", ply, "--predictor", "granet", "--model", dir.path().join("none").to_str().unwrap()]);
+    for picture in ["g.png", "g.objects.png", "g.values.png"] {
+        assert!(std::fs::read(dir.path().join(picture)).unwrap().starts_with(b"\x89PNG"), "{picture}");
+    }
+    let (ok, text) =
+        binpick(&["predict", ply, "--predictor", "granet", "--model", dir.path().join("none").to_str().unwrap()]);
     assert!(!ok && text.contains("binpick train") && !text.contains("panicked"), "{text}");
 }

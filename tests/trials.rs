@@ -16,6 +16,7 @@ fn options(out: &Path, scenes: Vec<PathBuf>) -> RunOptions {
         scenes,
         predictor: PredictorKind::Baseline,
         command: None,
+        model: None,
         rounds: 1,
         seed: None,
         limit: None,
@@ -179,4 +180,34 @@ fn a_killed_run_resumes_to_the_same_result_and_shards_merge_to_it() {
         std::fs::read_to_string(merged.join("summary.md")).unwrap(),
         std::fs::read_to_string(whole.join("summary.md")).unwrap()
     );
+}
+
+#[test]
+fn granet_runs_in_the_loop_from_a_model_folder_and_a_missing_one_is_named() {
+    use binpick::granet::model::GranetModel;
+    use binpick::granet::tensor::cpu_device;
+    let dir = tempfile::tempdir().unwrap();
+    let set = scene_set(
+        dir.path(),
+        "name: one\nscenes:\n  - { name: can, seed: 3, layout: packed, objects: [ycb-005_tomato_soup_can] }\n",
+    );
+    // Untrained: the loop only has to run it and log what it did.
+    let model = dir.path().join("model");
+    GranetModel::new(binpick::granet::GraNetConfig::tiny(), &cpu_device(), 1).unwrap().save(&model).unwrap();
+    let granet = |out: &str, model: PathBuf| RunOptions {
+        predictor: PredictorKind::Granet,
+        model: Some(model),
+        ..options(&dir.path().join(out), vec![set.clone()])
+    };
+    trials(granet("run", model));
+    let log = attempts(&dir.path().join("run"));
+    assert!(!log.is_empty() && log.iter().all(|a| a["predictor"] == "granet"), "{log:?}");
+    let e = run(&TrialsOptions { merge: None, run: granet("none", dir.path().join("none")) }).unwrap_err();
+    assert!(e.to_string().contains("binpick train"), "{e}");
+    let e = run(&TrialsOptions {
+        merge: None,
+        run: RunOptions { model: Some(dir.path().join("model")), ..options(&dir.path().join("b"), vec![set.clone()]) },
+    })
+    .unwrap_err();
+    assert!(e.to_string().contains("--model goes with --predictor granet"), "{e}");
 }

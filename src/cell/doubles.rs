@@ -14,18 +14,21 @@ pub enum ArmCall {
     },
 }
 
-/// An arm that jumps to the end of every span it is sent and records the calls.
+/// An arm that jumps to the end of every span it is sent and records the calls (a dry run's
+/// arm, too).
 #[derive(Debug, Clone)]
 pub struct RecordingArm {
     pub q: [f64; 6],
     pub calls: Vec<ArmCall>,
+    /// The trajectory of the last `execute`.
+    pub last_trajectory: Option<TimedTrajectory>,
     /// Fail the n-th `execute` (0-based) with this fault.
     pub fail_at: Option<(usize, String)>,
 }
 
 impl RecordingArm {
     pub fn at(q: [f64; 6]) -> Self {
-        Self { q, calls: Vec::new(), fail_at: None }
+        Self { q, calls: Vec::new(), last_trajectory: None, fail_at: None }
     }
 }
 
@@ -44,6 +47,7 @@ impl Arm for RecordingArm {
         }
         self.q = trajectory.state_at(span[1]).0;
         self.calls.push(ArmCall::Execute { span, end: self.q });
+        self.last_trajectory = Some(trajectory.clone());
         Ok(())
     }
 }

@@ -28,6 +28,9 @@ pub trait Scanner {
 pub enum ArmError {
     #[error("arm fault: {0}")]
     Fault(String),
+    /// A safety wrapper refused the trajectory before anything was sent (`cell::safety`).
+    #[error("trajectory refused by the safety limits: {0}")]
+    Refused(String),
     #[error("the arm is at {actual:?}, not at the trajectory's start {start:?}")]
     NotAtStart { actual: [f64; 6], start: [f64; 6] },
 }

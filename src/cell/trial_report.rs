@@ -1,9 +1,13 @@
 //! The campaign's tables: per scene run (the paper's Table II: scene, objects, attempts, SR,
-//! CR, with the counts behind the rates), per scene set, and overall; as Markdown and CSV.
+//! CR, with the counts behind the rates), per scene set, and overall; as Markdown and CSV,
+//! written into a run directory; and the picture of one attempt.
 
 use std::fmt::Write;
+use std::path::Path;
 
-use super::trials::SceneResult;
+use super::trial_log::TrialLogError;
+use super::trials::{AttemptRecord, SceneResult};
+use crate::grasp::picture::render_grasps_png;
 
 /// Counts summed over scene runs, and their rates.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -123,6 +127,35 @@ pub fn csv(results: &[SceneResult]) -> String {
         );
     }
     out
+}
+
+/// Writes `scenes.csv` and `summary.md` into `dir`; returns the summary with the mean rates.
+pub fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, TrialLogError> {
+    let summary = markdown(results);
+    for (name, text) in [("scenes.csv", csv(results)), ("summary.md", summary.clone())] {
+        let path = dir.join(name);
+        crate::files::write_bytes(&path, text.as_bytes()).map_err(|e| TrialLogError::Io { path, error: e.error })?;
+    }
+    let t = Totals::of(results);
+    Ok(format!("{summary}\nmean SR {:.1} %, mean CR {:.1} %", t.mean_sr * 100.0, t.mean_cr * 100.0))
+}
+
+/// `dir/<scene>-r<round>-a<attempt>-<end>.png`: the cloud the predictor saw with the chosen
+/// grasp (or the best one the planner rejected). A failure to draw is logged, not fatal: the
+/// run goes on.
+pub fn draw_attempt(dir: &Path, record: &AttemptRecord) {
+    let report = record.report;
+    let Some(cloud) = &report.cloud else { return };
+    let end =
+        serde_json::to_value(&report.end).ok().and_then(|v| v["end"].as_str().map(String::from)).unwrap_or_default();
+    let name = format!("{}-r{}-a{}-{end}.png", record.run.scene, record.run.round, record.attempt);
+    let grasps: Vec<_> = report.chosen.or(report.best_candidate).into_iter().collect();
+    let drawn = std::fs::create_dir_all(dir)
+        .map_err(|e| e.to_string())
+        .and_then(|()| render_grasps_png(&dir.join(&name), cloud, &grasps, [1200, 600]).map_err(|e| e.to_string()));
+    if let Err(e) = drawn {
+        tracing::warn!(picture = %name, error = %e, "could not draw the attempt");
+    }
 }
 
 #[cfg(test)]

@@ -98,7 +98,7 @@ impl SceneResult {
 }
 
 /// Seed of attempt `attempt` of a run: its workspace sample.
-fn attempt_seed(run: &RunKey, attempt: u32) -> u64 {
+pub fn attempt_seed(run: &RunKey, attempt: u32) -> u64 {
     run.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (u64::from(run.round) << 32) ^ u64::from(attempt)
 }
 

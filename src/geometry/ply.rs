@@ -23,7 +23,9 @@ pub enum PlyError {
 #[serde(rename_all = "lowercase")]
 pub enum Unit {
     #[default]
+    #[serde(alias = "m")]
     Metres,
+    #[serde(alias = "mm")]
     Millimetres,
 }
 
@@ -215,19 +217,29 @@ fn parse_header(text: &str) -> Result<(Encoding, Vec<ElementHeader>), String> {
     Ok((encoding.ok_or("header has no `format` line")?, elements))
 }
 
-fn new_element_data(header: &ElementHeader) -> ElementData {
+/// Empty columns for an element, reserving room for at most `capacity` rows (a bad count must not reserve more
+/// than the file can hold).
+fn new_element_data(header: &ElementHeader, capacity: usize) -> ElementData {
+    let capacity = header.count.min(capacity);
     let mut data = ElementData::default();
     for (name, kind) in &header.properties {
         match kind {
             PropertyKind::Scalar(_) => {
-                data.scalars.insert(name.clone(), Vec::with_capacity(header.count));
+                data.scalars.insert(name.clone(), Vec::with_capacity(capacity));
             }
             PropertyKind::List { .. } => {
-                data.lists.insert(name.clone(), Vec::with_capacity(header.count));
+                data.lists.insert(name.clone(), Vec::with_capacity(capacity));
             }
         }
     }
     data
+}
+
+/// One property's values while a binary element is read, kept in property order so that no value needs a name
+/// lookup (a 2064 x 1544 PhoXi frame has 3.2 M rows of ten or more properties).
+enum Column {
+    Scalars(Scalar, Vec<f64>),
+    Lists { count: Scalar, item: Scalar, values: Vec<Vec<u32>> },
 }
 
 fn read_binary(
@@ -236,30 +248,49 @@ fn read_binary(
     little: bool,
 ) -> Result<HashMap<String, (usize, ElementData)>, String> {
     let mut at = 0usize;
-    let mut take = |size: usize, what: &str| -> Result<&[u8], String> {
-        let slice =
-            body.get(at..at + size).ok_or_else(|| format!("file ends inside {what} (byte {} of the body)", at))?;
-        at += size;
-        Ok(slice)
-    };
     let mut out = HashMap::new();
     for header in headers {
-        let mut data = new_element_data(header);
+        // Every row takes a byte at least, so a bad count cannot reserve more than the file holds.
+        let capacity = header.count.min(body.len());
+        let mut columns: Vec<Column> = header
+            .properties
+            .iter()
+            .map(|(_, kind)| match *kind {
+                PropertyKind::Scalar(s) => Column::Scalars(s, Vec::with_capacity(capacity)),
+                PropertyKind::List { count, item } => {
+                    Column::Lists { count, item, values: Vec::with_capacity(capacity) }
+                }
+            })
+            .collect();
         for row in 0..header.count {
-            for (name, kind) in &header.properties {
+            for ((name, _), column) in header.properties.iter().zip(&mut columns) {
                 let what = || format!("{} {row} property {name}", header.name);
-                match *kind {
-                    PropertyKind::Scalar(s) => {
-                        let v = s.decode(take(s.size(), &what())?, little);
-                        data.scalars.get_mut(name).expect("column created").push(v);
-                    }
-                    PropertyKind::List { count, item } => {
-                        let n = count.decode(take(count.size(), &what())?, little);
+                let mut take = |size: usize| -> Result<&[u8], String> {
+                    let slice = body
+                        .get(at..at + size)
+                        .ok_or_else(|| format!("file ends inside {} (byte {at} of the body)", what()))?;
+                    at += size;
+                    Ok(slice)
+                };
+                match column {
+                    Column::Scalars(s, values) => values.push(s.decode(take(s.size())?, little)),
+                    Column::Lists { count, item, values } => {
+                        let n = count.decode(take(count.size())?, little);
                         let n = list_len(n).map_err(|e| format!("{}: {e}", what()))?;
-                        let raw = take(n * item.size(), &what())?;
-                        let values = raw.chunks(item.size()).map(|b| item.decode(b, little) as u32).collect();
-                        data.lists.get_mut(name).expect("column created").push(values);
+                        let raw = take(n * item.size())?;
+                        values.push(raw.chunks(item.size()).map(|b| item.decode(b, little) as u32).collect());
                     }
+                }
+            }
+        }
+        let mut data = ElementData::default();
+        for ((name, _), column) in header.properties.iter().zip(columns) {
+            match column {
+                Column::Scalars(_, values) => {
+                    data.scalars.insert(name.clone(), values);
+                }
+                Column::Lists { values, .. } => {
+                    data.lists.insert(name.clone(), values);
                 }
             }
         }
@@ -277,7 +308,8 @@ fn read_ascii(body: &[u8], headers: &[ElementHeader]) -> Result<HashMap<String, 
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
     let mut out = HashMap::new();
     for header in headers {
-        let mut data = new_element_data(header);
+        // Every row is a line of two bytes at least.
+        let mut data = new_element_data(header, body.len() / 2);
         for row in 0..header.count {
             let line = lines.next().ok_or_else(|| format!("file ends before {} {row}", header.name))?;
             let mut words = line.split_whitespace();
@@ -485,11 +517,14 @@ mod tests {
     #[test]
     fn malformed_files_give_errors_naming_the_file() {
         let dir = tempfile::tempdir().unwrap();
-        let cases: [(&str, &[u8], &str); 4] = [
+        let cases: [(&str, &[u8], &str); 6] = [
             ("notply.ply", b"hello world", "end_header"),
             ("trunc.ply", b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0", "file ends"),
             ("noxyz.ply", b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float q\nend_header\n1\n", "x, y or z"),
             ("badnum.ply", b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 two 3\n", "`two`"),
+            // A count far beyond the file must fail on the data, not reserve memory for it.
+            ("hugecount.ply", b"ply\nformat binary_little_endian 1.0\nelement vertex 99999999999999\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0", "file ends"),
+            ("hugeascii.ply", b"ply\nformat ascii 1.0\nelement vertex 99999999999999\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n", "file ends before"),
         ];
         for (name, bytes, expected) in cases {
             let path = dir.path().join(name);

@@ -20,10 +20,15 @@ pub const FINGER_HEIGHT: f64 = 0.02;
 
 /// The grasps of `output` (a forward over `input`), in the frame of the points `input` was
 /// made from, one per grasp point on an object.
-pub fn decode_grasps(output: &GraNetOutput, input: &SceneInput, config: &GraNetConfig) -> Result<Vec<Grasp>, GranetError> {
+pub fn decode_grasps(
+    output: &GraNetOutput,
+    input: &SceneInput,
+    config: &GraNetConfig,
+) -> Result<Vec<Grasp>, GranetError> {
     let objectness = to_vec(output.objectness.clone())?;
     let op = &output.operation;
-    let (scores, logits, widths) = (to_vec(op.scores.clone())?, to_vec(op.angle_logits.clone())?, to_vec(op.widths.clone())?);
+    let (scores, logits, widths) =
+        (to_vec(op.scores.clone())?, to_vec(op.angle_logits.clone())?, to_vec(op.widths.clone())?);
     let (depths, angles) = (config.crop.depths.len(), config.angles);
     let views = grasp_views(config.views);
     let mut grasps = Vec::with_capacity(output.grasp_rows.len());

@@ -32,7 +32,8 @@ pub fn stage_flops(c: &GraNetConfig) -> Vec<(&'static str, f64)> {
         ("gpg", 2.0 * edge_conv(n3, f, f) + mlp(n3, &MlpConfig::gpg(c)) + mlp(n3, &MlpConfig::approach(c))),
         (
             "operation",
-            mlp(slots * c.crop.samples as f64, &crop) + slots * c.crop.samples as f64 * crop_width
+            mlp(slots * c.crop.samples as f64, &crop)
+                + slots * c.crop.samples as f64 * crop_width
                 + mlp(slots, &MlpConfig::operation(c)),
         ),
     ]

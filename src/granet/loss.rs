@@ -105,7 +105,8 @@ pub fn granet_loss(
 
     // Views: object grasp points only.
     let (n3, views) = (output.grasp_rows.len(), config.views);
-    let on_object: Vec<f32> = output.grasp_rows.iter().map(|&r| f32::from(u8::from(targets.objectness[point(r)]))).collect();
+    let on_object: Vec<f32> =
+        output.grasp_rows.iter().map(|&r| f32::from(u8::from(targets.objectness[point(r)]))).collect();
     let mut view_labels = vec![0.0f32; n3 * views];
     for (j, &r) in output.grasp_rows.iter().enumerate() {
         if let Some(s) = targets.view_scores_of(point(r)) {

@@ -4,6 +4,8 @@
 
 pub mod config;
 pub mod crop;
+pub mod dataset;
+pub mod dataset_cli;
 pub mod decode;
 pub mod error;
 pub mod flops;
@@ -13,20 +15,23 @@ pub mod loss;
 pub mod model;
 pub mod modules;
 pub mod network;
+pub mod picture;
 pub mod predictor;
 pub mod sampling;
 pub mod synthetic;
 pub mod targets;
 pub mod tensor;
+pub mod train;
 
 pub use config::{CropConfig, GraNetConfig, WidthConfig};
 pub use crop::{Crops, CylinderCrop, cylinder_crop};
+pub use dataset::{Augmentation, Dataset, DatasetError, Sample, augment, read_sample, write_sample};
 pub use error::GranetError;
 pub use graph::{Adjacency, Normalisation, hop_features, positions_matrix, propagate};
 pub use input::SceneInput;
 pub use loss::{GraNetLoss, LossValues, granet_loss};
 pub use model::{GranetModel, ModelError};
-pub use predictor::{GranetPredictor, GranetRun};
 pub use network::{GraNet, GraNetOutput, GraspPointSelection, Guide, STAGES};
+pub use predictor::{GranetPredictor, GranetRun};
 pub use sampling::{farthest_point_sample, gather_points, gather_rows, masked_farthest_point_sample, top_k};
 pub use targets::SceneTargets;

@@ -74,7 +74,8 @@ impl GranetModel {
     pub fn save(&self, dir: &Path) -> Result<(), ModelError> {
         let write_error = |path: &Path, reason: String| ModelError::Write { path: path.to_path_buf(), reason };
         std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e.to_string()))?;
-        let manifest = Manifest { format: FORMAT_VERSION, config: self.config.clone(), provenance: self.provenance.clone() };
+        let manifest =
+            Manifest { format: FORMAT_VERSION, config: self.config.clone(), provenance: self.provenance.clone() };
         let json = serde_json::to_vec_pretty(&manifest).map_err(|e| write_error(dir, e.to_string()))?;
         let weights = dir.join(WEIGHTS_FILE);
         // burn writes the file itself: into a temporary name, then renamed over the old one.

@@ -22,7 +22,9 @@ use serde::{Deserialize, Serialize};
 
 use super::crop::cylinder_crop;
 use super::input::SceneInput;
-use super::modules::{EdgeConv, EdgeConvConfig, Gfe, GfeConfig, Gpg, GpgConfig, Operation, Ops, OpsConfig, Vps, VpsConfig};
+use super::modules::{
+    EdgeConv, EdgeConvConfig, Gfe, GfeConfig, Gpg, GpgConfig, Operation, Ops, OpsConfig, Vps, VpsConfig,
+};
 use super::sampling::{farthest_point_sample, gather_points, masked_farthest_point_sample, top_k};
 use super::targets::{SceneTargets, argmax};
 use super::tensor::{Neighbours, matrix, to_vec};
@@ -120,7 +122,12 @@ impl GraNet {
     }
 
     /// The forward pass over one scene (see the module doc).
-    pub fn forward(&self, config: &GraNetConfig, input: &SceneInput, guide: Guide) -> Result<GraNetOutput, GranetError> {
+    pub fn forward(
+        &self,
+        config: &GraNetConfig,
+        input: &SceneInput,
+        guide: Guide,
+    ) -> Result<GraNetOutput, GranetError> {
         let device = self.device();
         if let Guide::Labels(t) = guide {
             t.check(input.len())?;
@@ -135,7 +142,9 @@ impl GraNet {
         clock.lap()?;
         let gfe_rows = farthest_point_sample(&input.points, config.gfe_nodes)?;
         let gfe_points = gather_points(&input.points, &gfe_rows)?;
-        let f1 = self.embed.forward(h.select(0, rows_tensor(&gfe_rows, &device)), &neighbours(&gfe_points, config.k, &device)?)?;
+        let f1 = self
+            .embed
+            .forward(h.select(0, rows_tensor(&gfe_rows, &device)), &neighbours(&gfe_points, config.k, &device)?)?;
         clock.lap()?;
 
         // OPS: objectness, then FPS among the object points.
@@ -150,8 +159,10 @@ impl GraNet {
         clock.lap()?;
 
         // VPS: value, then the grasp points.
-        let (g2, value_logits) =
-            self.vps.forward(f1.select(0, rows_tensor(&object_index, &device)), &neighbours(&object_points, config.k, &device)?)?;
+        let (g2, value_logits) = self.vps.forward(
+            f1.select(0, rows_tensor(&object_index, &device)),
+            &neighbours(&object_points, config.k, &device)?,
+        )?;
         let grasp_index = match config.grasp_points {
             GraspPointSelection::Fps => farthest_point_sample(&object_points, config.grasp_nodes)?,
             GraspPointSelection::Value => {
@@ -168,7 +179,10 @@ impl GraNet {
         clock.lap()?;
 
         // GPG: features and view scores, then crops along the chosen views.
-        let f3 = self.gpg.features(g2.select(0, rows_tensor(&grasp_index, &device)), &neighbours(&grasp_points, config.k, &device)?)?;
+        let f3 = self.gpg.features(
+            g2.select(0, rows_tensor(&grasp_index, &device)),
+            &neighbours(&grasp_points, config.k, &device)?,
+        )?;
         let view_scores = self.gpg.view_scores(f3)?;
         let predicted_views: Vec<usize> = to_vec(view_scores.clone())?.chunks_exact(config.views).map(argmax).collect();
         let grasp_views: Vec<u32> = grasp_rows
@@ -182,7 +196,8 @@ impl GraNet {
         clock.lap()?;
         let directions = views::grasp_views(config.views);
         // A view points from the grasp point to the gripper: the approach is its opposite.
-        let approaches: Vec<Vector3<f32>> = grasp_views.iter().map(|&v| -directions[v as usize].cast::<f32>()).collect();
+        let approaches: Vec<Vector3<f32>> =
+            grasp_views.iter().map(|&v| -directions[v as usize].cast::<f32>()).collect();
         let crops = cylinder_crop(&input.points, &input.index, &grasp_points, &approaches, &config.cylinder_crop())?;
         let crops = matrix(&crops.points, crops.points.len() / 3, 3, &device)?;
         let operation = self.gpg.operation(crops, grasp_rows.len())?;

@@ -1,14 +1,15 @@
-//! `GranetPredictor`: GraNet behind the `GraspPredictor` port — the (workspace-cropped)
-//! cloud sampled to the network's N points, one forward pass on the CPU, and the decoded
-//! grasps; `run` also returns the intermediate outputs (object mask, values, grasp points)
-//! for pictures.
+//! `GranetPredictor`: GraNet behind the `GraspPredictor` port — the cloud cropped to the
+//! bin's workspace as the pick loop crops it (GraNet trains on such crops; optional, and a
+//! no-op on a cloud the loop cropped already), sampled to the network's N points, one
+//! forward pass on the CPU, and the decoded grasps; `run` also returns the intermediate
+//! outputs (object mask, values, grasp points) for pictures.
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
+use rand::Rng;
 use rand::SeedableRng;
 use rand::seq::index::sample;
-use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::decode::decode_grasps;
@@ -16,9 +17,11 @@ use super::input::SceneInput;
 use super::model::{GranetModel, ModelError};
 use super::network::{GraNetOutput, Guide};
 use super::tensor::cpu_device;
-use crate::config::project_file;
+use crate::config::{BinConfig, project_file};
+use crate::geometry::PointCloud;
 use crate::grasp::Grasp;
 use crate::grasp::predictor::{GraspPredictor, Observation, PredictError, check_observation};
+use crate::grasp::workspace::Workspace;
 
 /// Where `--predictor granet` looks for weights unless told (`models/` of the checkout).
 pub fn default_model_dir() -> PathBuf {
@@ -31,6 +34,7 @@ pub struct GranetPredictor {
     model: GranetModel,
     /// Seeds the point sampling and the canonical order.
     seed: u64,
+    crop: Option<(Workspace, BinConfig)>,
 }
 
 /// One prediction with what led to it.
@@ -42,7 +46,12 @@ pub struct GranetRun {
 
 impl GranetPredictor {
     pub fn new(model: GranetModel, seed: u64) -> Self {
-        Self { model, seed }
+        Self { model, seed, crop: None }
+    }
+
+    /// Crops every cloud to `workspace` of `bin` first.
+    pub fn with_crop(self, workspace: Workspace, bin: BinConfig) -> Self {
+        Self { crop: Some((workspace, bin)), ..self }
     }
 
     /// Loads the model folder `dir` (see `granet::model`) for inference.
@@ -59,13 +68,16 @@ impl GranetPredictor {
         let fail = |message: String| PredictError::Failed { predictor: "granet".into(), message };
         check_observation(observation)?;
         let config = &self.model.config;
+        let cropped: Option<PointCloud> = self.crop.as_ref().map(|(w, bin)| w.crop(observation.cloud, bin, self.seed));
+        let cloud = cropped.as_ref().unwrap_or(observation.cloud);
         let finite: Vec<Point3<f32>> =
-            observation.cloud.points.iter().copied().filter(|p| p.coords.iter().all(|c| c.is_finite())).collect();
+            cloud.points.iter().copied().filter(|p| p.coords.iter().all(|c| c.is_finite())).collect();
         let needed = config.k.max(32);
         if finite.len() < needed {
             return Err(PredictError::TooFewPoints { finite: finite.len(), needed });
         }
-        let points = sample_points(&finite, config.points, self.seed);
+        let points: Vec<Point3<f32>> =
+            sample_indices(finite.len(), config.points, self.seed).into_iter().map(|i| finite[i]).collect();
         let input = SceneInput::new(&points, config, self.seed).map_err(|e| fail(e.to_string()))?;
         let output = self.model.forward(&input, Guide::Predicted).map_err(|e| fail(e.to_string()))?;
         let grasps = decode_grasps(&output, &input, config).map_err(|e| fail(e.to_string()))?;
@@ -83,16 +95,16 @@ impl GraspPredictor for GranetPredictor {
     }
 }
 
-/// Exactly `n` of `points`: a random subset without repeats when there are more, all of them
-/// plus random repeats when fewer (as graspnet-baseline pads its input).
-pub fn sample_points(points: &[Point3<f32>], n: usize, seed: u64) -> Vec<Point3<f32>> {
+/// Indices of exactly `n` of `len` points: a random subset without repeats when there are
+/// more, all of them plus random repeats when fewer (as graspnet-baseline pads its input).
+pub fn sample_indices(len: usize, n: usize, seed: u64) -> Vec<usize> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    if points.len() >= n {
-        return sample(&mut rng, points.len(), n).into_iter().map(|i| points[i]).collect();
+    if len >= n {
+        return sample(&mut rng, len, n).into_vec();
     }
-    let mut out = points.to_vec();
-    while out.len() < n {
-        out.push(points[rng.random_range(0..points.len())]);
+    let mut out: Vec<usize> = (0..len).collect();
+    while out.len() < n && len > 0 {
+        out.push(rng.random_range(0..len));
     }
     out
 }

@@ -12,7 +12,12 @@ use crate::grasp::views::grasp_views;
 
 /// `points` points (a third on a 0.3 m floor, the rest on `balls` balls of 2-4 cm radius)
 /// and their targets for a network of `config`'s label sizes.
-pub fn synthetic_scene(config: &GraNetConfig, points: usize, balls: usize, seed: u64) -> (Vec<Point3<f32>>, SceneTargets) {
+pub fn synthetic_scene(
+    config: &GraNetConfig,
+    points: usize,
+    balls: usize,
+    seed: u64,
+) -> (Vec<Point3<f32>>, SceneTargets) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let balls = balls.max(1);
     let centres: Vec<(Point3<f32>, f32)> = (0..balls)
@@ -47,7 +52,8 @@ pub fn synthetic_scene(config: &GraNetConfig, points: usize, balls: usize, seed:
         }
         let (c, r) = centres[i % balls];
         // The upper hemisphere: what a scanner above sees.
-        let mut n = Vector3::new(rng.random_range(-1.0..1.0f32), rng.random_range(-1.0..1.0), rng.random_range(0.05..1.0));
+        let mut n =
+            Vector3::new(rng.random_range(-1.0..1.0f32), rng.random_range(-1.0..1.0), rng.random_range(0.05..1.0));
         n.normalize_mut();
         cloud.push(c + n * r);
         // Higher points and smaller balls are better: a value in [0, 1].

@@ -2,12 +2,17 @@
 //! annotation's objectness, value and DoV class, and per labelled grasp point its 300 view
 //! scores and, at its best view, the angles x depths grid of processed scores and widths.
 //!
+//! Views and angles are the scene frame's (the cloud's): the annotation's grids are per
+//! object frame, so the grid of a row is read at the object view carried onto the scene's
+//! best view and, per scene angle, at the nearest object angle.
+//!
 //! Only the best view's grid is kept because training feeds the crop the labelled best view
 //! (GRANET.md, teacher forcing): the operation head is never asked about another view
 //! during training, so its targets are `depths x angles` per grasp point, not the whole
 //! `views x angles x depths` grid.
 
 use crate::grasp::annotate::{CloudLabels, SceneLabels};
+use crate::grasp::views::{angle_index_in_view, grasp_angle, grasp_rotation, view_sources};
 
 use super::GranetError;
 
@@ -41,16 +46,29 @@ impl SceneTargets {
         let mut scores = vec![0.0; rows * depths * angles];
         let mut widths = vec![0.0; rows * depths * angles];
         let mut filled = vec![false; rows];
+        let sources_of: Vec<Vec<Vec<usize>>> =
+            scene.objects.iter().map(|o| view_sources(views, &o.pose.rotation.to_rotation_matrix())).collect();
         for (row, point) in cloud.view_row.iter().zip(&cloud.grasp_point) {
             let (Some(row), Some(point)) = (row, point) else { continue };
             let row = *row as usize;
             if std::mem::replace(&mut filled[row], true) {
                 continue;
             }
+            // The best view is the scene's; the grid is in the object's frame: its view is the
+            // best of the object views carried onto it, and each scene angle is looked up at
+            // the object angle nearest to it.
             let view = argmax(&cloud.view_scores[row * views..(row + 1) * views]);
-            for d in 0..depths {
-                for a in 0..angles {
-                    let cell = params.cell(view, a, d);
+            let rotation = scene.objects[point.object].pose.rotation.to_rotation_matrix();
+            let best_cell = |v: usize| {
+                (0..angles * depths).map(|c| scene.score(point.object, point.point, v * angles * depths + c)).fold(0.0, f32::max)
+            };
+            let sources = &sources_of[point.object][view];
+            let source = sources.iter().copied().max_by(|&a, &b| best_cell(a).total_cmp(&best_cell(b))).unwrap_or(view);
+            for a in 0..angles {
+                let in_object = rotation.inverse() * grasp_rotation(&scene.views[view], grasp_angle(a, angles));
+                let object_angle = angle_index_in_view(&in_object, &scene.views[source], angles);
+                for d in 0..depths {
+                    let cell = params.cell(source, object_angle, d);
                     let slot = (row * depths + d) * angles + a;
                     scores[slot] = scene.score(point.object, point.point, cell);
                     widths[slot] = scene.width(point.object, point.point, cell) as f32;
@@ -88,7 +106,9 @@ impl SceneTargets {
     /// An error unless every table has the sizes its counts say, for `points` points.
     pub fn check(&self, points: usize) -> Result<(), GranetError> {
         let shape = |what, rows, width, got| Err(GranetError::Shape { what, rows, width, got });
-        for (what, len) in [("objectness", self.objectness.len()), ("values", self.value.len()), ("dov", self.dov.len())] {
+        for (what, len) in
+            [("objectness", self.objectness.len()), ("values", self.value.len()), ("dov", self.dov.len())]
+        {
             if len != points {
                 return shape(what, points, 1, len);
             }
@@ -101,18 +121,42 @@ impl SceneTargets {
         }
         let grid = self.rows() * self.depths * self.angles;
         if self.scores.len() != grid || self.widths.len() != grid {
-            return shape("grid targets", self.rows(), self.depths * self.angles, self.scores.len().min(self.widths.len()));
+            return shape(
+                "grid targets",
+                self.rows(),
+                self.depths * self.angles,
+                self.scores.len().min(self.widths.len()),
+            );
         }
         if let Some(&r) = self.row.iter().flatten().find(|&&r| r as usize >= self.rows()) {
             return Err(GranetError::IndexOutOfRange { what: "target rows", index: r as usize, len: self.rows() });
         }
         let finite = |v: &[f32]| v.iter().position(|x| !x.is_finite());
-        for (what, values) in [("values", &self.value), ("view scores", &self.view_scores), ("scores", &self.scores), ("widths", &self.widths)] {
+        for (what, values) in [
+            ("values", &self.value),
+            ("view scores", &self.view_scores),
+            ("scores", &self.scores),
+            ("widths", &self.widths),
+        ] {
             if let Some(index) = finite(values) {
                 return Err(GranetError::NonFinite { what, index });
             }
         }
         Ok(())
+    }
+
+    /// The targets of points `indices` (in that order; the row tables are shared as they are).
+    pub fn select(&self, indices: &[usize]) -> Result<Self, GranetError> {
+        if let Some(&i) = indices.iter().find(|&&i| i >= self.len()) {
+            return Err(GranetError::IndexOutOfRange { what: "target points", index: i, len: self.len() });
+        }
+        Ok(Self {
+            objectness: indices.iter().map(|&i| self.objectness[i]).collect(),
+            value: indices.iter().map(|&i| self.value[i]).collect(),
+            dov: indices.iter().map(|&i| self.dov[i]).collect(),
+            row: indices.iter().map(|&i| self.row[i]).collect(),
+            ..self.clone()
+        })
     }
 
     /// Point `i`'s view scores (`None` without a labelled grasp point).

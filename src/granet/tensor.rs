@@ -1,5 +1,6 @@
 //! The boundary between the graph machinery's row-major `Vec<f32>` / `u32` index slices and
-//! burn tensors: checked conversions both ways, the CPU device (burn's `flex` backend), and
+//! burn tensors: checked conversions both ways, the devices (burn's `flex` CPU backend; CUDA
+//! behind the `cuda` feature), and
 //! `Neighbours`, a kNN index table validated once so that gathers by it cannot go out of range.
 //!
 //! # Shapes
@@ -15,6 +16,35 @@ use crate::geometry::knn::KnnGraph;
 /// The CPU device every CPU path of the network runs on (`flex`: pure Rust, SIMD, threads).
 pub fn cpu_device() -> Device {
     Device::flex()
+}
+
+/// A device by name: `cpu`, or `cuda` / `cuda:N` in a build with the `cuda` feature.
+pub fn device_named(name: &str) -> Result<Device, GranetError> {
+    let invalid = |reason: String| GranetError::Invalid { what: "device", reason };
+    match name.split_once(':').unwrap_or((name, "")) {
+        ("cpu", "") => Ok(cpu_device()),
+        ("cuda", index) => {
+            let index: usize = if index.is_empty() {
+                0
+            } else {
+                index.parse().map_err(|_| invalid(format!("`{name}`: the GPU index is not a number")))?
+            };
+            cuda_device(index).ok_or_else(|| {
+                invalid(format!("`{name}`: this binpick was built without the `cuda` feature (cargo build --release --features cuda)"))
+            })
+        }
+        _ => Err(invalid(format!("`{name}`: expected cpu, cuda or cuda:N"))),
+    }
+}
+
+#[cfg(feature = "cuda")]
+fn cuda_device(index: usize) -> Option<Device> {
+    Some(Device::cuda(index))
+}
+
+#[cfg(not(feature = "cuda"))]
+fn cuda_device(_index: usize) -> Option<Device> {
+    None
 }
 
 fn check_shape(what: &'static str, len: usize, rows: usize, width: usize) -> Result<(), GranetError> {
@@ -133,6 +163,16 @@ impl Neighbours {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn devices_are_named_and_bad_names_are_errors() {
+        assert!(device_named("cpu").is_ok());
+        for bad in ["gpu", "cuda:x", "cpu:1"] {
+            assert!(matches!(device_named(bad), Err(GranetError::Invalid { .. })), "{bad}");
+        }
+        #[cfg(not(feature = "cuda"))]
+        assert!(device_named("cuda").unwrap_err().to_string().contains("--features cuda"));
+    }
 
     #[test]
     fn matrix_round_trips_row_major() {

@@ -12,11 +12,12 @@ use nalgebra::Point3;
 use super::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
 use super::collision::CollisionFilter;
 use super::picture::render_grasps_png;
-use super::predictor::{GraspPredictor, Observation, PredictError};
-use crate::granet::GranetPredictor;
+use super::predictor::{Observation, PredictError};
 use super::workspace::Workspace;
 use super::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 use crate::geometry::ply::{Unit, read_cloud};
+use crate::granet::GranetPredictor;
+use crate::granet::picture::write_stage_pngs;
 
 /// Which predictor `binpick predict` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -81,6 +82,8 @@ pub enum PredictCliError {
     EmptyCrop { path: PathBuf, points: usize },
     #[error(transparent)]
     Model(#[from] crate::granet::ModelError),
+    #[error(transparent)]
+    StagePicture(#[from] crate::granet::picture::StagePictureError),
     #[error("--top must be 1 or more")]
     ZeroTop,
     #[error(transparent)]
@@ -183,6 +186,7 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
     let observation = Observation { cloud: &cloud, viewpoint };
     let predict_error = |error| PredictCliError::Predict { path: options.cloud.clone(), error };
     let t = Instant::now();
+    let mut granet_run = None;
     let (name, grasps, sampling) = match options.predictor {
         PredictorKind::Baseline => {
             let config = BaselineConfig { seed: options.seed, ..Default::default() };
@@ -192,8 +196,9 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         }
         PredictorKind::Granet => {
             let dir = options.model.clone().unwrap_or_else(crate::granet::predictor::default_model_dir);
-            let predictor = GranetPredictor::load(&dir, options.seed)?;
-            ("granet", predictor.predict(&observation).map_err(predict_error)?, None)
+            let run = GranetPredictor::load(&dir, options.seed)?.run(&observation).map_err(predict_error)?;
+            granet_run = Some(run);
+            ("granet", granet_run.as_ref().map(|r| r.grasps.clone()).unwrap_or_default(), None)
         }
     };
     let predict_time = t.elapsed();
@@ -242,6 +247,13 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         super::write_json(&out, &kept)?;
     }
     render_grasps_png(&picture, &cloud, &kept, [1600, 700])?;
+    let mut written = vec![out, picture.clone()];
+    if let Some(run) = &granet_run {
+        // GraNet's stages beside the grasps picture: objectness and value per node.
+        let (objects, values) = (picture.with_extension("objects.png"), picture.with_extension("values.png"));
+        write_stage_pngs(run, &objects, &values, [1600, 700])?;
+        written.extend([objects, values]);
+    }
     Ok(PredictSummary {
         predictor: name.into(),
         points,
@@ -255,7 +267,7 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         predict_time,
         filter_time,
         total_time: started.elapsed(),
-        written: vec![out, picture],
+        written,
     })
 }
 

@@ -73,9 +73,74 @@ pub fn nearest_view(views: &[Vector3<f64>], approach: &Vector3<f64>) -> Option<u
         .map(|(i, _)| i)
 }
 
+/// Per view `u` of the `views` grasp views, the views whose scores it takes after
+/// `rotation` (labels of an object-frame grid turned into the scene, or a scene turned by
+/// augmentation): those the rotation carries nearest to `u`, or, where it carries none there
+/// (the views are not spread evenly enough for the rotated ones to hit every view), the view
+/// nearest to `rotation^-1 u`. Scores move as the maximum over a view's sources, so a row's
+/// best score lands on the view nearest to where its best view turned; the plain `nearest to
+/// R^-1 u` lookup gives about 3 % of the views no source and loses their rows' best scores.
+pub fn view_sources(views: usize, rotation: &Rotation3<f64>) -> Vec<Vec<usize>> {
+    let directions = grasp_views(views);
+    let nearest = |d: &Vector3<f64>| nearest_direction(&directions, d);
+    let mut sources = vec![Vec::new(); views];
+    for (v, d) in directions.iter().enumerate() {
+        sources[nearest(&(rotation * d))].push(v);
+    }
+    for (u, from) in sources.iter_mut().enumerate() {
+        if from.is_empty() {
+            from.push(nearest(&rotation.inverse_transform_vector(&directions[u])));
+        }
+    }
+    sources
+}
+
+/// Index of the direction closest to `d` (ties to the smaller index).
+fn nearest_direction(directions: &[Vector3<f64>], d: &Vector3<f64>) -> usize {
+    directions.iter().enumerate().fold(0, |best, (i, v)| if v.dot(d) > directions[best].dot(d) { i } else { best })
+}
+
+/// The in-plane angle index (of `angles` over pi) at which `view`'s grasp frame comes
+/// closest to `rotation`, a grasp frame whose approach is about `-view`: the angle of
+/// `rotation`'s closing axis in the plane of `approach_frame(-view)`'s y and z, modulo pi
+/// (the jaws are symmetric).
+pub fn angle_index_in_view(rotation: &Rotation3<f64>, view: &Vector3<f64>, angles: usize) -> usize {
+    let [_, y0, z0] = approach_frame(&-view);
+    let closing = rotation * Vector3::y();
+    let theta = closing.dot(&z0).atan2(closing.dot(&y0)).rem_euclid(std::f64::consts::PI);
+    (theta / (std::f64::consts::PI / angles as f64)).round() as usize % angles.max(1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn angle_indices_follow_turns_about_the_approach() {
+        let views = grasp_views(GRASPNET_VIEWS);
+        for (i, v) in views.iter().enumerate().step_by(11) {
+            for a in [0, 5, 11] {
+                let r = grasp_rotation(v, grasp_angle(a, 12));
+                assert_eq!(angle_index_in_view(&r, v, 12), a, "view {i}");
+                // A half turn about the approach swaps the jaws: the same grasp.
+                let flipped = r * Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+                assert_eq!(angle_index_in_view(&flipped, v, 12), a, "view {i}, flipped");
+            }
+        }
+    }
+
+    #[test]
+    fn view_sources_of_the_identity_are_the_views_and_a_turn_moves_them() {
+        let sources = view_sources(300, &Rotation3::identity());
+        assert!(sources.iter().enumerate().all(|(u, from)| from == &[u]));
+        let views = grasp_views(300);
+        let turn = Rotation3::from_euler_angles(0.3, -0.5, 1.1);
+        let sources = view_sources(300, &turn);
+        for v in (0..300).step_by(13) {
+            let u = sources.iter().position(|from| from.contains(&v)).unwrap();
+            assert!((turn * views[v]).dot(&views[u]) > 12f64.to_radians().cos(), "view {v} went to {u}");
+        }
+    }
 
     #[test]
     fn views_follow_the_fibonacci_formula_and_cover_the_sphere() {

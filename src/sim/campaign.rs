@@ -13,13 +13,13 @@ use super::rig::SimRig;
 use super::scanner_port::SimScannerPort;
 use crate::assets::ObjectLibrary;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
+use crate::cell::predictors;
+pub use crate::cell::predictors::PredictorKind;
+use crate::cell::safety::{SafeArm, SafetyConfig, SafetyLimits};
 use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
-use crate::cell::trial_report::{Totals, csv, markdown};
+use crate::cell::trial_report::{draw_attempt, write_tables};
 use crate::cell::trials::{RunKey, SceneResult, TrialPorts, run_scene};
 use crate::config::{CellConfig, ConfigError, project_file};
-use crate::grasp::baseline::{BaselineConfig, BaselinePredictor};
-use crate::grasp::command::CommandPredictor;
-use crate::grasp::picture::render_grasps_png;
 use crate::grasp::predictor::GraspPredictor;
 use crate::robot::model::RobotModel;
 use crate::robot::plan::PickPlanner;
@@ -42,18 +42,6 @@ pub enum CampaignError {
     BadShard(String),
     #[error("merging: {0}")]
     Merge(String),
-}
-
-/// The grasp predictors `binpick trials` can run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PredictorKind {
-    /// The antipodal sampler (`grasp::baseline`): the best shipped predictor until GraNet's
-    /// weights ship.
-    #[default]
-    Baseline,
-    /// An external program per attempt (`--command`).
-    Command,
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -91,6 +79,10 @@ pub struct RunOptions {
     /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
     #[arg(long)]
     pub command: Option<String>,
+    /// With `--predictor granet`: the model folder (default: models/granet-cpu).
+    #[arg(long)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<PathBuf>,
     /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.
     #[arg(long, default_value_t = 1)]
     pub rounds: u32,
@@ -128,7 +120,8 @@ pub fn run(options: &TrialsOptions) -> Result<String, CampaignError> {
     }
 }
 
-fn parse_shard(text: Option<&str>) -> Result<(usize, usize), CampaignError> {
+/// `--shard I/N` as (I, N); (0, 1) when absent.
+pub fn parse_shard(text: Option<&str>) -> Result<(usize, usize), CampaignError> {
     let Some(text) = text else { return Ok((0, 1)) };
     let bad = || CampaignError::BadShard(text.into());
     let (i, n) = text.split_once('/').ok_or_else(bad)?;
@@ -159,16 +152,8 @@ fn plan_campaign(options: &RunOptions, cell: &CellConfig) -> Result<Vec<Planned>
 }
 
 fn make_predictor(options: &RunOptions) -> Result<Box<dyn GraspPredictor>, CampaignError> {
-    match (options.predictor, &options.command) {
-        (PredictorKind::Baseline, None) => BaselinePredictor::new(BaselineConfig::default())
-            .map(|p| Box::new(p) as Box<dyn GraspPredictor>)
-            .map_err(|e| CampaignError::Setup(e.to_string())),
-        (PredictorKind::Command, Some(command)) => Ok(Box::new(CommandPredictor::new(command))),
-        (PredictorKind::Command, None) => Err(CampaignError::Setup("--predictor command needs --command".into())),
-        (PredictorKind::Baseline, Some(_)) => {
-            Err(CampaignError::Setup("--command goes with --predictor command".into()))
-        }
-    }
+    predictors::make_predictor(options.predictor, options.command.as_deref(), options.model.as_deref())
+        .map_err(CampaignError::Setup)
 }
 
 /// What `campaign.json` holds: the options that decide the results, and the config used.
@@ -257,7 +242,9 @@ fn run_one(
     let model = RobotModel::from_cell(cell).map_err(|e| setup_error(&e))?;
     let spec = GripperSpec::from_cell(cell)?;
     let rig = SimRig::new(scene.world, model, &home, spec).map_err(|e| setup_error(&e))?;
-    let (rig, mut arm, mut gripper) = rig.into_ports();
+    let (rig, arm, mut gripper) = rig.into_ports();
+    // The real cell's checks, with the simulated cell's workspace and no speed cap.
+    let mut arm = SafeArm::new(arm, SafetyLimits::new(setup.planner.model(), SafetyConfig::around_cell(cell)));
     let mut scanner = SimScannerPort::new(rig.clone(), cell, scene.models, scene.state.seed);
     let mut referee = SimReferee::new(rig, cell);
     let ids: std::collections::HashMap<u32, String> =
@@ -273,33 +260,6 @@ fn run_one(
         }
         Ok::<(), TrialLogError>(())
     })?)
-}
-
-/// The picture of one attempt; a failure to draw is logged, not fatal: the run goes on.
-fn draw_attempt(dir: &Path, record: &crate::cell::trials::AttemptRecord) {
-    let report = record.report;
-    let Some(cloud) = &report.cloud else { return };
-    let end =
-        serde_json::to_value(&report.end).ok().and_then(|v| v["end"].as_str().map(String::from)).unwrap_or_default();
-    let name = format!("{}-r{}-a{}-{end}.png", record.run.scene, record.run.round, record.attempt);
-    let grasps: Vec<_> = report.chosen.or(report.best_candidate).into_iter().collect();
-    let drawn = std::fs::create_dir_all(dir)
-        .map_err(|e| e.to_string())
-        .and_then(|()| render_grasps_png(&dir.join(&name), cloud, &grasps, [1200, 600]).map_err(|e| e.to_string()));
-    if let Err(e) = drawn {
-        tracing::warn!(picture = %name, error = %e, "could not draw the attempt");
-    }
-}
-
-/// Writes `scenes.csv` and `summary.md`; returns the summary.
-fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, CampaignError> {
-    let summary = markdown(results);
-    for (name, text) in [("scenes.csv", csv(results)), ("summary.md", summary.clone())] {
-        let path = dir.join(name);
-        crate::files::write_bytes(&path, text.as_bytes()).map_err(|e| TrialLogError::Io { path, error: e.error })?;
-    }
-    let t = Totals::of(results);
-    Ok(format!("{summary}\nmean SR {:.1} %, mean CR {:.1} %", t.mean_sr * 100.0, t.mean_cr * 100.0))
 }
 
 /// `binpick trials merge`: the union of the shards' finished scene runs and attempts.

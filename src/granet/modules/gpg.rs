@@ -98,7 +98,16 @@ impl GpgConfig {
                 self.crop.widths, self.operation.widths, self.angles
             )));
         }
-        Ok(Gpg { convs, mlp, approach, crop, operation, angles: self.angles, depths: self.depths, samples: self.samples })
+        Ok(Gpg {
+            convs,
+            mlp,
+            approach,
+            crop,
+            operation,
+            angles: self.angles,
+            depths: self.depths,
+            samples: self.samples,
+        })
     }
 }
 

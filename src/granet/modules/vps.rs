@@ -41,7 +41,11 @@ impl VpsConfig {
         if classifier.d_input() != conv.width() {
             return Err(GranetError::Invalid {
                 what: "vps config",
-                reason: format!("classifier {:?} must take the conv's {} features", self.classifier.widths, conv.width()),
+                reason: format!(
+                    "classifier {:?} must take the conv's {} features",
+                    self.classifier.widths,
+                    conv.width()
+                ),
             });
         }
         Ok(Vps { conv, classifier })

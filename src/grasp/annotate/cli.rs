@@ -149,21 +149,8 @@ fn label_scene(
     let scene = Scene::restore(cell, library, state)?;
     let cloud = SimScanner::new(cell).capture(&scene.scan_objects()?, scene.capture_seed(cell, 0))?;
     let started = Instant::now();
-    let mut objects = Vec::new();
     let progress = bar(scene.state.objects.len() as u64, "objects");
-    for o in &scene.state.objects {
-        progress.set_message(o.id.clone());
-        let model = &scene.models[&o.label];
-        let (labels, _) = load_or_annotate(&cell.grasping.annotation.cache, &o.id, &model.mesh, &params, None)?;
-        objects.push(SceneObject {
-            label: o.label,
-            id: o.id.clone(),
-            mesh: &model.mesh,
-            pose: o.pose.isometry(),
-            labels: Arc::new(labels),
-        });
-        progress.inc(1);
-    }
+    let objects = scene_objects(cell, &scene, &params, Some(&progress))?;
     progress.finish_and_clear();
     let object_time = started.elapsed().as_secs_f64();
     let started = Instant::now();
@@ -217,6 +204,35 @@ fn label_scene(
         out.display()
     );
     Ok(report)
+}
+
+/// The objects of a settled scene with their label grids, from the cache of `cell` (annotated
+/// and cached where missing); `progress` advances once per object.
+pub fn scene_objects<'a>(
+    cell: &CellConfig,
+    scene: &'a Scene,
+    params: &LabelParams,
+    progress: Option<&ProgressBar>,
+) -> Result<Vec<SceneObject<'a>>, AnnotateError> {
+    let mut objects = Vec::new();
+    for o in &scene.state.objects {
+        if let Some(progress) = progress {
+            progress.set_message(o.id.clone());
+        }
+        let model = &scene.models[&o.label];
+        let (labels, _) = load_or_annotate(&cell.grasping.annotation.cache, &o.id, &model.mesh, params, None)?;
+        objects.push(SceneObject {
+            label: o.label,
+            id: o.id.clone(),
+            mesh: &model.mesh,
+            pose: o.pose.isometry(),
+            labels: Arc::new(labels),
+        });
+        if let Some(progress) = progress {
+            progress.inc(1);
+        }
+    }
+    Ok(objects)
 }
 
 /// x, y, z, label, objectness, dov, value and the row of `view_scores.npy` (-1: none) per cloud point.

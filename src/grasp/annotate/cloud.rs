@@ -7,7 +7,10 @@
 //! - DoV: the value quantised per scene into [`DOV_CLASSES`] equal bins between the
 //!   scene's smallest and largest value (class `floor(M (v - min) / (max - min))`, the
 //!   largest value in the top class; all 0 when every value is the same).
-//! - View scores: per view, the best processed score over its angles x depths.
+//! - View scores: per view of the scene frame (the grasp views of `grasp::views` as seen in
+//!   the cloud's frame), the best processed score over its angles x depths. The label grids
+//!   are in object frames, so each object's views are carried into the scene by its pose
+//!   (`views::view_sources`), as graspnet-baseline turns its view labels by the object pose.
 
 use nalgebra::Point3;
 use rayon::prelude::*;
@@ -16,6 +19,7 @@ use super::AnnotateError;
 use super::model::PointGrid;
 use super::scene::SceneLabels;
 use crate::geometry::{BACKGROUND, PointCloud};
+use crate::grasp::views::view_sources;
 
 /// GraNet's number of value classes (M).
 pub const DOV_CLASSES: usize = 10;
@@ -66,6 +70,8 @@ impl CloudLabels {
             .objects
             .iter()
             .map(|o| {
+                // The grid's views are the object's; the rows hold the scene's.
+                let sources = view_sources(views, &o.pose.rotation.to_rotation_matrix());
                 (0..o.points.len())
                     .into_par_iter()
                     .filter(|&p| {
@@ -84,7 +90,9 @@ impl CloudLabels {
                                 })
                             })
                             .collect();
-                        (p, (sum / (views * per_view) as f64) as f32, scores)
+                        let scene_scores =
+                            sources.iter().map(|from| from.iter().map(|&v| scores[v]).fold(0.0, f32::max)).collect();
+                        (p, (sum / (views * per_view) as f64) as f32, scene_scores)
                     })
                     .collect()
             })

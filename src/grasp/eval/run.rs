@@ -20,10 +20,14 @@ use super::{EvalConfig, EvalError, EvalObject, ObjectEvalModel, SceneModel, bin_
 use crate::assets::ObjectLibrary;
 use crate::config::{self, CellConfig, ConfigError};
 use crate::files::{WriteError, write_atomically, write_bytes};
+use crate::granet::GranetPredictor;
 use crate::grasp::annotate::scene::{SceneLabelOptions, SceneLabels, SceneObject};
 use crate::grasp::annotate::{AnnotateError, LabelParams, ObjectLabels, load_or_annotate, scene_grasps};
 use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
 use crate::grasp::predictor::{GraspPredictor, Observation};
+use crate::grasp::collision::CollisionFilter;
+use crate::grasp::gripper::JawGripper;
+use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, read_npy, write_npy};
 use crate::scene::{Scene, SceneSet, SceneSpec, SceneState};
 use crate::sim::SimScanner;
@@ -41,6 +45,8 @@ pub enum PredictorChoice {
     /// The scene's ground-truth labels (`grasp::annotate`, one grasp per annotated point;
     /// objects missing from the label cache are annotated first, which takes a while).
     GroundTruth,
+    /// GraNet from a model folder (`--model`), on the cloud cropped as the pick loop crops it.
+    Granet,
 }
 
 /// Command-line options of `binpick eval`.
@@ -51,6 +57,9 @@ pub struct EvalOptions {
     pub scenes: Vec<PathBuf>,
     #[arg(long, value_enum, default_value_t = PredictorChoice::Baseline)]
     pub predictor: PredictorChoice,
+    /// GraNet model folder for `--predictor granet` (default: models/granet-cpu).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Evaluate dumped grasps instead of predicting: `<DIR>/<set>/<scene>/<capture>.npy`
     /// (graspnetAPI's 17-float rows, as this command writes them under `--out`/grasps).
     #[arg(long)]
@@ -73,6 +82,11 @@ pub struct EvalOptions {
     /// Voxel of the object model points, metres (graspnetAPI: 0.008).
     #[arg(long, default_value_t = 0.008)]
     pub model_voxel: f64,
+    /// Evaluate a predictor's grasps as they come, without graspnet-baseline's model-free
+    /// collision detector (0.01 x 0.06 m fingers, 0.05 m approach corridor, the cloud only)
+    /// that its test script and GraNet's run before evaluation.
+    #[arg(long)]
+    pub no_collision_filter: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -91,6 +105,8 @@ pub enum EvalRunError {
     Annotate(#[from] AnnotateError),
     #[error("--{option} {value}: {reason}")]
     BadOption { option: &'static str, value: String, reason: &'static str },
+    #[error(transparent)]
+    Model(#[from] crate::granet::ModelError),
     #[error("no scenes to evaluate in {0}")]
     NoScenes(String),
 }
@@ -138,6 +154,11 @@ pub fn run(options: &EvalOptions) -> Result<EvalReport, EvalRunError> {
         }
         (None, PredictorChoice::Baseline) => {
             Source::Predictor(Box::new(BaselinePredictor::new(BaselineConfig::default())?))
+        }
+        (None, PredictorChoice::Granet) => {
+            let dir = options.model.clone().unwrap_or_else(crate::granet::predictor::default_model_dir);
+            let predictor = GranetPredictor::load(&dir, 0)?.with_crop(Workspace::from_config(&cell.trials), cell.bin);
+            Source::Predictor(Box::new(predictor))
         }
     };
     run_with(options, &cell, &library, source)
@@ -302,7 +323,16 @@ fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Res
             ctx.scanner.capture(&scan_objects, scene.capture_seed(ctx.cell, capture)).map_err(|e| e.to_string())?;
         let started = Instant::now();
         let predicted: Result<Vec<Grasp>, String> = match &ctx.source {
-            Source::Predictor(p) => p.predict(&Observation { cloud: &cloud, viewpoint }).map_err(|e| e.to_string()),
+            Source::Predictor(p) => {
+                let grasps = p.predict(&Observation { cloud: &cloud, viewpoint }).map_err(|e| e.to_string());
+                // As graspnet-baseline's and GraNet's test scripts do before dumping.
+                match ctx.options.no_collision_filter {
+                    true => grasps,
+                    false => grasps.map(|g| {
+                        CollisionFilter::new(&cloud, JawGripper::graspnet(), &ctx.cell.grasping.filter, None).filter(g).kept
+                    }),
+                }
+            }
             Source::Oracle => {
                 Ok(oracle_grasps(&model, &objects, &ctx.config, ORACLE_PER_OBJECT, &up, record.seed ^ capture))
             }

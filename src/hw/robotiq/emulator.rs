@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use tokio::io::{AsyncBufReadExt, AsyncWriteExt, BufReader};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::task::JoinHandle;
+use tokio::task::{JoinHandle, JoinSet};
 
 use super::protocol::{ObjectStatus, Var};
 
@@ -201,7 +201,7 @@ impl Gripper {
     }
 }
 
-/// A running emulated gripper socket on 127.0.0.1; stops when dropped.
+/// A running emulated gripper socket on 127.0.0.1; stops, closing its connections, when dropped.
 pub struct RobotiqEmulator {
     addr: SocketAddr,
     gripper: Arc<Mutex<Gripper>>,
@@ -255,8 +255,11 @@ impl Drop for RobotiqEmulator {
 }
 
 async fn accept_loop(listener: TcpListener, gripper: Arc<Mutex<Gripper>>) {
+    // The connections live in this set, so aborting the loop (dropping the emulator) closes them too.
+    let mut connections = JoinSet::new();
     while let Ok((stream, _)) = listener.accept().await {
-        tokio::spawn(serve(stream, gripper.clone()));
+        connections.spawn(serve(stream, gripper.clone()));
+        while connections.try_join_next().is_some() {}
     }
 }
 

@@ -348,14 +348,15 @@ impl Controller {
             "actual_qd" | "target_qd" => Value::Vector6d(self.qd),
             "target_q" => Value::Vector6d(self.target.unwrap_or(self.q)),
             "actual_TCP_pose" => Value::Vector6d(ur5_tcp_pose(&self.q)),
+            "target_TCP_pose" => Value::Vector6d(ur5_tcp_pose(&self.target.unwrap_or(self.q))),
             "robot_mode" => Value::Int32(self.robot_mode.code()),
             "joint_mode" => Value::Vector6Int32([JOINT_MODE_RUNNING; 6]),
-            "safety_mode" => Value::Int32(self.safety_mode.code()),
+            "safety_mode" | "safety_status" => Value::Int32(self.safety_mode.code()),
             "runtime_state" => Value::Uint32(self.runtime_state.code()),
             "robot_status_bits" => Value::Uint32(self.robot_status_bits()),
             "safety_status_bits" => Value::Uint32(self.safety_status_bits),
             "speed_scaling" | "target_speed_fraction" => Value::Double(self.speed_scaling),
-            // TCP speed and force, digital I/O: at rest in this emulator.
+            // TCP speed and force, currents, voltages, temperatures, I/O, payload: zero in this emulator.
             _ => Value::zero(ty),
         }
     }
@@ -443,9 +444,15 @@ pub struct Emulator {
 impl Emulator {
     /// Binds 127.0.0.1:0 and starts the controller clock and the accept loop on the current tokio runtime.
     pub async fn start(config: EmulatorConfig) -> std::io::Result<Emulator> {
-        let listener = TcpListener::bind("127.0.0.1:0").await?;
+        Emulator::start_at(config, SocketAddr::from(([127, 0, 0, 1], 0))).await
+    }
+
+    /// As [`Emulator::start`], with the RTDE interface on `rtde` (for clients that only connect to port 30004);
+    /// the secondary interface takes a free port on the same address.
+    pub async fn start_at(config: EmulatorConfig, rtde: SocketAddr) -> std::io::Result<Emulator> {
+        let listener = TcpListener::bind(rtde).await?;
         let addr = listener.local_addr()?;
-        let secondary = TcpListener::bind("127.0.0.1:0").await?;
+        let secondary = TcpListener::bind(SocketAddr::new(rtde.ip(), 0)).await?;
         let secondary_addr = secondary.local_addr()?;
         let shared = Arc::new(Shared {
             controller: Mutex::new(Controller::new(&config)),

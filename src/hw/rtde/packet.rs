@@ -402,7 +402,8 @@ impl<'a> Reader<'a> {
 
     fn names(&mut self) -> Result<Vec<String>, RtdeError> {
         let s = self.text_rest("variable names")?;
-        let names: Vec<String> = s.split(',').map(str::to_owned).collect();
+        // One trailing comma is accepted, as by the controller: SDU's ur_rtde ends every name list with one.
+        let names: Vec<String> = s.strip_suffix(',').unwrap_or(&s).split(',').map(str::to_owned).collect();
         if names.iter().any(String::is_empty) {
             return Err(RtdeError::EmptyName { kind: self.kind, names: s });
         }
@@ -583,6 +584,9 @@ mod tests {
         assert!(matches!(s(&[0x00, 0x0b, 0x76, 0, 0, 0, 3, 0, 0, 0, 15]), RtdeError::Truncated { kind: 'v', .. }));
         assert!(matches!(c(&[0x00, 0x05, 0x49, 0xff, 0xfe]), RtdeError::BadUtf8 { kind: 'I', .. }));
         assert!(matches!(c(&[0x00, 0x04, 0x49, b',']), RtdeError::EmptyName { kind: 'I', .. }));
+        assert!(matches!(c(&[&[0x00, 0x08, 0x49][..], b"a,b,,"].concat()), RtdeError::EmptyName { kind: 'I', .. }));
+        let trailing = ClientPacket::decode(&[&[0x00, 0x07, 0x49][..], b"a,b,"].concat(), V2).unwrap();
+        assert_eq!(trailing, ClientPacket::SetupInputs { names: names(&["a", "b"]) }, "one trailing comma (ur_rtde)");
         let e = s(&[&[0x00, 0x09, 0x4f, 0x01][..], b"FLOAT"].concat());
         assert!(matches!(&e, RtdeError::UnknownTypeName { name } if name == "FLOAT"), "{e}");
         // A v2 text message whose length byte runs past the end.

@@ -205,26 +205,52 @@ impl Register {
     }
 }
 
-/// Controller output variables (readable with setup outputs) other than registers, with their reported types.
+/// Controller output variables (readable with setup outputs) other than registers, with their reported types: the
+/// set of UR's RTDE guide that clients ask for (SDU's ur_rtde requests all of these by default; a controller answers
+/// NOT_FOUND for none of them from CB3 3.15 / e-Series 5.11 on).
 pub const OUTPUT_VARIABLES: &[(&str, RtdeType)] = &[
     ("timestamp", RtdeType::Double),
     ("target_q", RtdeType::Vector6d),
     ("target_qd", RtdeType::Vector6d),
+    ("target_qdd", RtdeType::Vector6d),
+    ("target_current", RtdeType::Vector6d),
+    ("target_moment", RtdeType::Vector6d),
     ("actual_q", RtdeType::Vector6d),
     ("actual_qd", RtdeType::Vector6d),
+    ("actual_current", RtdeType::Vector6d),
+    ("joint_control_output", RtdeType::Vector6d),
     ("actual_TCP_pose", RtdeType::Vector6d),
     ("actual_TCP_speed", RtdeType::Vector6d),
     ("actual_TCP_force", RtdeType::Vector6d),
+    ("target_TCP_pose", RtdeType::Vector6d),
+    ("target_TCP_speed", RtdeType::Vector6d),
+    ("joint_temperatures", RtdeType::Vector6d),
+    ("actual_execution_time", RtdeType::Double),
     ("robot_mode", RtdeType::Int32),
     ("joint_mode", RtdeType::Vector6Int32),
     ("safety_mode", RtdeType::Int32),
+    ("safety_status", RtdeType::Int32),
+    ("actual_tool_accelerometer", RtdeType::Vector3d),
     ("runtime_state", RtdeType::Uint32),
     ("robot_status_bits", RtdeType::Uint32),
     ("safety_status_bits", RtdeType::Uint32),
     ("speed_scaling", RtdeType::Double),
     ("target_speed_fraction", RtdeType::Double),
+    ("actual_momentum", RtdeType::Double),
+    ("actual_main_voltage", RtdeType::Double),
+    ("actual_robot_voltage", RtdeType::Double),
+    ("actual_robot_current", RtdeType::Double),
+    ("actual_joint_voltage", RtdeType::Vector6d),
     ("actual_digital_input_bits", RtdeType::Uint64),
     ("actual_digital_output_bits", RtdeType::Uint64),
+    ("standard_analog_input0", RtdeType::Double),
+    ("standard_analog_input1", RtdeType::Double),
+    ("standard_analog_output0", RtdeType::Double),
+    ("standard_analog_output1", RtdeType::Double),
+    ("payload", RtdeType::Double),
+    ("payload_cog", RtdeType::Vector3d),
+    ("payload_inertia", RtdeType::Vector6d),
+    ("ft_raw_wrench", RtdeType::Vector6d),
 ];
 
 /// The type a controller reports for an output variable (setup outputs), `None` where it answers NOT_FOUND.

@@ -1,0 +1,45 @@
+//! Pictures of GraNet's intermediate outputs (the paper's Fig. 4 rows): the input cloud in
+//! grey with the GFE nodes coloured by predicted objectness, and with the object nodes
+//! coloured by predicted value (expected DoV class), both blue (low) to red (high).
+
+use std::path::Path;
+
+use burn::tensor::activation::softmax;
+
+use super::predictor::GranetRun;
+use super::tensor::to_vec;
+use super::GranetError;
+use crate::geometry::PointCloud;
+use crate::render::{RenderError, ramp_colour, render_coloured_png};
+
+const GREY: [u8; 3] = [200, 200, 200];
+
+#[derive(Debug, thiserror::Error)]
+pub enum StagePictureError {
+    #[error(transparent)]
+    Granet(#[from] GranetError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// Writes `objects` (objectness of the GFE nodes) and `values` (value of the object nodes).
+pub fn write_stage_pngs(run: &GranetRun, objects: &Path, values: &Path, size: [u32; 2]) -> Result<(), StagePictureError> {
+    let input = &run.input;
+    let out = &run.output;
+    let cloud = PointCloud::from_points(input.points.iter().map(|p| p + input.centre).collect());
+    let probability = to_vec(softmax(out.objectness.clone(), 1))?;
+    let mut colours = vec![GREY; cloud.len()];
+    for (i, &row) in out.gfe_rows.iter().enumerate() {
+        colours[row as usize] = ramp_colour(probability[2 * i + 1]);
+    }
+    render_coloured_png(objects, &cloud, &colours, size)?;
+    let [_, classes] = out.value_logits.dims();
+    let p = to_vec(softmax(out.value_logits.clone(), 1))?;
+    let mut colours = vec![GREY; cloud.len()];
+    for (i, &row) in out.object_rows.iter().enumerate() {
+        let expected: f32 = p[i * classes..(i + 1) * classes].iter().enumerate().map(|(c, &p)| c as f32 * p).sum();
+        colours[row as usize] = ramp_colour(expected / (classes - 1).max(1) as f32);
+    }
+    render_coloured_png(values, &cloud, &colours, size)?;
+    Ok(())
+}

@@ -1,0 +1,505 @@
+//! `binpick train`: GraNet trained on a dataset of `granet::dataset` samples with the paper's
+//! recipe (GRANET.md step 6): the full loss, Adam, batch 2, lr 1e-3 then 5e-4 for the last
+//! epochs, teacher forcing; augmentation by rotation about the vertical and jitter; the
+//! network's N points sampled afresh every epoch.
+//!
+//! The output folder holds:
+//! - `train.json`: the options (but `--epochs`) and the network config (a resume with
+//!   others is refused);
+//! - `checkpoints/epoch-NNN/`: model, optimizer state and history after each epoch;
+//!   a run resumes from the latest complete one and gives the same weights as one that was
+//!   never interrupted (each epoch's randomness is seeded from the seed and the epoch);
+//! - `config.json` + `weights.bpk`: the latest model, loadable with `--model`;
+//! - `history.json` (per epoch: learning rate, mean train and validation loss terms, AP on
+//!   held-out scenes when enabled) and `curves.png`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::prelude::*;
+use nalgebra::Point3;
+use serde::{Deserialize, Serialize};
+
+use super::dataset::{Augmentation, Dataset, DatasetError, augment};
+use super::loss::{LossValues, granet_loss};
+use super::model::{GranetModel, ModelError};
+use super::network::Guide;
+use super::predictor::{GranetPredictor, sample_indices};
+use super::tensor::device_named;
+use super::{GraNetConfig, GranetError, SceneInput};
+use crate::assets::ObjectLibrary;
+use crate::config::{self, ConfigError, project_file};
+use crate::files;
+use crate::grasp::eval::run::{EvalOptions, EvalRunError, PredictorChoice, run_with_predictor};
+use crate::grasp::workspace::Workspace;
+use crate::plot::{Figure, Panel, Series, palette, write_figure_png};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, clap::Args)]
+pub struct TrainOptions {
+    /// GraNet sizes (default: the embedded CPU-sized config/granet.yaml).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Dataset folder (`binpick dataset generate`).
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Output model folder.
+    #[arg(long)]
+    #[serde(skip)]
+    pub out: PathBuf,
+    /// Epochs in all (a finished run resumes to train more when this grows).
+    #[arg(long, default_value_t = 10)]
+    #[serde(skip)]
+    pub epochs: usize,
+    /// Scenes per optimiser step.
+    #[arg(long, default_value_t = 2)]
+    pub batch: usize,
+    #[arg(long, default_value_t = 1e-3)]
+    pub lr: f64,
+    /// Learning rate from epoch `--late-from` on (counting from 0; the paper: after 8 of 10).
+    #[arg(long, default_value_t = 5e-4)]
+    pub late_lr: f64,
+    #[arg(long, default_value_t = 8)]
+    pub late_from: usize,
+    /// Fraction of the dataset's scenes held out for the validation loss.
+    #[arg(long, default_value_t = 0.1)]
+    pub validation: f64,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Jitter added to every point, metres (standard deviation).
+    #[arg(long, default_value_t = 0.001)]
+    pub jitter: f32,
+    /// No random rotation about the vertical axis.
+    #[arg(long)]
+    pub no_rotate: bool,
+    /// Train on the first N samples only.
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Scene set for the AP on held-out scenes after every epoch (default: scenes/seen.yaml).
+    #[arg(long)]
+    pub eval_scenes: Option<PathBuf>,
+    /// Scenes of that set to evaluate per epoch (0: no AP).
+    #[arg(long, default_value_t = 3)]
+    pub eval_limit: usize,
+    /// Cell config for the AP evaluation (default: the embedded config/sim.yaml).
+    #[arg(long)]
+    pub cell_config: Option<PathBuf>,
+    /// Where the network runs: cpu, or cuda / cuda:N in a build with `--features cuda`.
+    #[arg(long, default_value = "cpu")]
+    #[serde(skip)]
+    pub device: String,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum TrainError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Dataset(#[from] DatasetError),
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Granet(#[from] GranetError),
+    #[error(transparent)]
+    Eval(#[from] Box<EvalRunError>),
+    #[error(transparent)]
+    Asset(#[from] crate::assets::AssetError),
+    #[error("--{option} {value}: {reason}")]
+    BadOption { option: &'static str, value: String, reason: String },
+    #[error("{path}: {reason}")]
+    Io { path: PathBuf, reason: String },
+    #[error(
+        "{path} was written by a run with other options or another network config; \
+         use another --out, or the same options to resume\n  theirs: {theirs}\n  ours:   {ours}"
+    )]
+    OtherRun { path: PathBuf, theirs: String, ours: String },
+}
+
+/// What `train.json` holds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+struct RunSpec {
+    options: TrainOptions,
+    network: GraNetConfig,
+}
+
+/// AP on the held-out scenes, percent.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ApFigures {
+    pub scenes: usize,
+    pub ap: f64,
+    pub ap_08: Option<f64>,
+    pub ap_04: Option<f64>,
+}
+
+/// One epoch of `history.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpochRecord {
+    pub epoch: usize,
+    pub lr: f64,
+    pub steps: usize,
+    pub train: LossValues,
+    pub validation: Option<LossValues>,
+    pub ap: Option<ApFigures>,
+    pub seconds: f64,
+}
+
+/// Trains (or resumes) and returns the history.
+pub fn run(options: &TrainOptions) -> Result<Vec<EpochRecord>, TrainError> {
+    check_options(options)?;
+    let network: GraNetConfig = match &options.config {
+        Some(path) => config::load(path)?,
+        None => GraNetConfig::cpu()?,
+    };
+    let dataset = Dataset::open(&options.data)?;
+    let (mut train, held_out) = dataset.split(options.validation);
+    if let Some(limit) = options.limit {
+        train.truncate(limit);
+    }
+    if train.is_empty() {
+        return Err(TrainError::BadOption {
+            option: "data",
+            value: options.data.display().to_string(),
+            reason: format!("no training samples left of {} after holding out {}", dataset.len(), held_out.len()),
+        });
+    }
+    let spec = RunSpec { options: options.clone(), network: network.clone() };
+    claim_out(&options.out, &spec)?;
+
+    let device = device_named(&options.device)?.autodiff();
+    let (mut model, mut optimizer, mut history) = match latest_checkpoint(&options.out) {
+        Some((epoch, dir)) => {
+            tracing::info!("resuming after epoch {epoch} from {}", dir.display());
+            let model = GranetModel::load(&dir, &device)?;
+            let optimizer = AdamConfig::new()
+                .init()
+                .load(dir.join(OPTIMIZER_FILE))
+                .map_err(|e| TrainError::Io { path: dir.join(OPTIMIZER_FILE), reason: e.to_string() })?;
+            let history: Vec<EpochRecord> = read_json(&dir.join(HISTORY_FILE))?;
+            (model, optimizer, history)
+        }
+        None => (GranetModel::new(network.clone(), &device, options.seed)?, AdamConfig::new().init(), Vec::new()),
+    };
+    let eval = EvalSetup::new(options)?;
+    let augmentation = Augmentation { rotate: !options.no_rotate, jitter: options.jitter };
+    for epoch in history.len()..options.epochs {
+        let started = Instant::now();
+        let lr = if epoch >= options.late_from { options.late_lr } else { options.lr };
+        device.seed(mix(options.seed, epoch as u64, 0));
+        let order = Dataset::epoch_order(&train, options.seed, epoch as u64);
+        let bar = progress(order.len(), epoch, options.epochs);
+        let mut sums = LossSums::default();
+        let mut steps = 0;
+        for batch in order.chunks(options.batch) {
+            let mut total: Option<Tensor<1>> = None;
+            for &index in batch {
+                let sample = dataset.load(index)?;
+                let sample = augment(&sample, &augmentation, mix(options.seed, epoch as u64, index as u64 + 1));
+                let (input, targets) = prepare(
+                    &sample.points,
+                    &sample.targets,
+                    &model.config,
+                    mix(options.seed, epoch as u64, !(index as u64)),
+                )?;
+                let out = model.forward(&input, Guide::Labels(&targets))?;
+                let loss = granet_loss(&out, &input, &targets, &model.config)?;
+                sums.add(&loss.values()?);
+                total = Some(match total {
+                    Some(t) => t + loss.total,
+                    None => loss.total,
+                });
+                bar.inc(1);
+            }
+            let Some(total) = total else { continue };
+            let grads = GradientsParams::from_grads(total.div_scalar(batch.len() as f32).backward(), &model.network);
+            model.network = optimizer.step(lr, model.network, grads);
+            steps += 1;
+            let message = format!("loss {:.4}", sums.mean().map_or(f32::NAN, |m| m.total));
+            // Without a terminal the bar draws nothing: a line per tenth of the epoch for the log.
+            let tenth = order.len().div_ceil(10).max(1) as u64;
+            if bar.is_hidden() && bar.position() / tenth != (bar.position() - batch.len() as u64) / tenth {
+                eprintln!("epoch {}: {}/{} samples, {message}", epoch + 1, bar.position(), order.len());
+            }
+            bar.set_message(message);
+        }
+        bar.finish_and_clear();
+        let snapshot = GranetModel { network: model.network.valid(), ..model.clone() };
+        let validation = validation_loss(&snapshot, &dataset, &held_out, options.seed)?;
+        let ap = eval.ap(&snapshot, &options.out, epoch)?;
+        let record = EpochRecord {
+            epoch,
+            lr,
+            steps,
+            train: sums.mean().ok_or(GranetError::Empty { what: "training losses" })?,
+            validation,
+            ap,
+            seconds: started.elapsed().as_secs_f64(),
+        };
+        tracing::info!("epoch {epoch}: {}", describe(&record));
+        eprintln!("epoch {}/{}: {}", epoch + 1, options.epochs, describe(&record));
+        history.push(record);
+        let mut finished = snapshot;
+        finished.provenance = serde_json::json!({
+            "dataset": options.data.display().to_string(),
+            "samples": train.len(),
+            "validation_samples": held_out.len(),
+            "seed": options.seed,
+            "epochs": history.len(),
+            "last_epoch": history.last(),
+        });
+        save_checkpoint(&options.out, epoch, &finished, &optimizer, &history)?;
+        finished.save(&options.out)?;
+        write_json(&options.out.join(HISTORY_FILE), &history)?;
+        curves_png(&options.out.join("curves.png"), &history)?;
+        model.provenance = finished.provenance;
+    }
+    Ok(history)
+}
+
+const OPTIMIZER_FILE: &str = "optimizer.bpk";
+const HISTORY_FILE: &str = "history.json";
+const SPEC_FILE: &str = "train.json";
+
+fn check_options(o: &TrainOptions) -> Result<(), TrainError> {
+    let bad = |option, value: String, reason: &str| Err(TrainError::BadOption { option, value, reason: reason.into() });
+    if o.epochs == 0 {
+        return bad("epochs", "0".into(), "must be at least 1");
+    }
+    if o.batch == 0 {
+        return bad("batch", "0".into(), "must be at least 1");
+    }
+    for (option, lr) in [("lr", o.lr), ("late-lr", o.late_lr)] {
+        if !(lr.is_finite() && lr > 0.0 && lr < 1.0) {
+            return bad(option, lr.to_string(), "must be in (0, 1)");
+        }
+    }
+    if !(0.0..1.0).contains(&o.validation) {
+        return bad("validation", o.validation.to_string(), "must be in [0, 1)");
+    }
+    if !(o.jitter.is_finite() && (0.0..0.05).contains(&o.jitter)) {
+        return bad("jitter", o.jitter.to_string(), "must be in [0, 0.05) m");
+    }
+    Ok(())
+}
+
+/// Samples the network's N points of a sample (seeded) and the targets that go with them.
+pub fn prepare(
+    points: &[Point3<f32>],
+    targets: &super::SceneTargets,
+    config: &GraNetConfig,
+    seed: u64,
+) -> Result<(SceneInput, super::SceneTargets), GranetError> {
+    if points.is_empty() {
+        return Err(GranetError::Empty { what: "sample points" });
+    }
+    let indices = sample_indices(points.len(), config.points, seed);
+    let chosen: Vec<Point3<f32>> = indices.iter().map(|&i| points[i]).collect();
+    Ok((SceneInput::new(&chosen, config, seed)?, targets.select(&indices)?))
+}
+
+/// A seed for one (run, epoch, item): SplitMix-style mixing, so neighbouring inputs differ.
+fn mix(seed: u64, epoch: u64, item: u64) -> u64 {
+    let mut z = seed ^ epoch.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ item.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+#[derive(Default)]
+struct LossSums {
+    n: usize,
+    sum: [f64; 7],
+}
+
+impl LossSums {
+    fn add(&mut self, v: &LossValues) {
+        let terms = [v.total, v.objectness, v.value, v.view, v.score, v.angle, v.width];
+        for (s, t) in self.sum.iter_mut().zip(terms) {
+            *s += f64::from(t);
+        }
+        self.n += 1;
+    }
+
+    fn mean(&self) -> Option<LossValues> {
+        (self.n > 0).then(|| {
+            let m = self.sum.map(|s| (s / self.n as f64) as f32);
+            LossValues { total: m[0], objectness: m[1], value: m[2], view: m[3], score: m[4], angle: m[5], width: m[6] }
+        })
+    }
+}
+
+/// Mean loss over the validation samples, teacher-forced, without augmentation, with the
+/// same point sampling every epoch.
+fn validation_loss(
+    model: &GranetModel,
+    dataset: &Dataset,
+    indices: &[usize],
+    seed: u64,
+) -> Result<Option<LossValues>, TrainError> {
+    let mut sums = LossSums::default();
+    for &index in indices {
+        let sample = dataset.load(index)?;
+        let (input, targets) =
+            prepare(&sample.points, &sample.targets, &model.config, mix(seed, u64::MAX, index as u64))?;
+        let out = model.forward(&input, Guide::Labels(&targets))?;
+        sums.add(&granet_loss(&out, &input, &targets, &model.config)?.values()?);
+    }
+    Ok(sums.mean())
+}
+
+/// The per-epoch AP evaluation, when enabled.
+struct EvalSetup {
+    context: Option<(crate::config::CellConfig, ObjectLibrary, PathBuf, usize, Option<PathBuf>)>,
+}
+
+impl EvalSetup {
+    fn new(options: &TrainOptions) -> Result<Self, TrainError> {
+        if options.eval_limit == 0 {
+            return Ok(Self { context: None });
+        }
+        let cell = config::load_cell(options.cell_config.as_deref())?;
+        let library = ObjectLibrary::load(&cell.objects)?;
+        let scenes = options.eval_scenes.clone().unwrap_or_else(|| project_file("scenes/seen.yaml"));
+        Ok(Self { context: Some((cell, library, scenes, options.eval_limit, options.cell_config.clone())) })
+    }
+
+    fn ap(&self, model: &GranetModel, out: &Path, epoch: usize) -> Result<Option<ApFigures>, TrainError> {
+        let Some((cell, library, scenes, limit, cell_config)) = &self.context else { return Ok(None) };
+        let options = EvalOptions {
+            scenes: vec![scenes.clone()],
+            predictor: PredictorChoice::Granet,
+            model: None,
+            grasps: None,
+            config: cell_config.clone(),
+            out: out.join("eval").join(format!("epoch-{:03}", epoch + 1)),
+            limit: Some(*limit),
+            saved: None,
+            captures: 1,
+            model_voxel: 0.008,
+            no_collision_filter: false,
+        };
+        let predictor =
+            GranetPredictor::new(model.clone(), 0).with_crop(Workspace::from_config(&cell.trials), cell.bin);
+        let report = run_with_predictor(&options, cell, library, Box::new(predictor)).map_err(Box::new)?;
+        let scenes: usize = report.rows.iter().map(|r| r.scenes).sum();
+        // The set's scenes share one split; a mixed set reports its splits' mean.
+        let summaries: Vec<_> = report.rows.iter().filter_map(|r| r.summary.as_ref()).collect();
+        if summaries.is_empty() {
+            return Ok(None);
+        }
+        let mean = |f: &dyn Fn(&crate::grasp::eval::metrics::ApSummary) -> Option<f64>| -> Option<f64> {
+            let v: Vec<f64> = summaries.iter().filter_map(|s| f(s)).collect();
+            (!v.is_empty()).then(|| 100.0 * v.iter().sum::<f64>() / v.len() as f64)
+        };
+        Ok(Some(ApFigures {
+            scenes,
+            ap: mean(&|s| Some(s.ap)).unwrap_or(0.0),
+            ap_08: mean(&|s| s.ap_08),
+            ap_04: mean(&|s| s.ap_04),
+        }))
+    }
+}
+
+fn describe(r: &EpochRecord) -> String {
+    let mut s = format!("lr {:.0e}, train loss {:.4}", r.lr, r.train.total);
+    if let Some(v) = &r.validation {
+        s += &format!(", validation loss {:.4}", v.total);
+    }
+    if let Some(ap) = &r.ap {
+        s += &format!(", AP {:.2} on {} scenes", ap.ap, ap.scenes);
+    }
+    s + &format!(" ({:.0} s)", r.seconds)
+}
+
+fn progress(len: usize, epoch: usize, epochs: usize) -> indicatif::ProgressBar {
+    let template =
+        format!("epoch {}/{epochs} {{bar:40}} {{pos}}/{{len}} samples {{elapsed}} (eta {{eta}}) {{msg}}", epoch + 1);
+    indicatif::ProgressBar::new(len as u64).with_style(
+        indicatif::ProgressStyle::with_template(&template).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    )
+}
+
+/// Writes `train.json`, or checks that the one there is ours.
+fn claim_out(out: &Path, spec: &RunSpec) -> Result<(), TrainError> {
+    let path = out.join(SPEC_FILE);
+    if path.is_file() {
+        // As JSON text read back: the fields left out of the file (`--out`, `--epochs`) do not
+        // count, and an f32 compares as it was written.
+        let theirs: serde_json::Value = read_json(&path)?;
+        let ours: serde_json::Value = serde_json::to_string(spec)
+            .and_then(|text| serde_json::from_str(&text))
+            .map_err(|e| TrainError::Io { path: path.clone(), reason: e.to_string() })?;
+        if theirs != ours {
+            return Err(TrainError::OtherRun { path, theirs: theirs.to_string(), ours: ours.to_string() });
+        }
+        return Ok(());
+    }
+    std::fs::create_dir_all(out).map_err(|e| TrainError::Io { path: out.into(), reason: e.to_string() })?;
+    write_json(&path, spec)
+}
+
+fn checkpoint_dir(out: &Path, epoch: usize) -> PathBuf {
+    out.join("checkpoints").join(format!("epoch-{:03}", epoch + 1))
+}
+
+/// The latest epoch whose checkpoint is complete (its history is written last).
+fn latest_checkpoint(out: &Path) -> Option<(usize, PathBuf)> {
+    let entries = std::fs::read_dir(out.join("checkpoints")).ok()?;
+    entries
+        .filter_map(|e| {
+            let path = e.ok()?.path();
+            let epoch: usize = path.file_name()?.to_str()?.strip_prefix("epoch-")?.parse().ok()?;
+            path.join(HISTORY_FILE).is_file().then_some((epoch, path))
+        })
+        .max_by_key(|(epoch, _)| *epoch)
+}
+
+fn save_checkpoint(
+    out: &Path,
+    epoch: usize,
+    model: &GranetModel,
+    optimizer: &burn::optim::ModuleOptimizer,
+    history: &[EpochRecord],
+) -> Result<(), TrainError> {
+    let dir = checkpoint_dir(out, epoch);
+    model.save(&dir)?;
+    let path = dir.join(OPTIMIZER_FILE);
+    optimizer.save(&path).map_err(|e| TrainError::Io { path: path.clone(), reason: e.to_string() })?;
+    write_json(&dir.join(HISTORY_FILE), &history)
+}
+
+fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), TrainError> {
+    let io = |reason: String| TrainError::Io { path: path.into(), reason };
+    let bytes = serde_json::to_vec_pretty(value).map_err(|e| io(e.to_string()))?;
+    files::write_bytes(path, &bytes).map_err(|e| io(e.to_string()))
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, TrainError> {
+    let io = |reason: String| TrainError::Io { path: path.into(), reason };
+    let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
+    serde_json::from_slice(&bytes).map_err(|e| io(e.to_string()))
+}
+
+/// Loss (train and validation) and AP per epoch.
+fn curves_png(path: &Path, history: &[EpochRecord]) -> Result<(), TrainError> {
+    let series = |label: &str, i: usize, f: &dyn Fn(&EpochRecord) -> Option<f64>| Series {
+        label: label.into(),
+        colour: palette(i),
+        points: history.iter().filter_map(|r| f(r).map(|y| [r.epoch as f64 + 1.0, y])).collect(),
+    };
+    let mut panels = vec![Panel {
+        title: "loss".into(),
+        series: vec![
+            series("train", 0, &|r| Some(f64::from(r.train.total))),
+            series("validation", 1, &|r| r.validation.map(|v| f64::from(v.total))),
+        ],
+    }];
+    if history.iter().any(|r| r.ap.is_some()) {
+        panels.push(Panel {
+            title: "AP (%) on held-out scenes".into(),
+            series: vec![series("AP", 2, &|r| r.ap.map(|a| a.ap))],
+        });
+    }
+    let figure = Figure { panels, x_label: "epoch".into(), markers: Vec::new() };
+    write_figure_png(path, &figure, [900, 600]).map_err(|e| TrainError::Io { path: path.into(), reason: e.to_string() })
+}

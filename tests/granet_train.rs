@@ -1,0 +1,128 @@
+//! `binpick train` on a tiny dataset of synthetic scenes: the loss falls, the folder holds a
+//! loadable model, its history and curves, an interrupted run resumes to the same weights as
+//! an uninterrupted one, and bad options are clear errors.
+
+use std::path::Path;
+use std::sync::Mutex;
+
+use binpick::granet::dataset::{Sample, write_sample};
+use binpick::granet::model::GranetModel;
+use binpick::granet::synthetic::synthetic_scene;
+use binpick::granet::tensor::{cpu_device, to_vec};
+use binpick::granet::train::{EpochRecord, TrainError, TrainOptions, run};
+use binpick::granet::{GraNetConfig, Guide, SceneInput};
+use nalgebra::Point3;
+
+/// burn's flex RNG is one global: training runs must not interleave.
+static RNG: Mutex<()> = Mutex::new(());
+
+fn lock() -> std::sync::MutexGuard<'static, ()> {
+    RNG.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// `scenes` synthetic scenes of one view each, and the tiny config as YAML.
+fn tiny_dataset(dir: &Path, scenes: usize) -> std::path::PathBuf {
+    let config = GraNetConfig { dropout: 0.0, ..GraNetConfig::tiny() };
+    let data = dir.join("data");
+    std::fs::create_dir_all(&data).unwrap();
+    for s in 0..scenes {
+        let (points, targets) = synthetic_scene(&config, config.points + 200, 6, 100 + s as u64);
+        let name = Sample::name_of(&format!("synthetic-{s:03}"), 0);
+        let sample = Sample { name: name.clone(), points, viewpoint: Point3::new(0.0, 0.0, 1.0), targets };
+        write_sample(&data.join(format!("{name}.bpds")), &sample).unwrap();
+    }
+    let yaml = dir.join("tiny.yaml");
+    std::fs::write(&yaml, yaml_serde::to_string(&config).unwrap()).unwrap();
+    yaml
+}
+
+fn options(dir: &Path, yaml: &Path, out: &str, epochs: usize) -> TrainOptions {
+    TrainOptions {
+        config: Some(yaml.to_path_buf()),
+        data: dir.join("data"),
+        out: dir.join(out),
+        epochs,
+        batch: 1,
+        lr: 3e-3,
+        late_lr: 1e-3,
+        late_from: 2,
+        validation: 0.25,
+        seed: 5,
+        jitter: 0.001,
+        no_rotate: false,
+        limit: None,
+        eval_scenes: None,
+        eval_limit: 0,
+        cell_config: None,
+        device: "cpu".into(),
+    }
+}
+
+#[test]
+fn a_short_run_lowers_the_loss_and_leaves_a_loadable_model() {
+    let _g = lock();
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = tiny_dataset(dir.path(), 8);
+    let history = run(&options(dir.path(), &yaml, "model", 4)).unwrap();
+    assert_eq!(history.len(), 4);
+    let (first, last) = (&history[0], &history[3]);
+    assert!(last.train.total < 0.7 * first.train.total, "train loss {} -> {}", first.train.total, last.train.total);
+    // Six training scenes generalise to little: the held-out loss is only reported.
+    assert!(history.iter().all(|r| r.validation.is_some_and(|v| v.total.is_finite())));
+    assert_eq!((first.lr, last.lr), (3e-3, 1e-3), "the late learning rate from epoch 2 on");
+    assert_eq!(first.steps, 6, "6 of 8 scenes train, one per step");
+    let out = dir.path().join("model");
+    for file in [
+        "config.json",
+        "weights.bpk",
+        "history.json",
+        "curves.png",
+        "train.json",
+        "checkpoints/epoch-004/optimizer.bpk",
+    ] {
+        assert!(out.join(file).is_file(), "{file} is missing");
+    }
+    let model = GranetModel::load(&out, &cpu_device()).unwrap();
+    assert_eq!(model.provenance["epochs"], 4);
+}
+
+fn final_outputs(dir: &Path, out: &str) -> Vec<f32> {
+    let model = GranetModel::load(&dir.join(out), &cpu_device()).unwrap();
+    let (points, _) = synthetic_scene(&model.config, model.config.points, 6, 999);
+    let input = SceneInput::new(&points, &model.config, 0).unwrap();
+    let out = model.forward(&input, Guide::Predicted).unwrap();
+    [out.objectness, out.value_logits, out.view_scores].into_iter().flat_map(|t| to_vec(t).unwrap()).collect()
+}
+
+fn without_times(history: Vec<EpochRecord>) -> Vec<EpochRecord> {
+    history.into_iter().map(|r| EpochRecord { seconds: 0.0, ..r }).collect()
+}
+
+#[test]
+fn an_interrupted_run_resumes_to_the_same_weights() {
+    let _g = lock();
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = tiny_dataset(dir.path(), 6);
+    let whole = without_times(run(&options(dir.path(), &yaml, "whole", 3)).unwrap());
+    // Stopped after one epoch, then run again with the full count: it resumes after epoch 1.
+    run(&options(dir.path(), &yaml, "parts", 1)).unwrap();
+    let resumed = without_times(run(&options(dir.path(), &yaml, "parts", 3)).unwrap());
+    assert_eq!(resumed, whole);
+    assert_eq!(final_outputs(dir.path(), "parts"), final_outputs(dir.path(), "whole"));
+    // A finished run asked for no more epochs does nothing more.
+    assert_eq!(without_times(run(&options(dir.path(), &yaml, "parts", 3)).unwrap()), whole);
+}
+
+#[test]
+fn bad_options_and_other_runs_are_clear_errors() {
+    let _g = lock();
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = tiny_dataset(dir.path(), 3);
+    let e = run(&TrainOptions { epochs: 0, ..options(dir.path(), &yaml, "m", 1) }).unwrap_err();
+    assert!(matches!(e, TrainError::BadOption { option: "epochs", .. }), "{e}");
+    let e = run(&TrainOptions { data: dir.path().join("none"), ..options(dir.path(), &yaml, "m", 1) }).unwrap_err();
+    assert!(e.to_string().contains("none"), "{e}");
+    run(&options(dir.path(), &yaml, "m", 1)).unwrap();
+    let e = run(&TrainOptions { lr: 1e-2, ..options(dir.path(), &yaml, "m", 2) }).unwrap_err();
+    assert!(matches!(e, TrainError::OtherRun { .. }) && e.to_string().contains("train.json"), "{e}");
+}
