@@ -129,7 +129,7 @@ fn gfe(c: &mut Criterion) {
 /// The layer's batch norm, as `EdgeConv::forward` applies it after the max.
 fn conv_norm(conv: &binpick::granet::modules::EdgeConv, x: Tensor<2>) -> Tensor<2> {
     match conv.norm() {
-        Some(norm) => norm.forward(x),
+        Some(norm) => binpick::granet::modules::mlp::scene_norm(norm, x),
         None => x,
     }
 }

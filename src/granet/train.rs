@@ -496,7 +496,7 @@ fn curves_png(path: &Path, history: &[EpochRecord]) -> Result<(), TrainError> {
     }];
     if history.iter().any(|r| r.ap.is_some()) {
         panels.push(Panel {
-            title: "AP (%) on held-out scenes".into(),
+            title: "AP (percent) on held-out scenes".into(),
             series: vec![series("AP", 2, &|r| r.ap.map(|a| a.ap))],
         });
     }

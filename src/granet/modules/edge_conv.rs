@@ -22,6 +22,7 @@ use burn::nn::{BatchNorm, BatchNormConfig, Linear, LinearConfig};
 use burn::prelude::*;
 use burn::tensor::activation::relu;
 
+use super::mlp::scene_norm;
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 use crate::granet::tensor::Neighbours;
@@ -111,7 +112,7 @@ impl EdgeConv {
     pub fn forward(&self, h: Tensor<2>, neighbours: &Neighbours) -> Result<Tensor<2>, GranetError> {
         let x = self.aggregate(h, neighbours)?;
         let x = match &self.norm {
-            Some(norm) => norm.forward(x),
+            Some(norm) => scene_norm(norm, x),
             None => x,
         };
         Ok(relu(x))

@@ -10,6 +10,7 @@
 use burn::nn::{BatchNorm, BatchNormConfig, Dropout, DropoutConfig, LayerNorm, LayerNormConfig, Linear, LinearConfig};
 use burn::prelude::*;
 use burn::tensor::activation::relu;
+use burn::tensor::module::batch_norm_train;
 
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
@@ -17,7 +18,7 @@ use crate::granet::error::GranetError;
 /// Which normalisation follows each hidden Linear.
 #[derive(Config, Debug, PartialEq)]
 pub enum Norm {
-    /// Over the rows (nodes) of the batch, as the paper's `BatchNorm1d`.
+    /// Over the rows (nodes) of the scene, as the paper's `BatchNorm1d` (see `scene_norm`).
     Batch,
     /// Over each row's features (independent of the other nodes).
     Layer,
@@ -142,6 +143,19 @@ impl MlpConfig {
     }
 }
 
+/// Batch norm over the rows it is given — one scene's nodes — in training and at inference
+/// alike, with the layer's gamma and beta.
+///
+/// burn's `BatchNorm` switches to its running statistics at inference. GraNet runs one scene
+/// per forward pass, and the features differ enough between scenes that the running averages
+/// normalise a scene unlike its own statistics do: with running statistics the shipped
+/// model's objectness loss was 0.27-0.36, with each scene's 0.06-0.08 (8 training and 8
+/// held-out samples alike). Every norm therefore uses the statistics of the scene in front of
+/// it; training is unchanged (it always did), and the running statistics, still kept, go unused.
+pub fn scene_norm<const D: usize>(norm: &BatchNorm, x: Tensor<D>) -> Tensor<D> {
+    batch_norm_train(x, norm.gamma.val(), norm.beta.val(), norm.epsilon).output
+}
+
 fn chain(input: usize, hidden: &[usize], output: usize) -> Vec<usize> {
     std::iter::once(input).chain(hidden.iter().copied()).chain(std::iter::once(output)).collect()
 }
@@ -175,7 +189,7 @@ impl MlpLayer {
             return x;
         }
         let x = match &self.norm {
-            Some(NormLayer::Batch(n)) => n.forward(x),
+            Some(NormLayer::Batch(n)) => scene_norm(n, x),
             Some(NormLayer::Layer(n)) => n.forward(x),
             None => x,
         };
