@@ -84,7 +84,12 @@ pub fn render_cloud_png(path: &Path, cloud: &PointCloud, by: ColourBy, size: [u3
 }
 
 /// [`render_cloud_png`] with one colour per point given (a per-point quantity on a ramp).
-pub fn render_coloured_png(path: &Path, cloud: &PointCloud, colours: &[[u8; 3]], size: [u32; 2]) -> Result<(), RenderError> {
+pub fn render_coloured_png(
+    path: &Path,
+    cloud: &PointCloud,
+    colours: &[[u8; 3]],
+    size: [u32; 2],
+) -> Result<(), RenderError> {
     let [width, height] = size;
     if !(MIN_WIDTH..=MAX_SIDE).contains(&width) || !(MIN_HEIGHT..=MAX_SIDE).contains(&height) {
         return Err(RenderError::BadSize { path: path.into(), width, height });

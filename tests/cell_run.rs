@@ -6,10 +6,11 @@
 //! line on disk; the safety wrapper refuses an out-of-workspace or too fast trajectory before
 //! anything moves; a bad config is a clear error. Tests for a real robot are `#[ignore]`d.
 
+mod common;
+
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -29,6 +30,7 @@ use binpick::robot::model::RobotModel;
 use binpick::robot::timing::{JointLimits, time_path};
 use binpick::scene::SceneSet;
 use binpick::sim::SimScanner;
+use common::Recorder;
 use tokio::sync::oneshot;
 
 /// Generous: the test machine is loaded and none of these tests is about timing.
@@ -181,33 +183,6 @@ fn max_error(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
 
-/// Records the emulated joints every few ms until stopped.
-struct Recorder {
-    run: Arc<AtomicBool>,
-    seen: Arc<Mutex<Vec<[f64; 6]>>>,
-    thread: Option<JoinHandle<()>>,
-}
-
-impl Recorder {
-    fn start(emu: Arc<Emulator>) -> Recorder {
-        let (run, seen) = (Arc::new(AtomicBool::new(true)), Arc::new(Mutex::new(Vec::new())));
-        let (r, s) = (run.clone(), seen.clone());
-        let thread = std::thread::spawn(move || {
-            while r.load(Ordering::SeqCst) {
-                s.lock().unwrap().push(emu.joints());
-                std::thread::sleep(Duration::from_millis(5));
-            }
-        });
-        Recorder { run, seen, thread: Some(thread) }
-    }
-
-    fn stop(mut self) -> Vec<[f64; 6]> {
-        self.run.store(false, Ordering::SeqCst);
-        let _ = self.thread.take().map(JoinHandle::join);
-        std::mem::take(&mut *self.seen.lock().unwrap())
-    }
-}
-
 /// The 125 Hz joint samples of `dry-run-trajectory.csv`.
 fn dry_run_samples(dir: &Path) -> Vec<[f64; 6]> {
     let text = std::fs::read_to_string(dir.join("dry-run-trajectory.csv")).unwrap();
@@ -271,7 +246,8 @@ fn a_real_run_powers_on_follows_the_dry_runs_plan_at_the_cap_and_logs_as_trials_
     let planned = dry_run_samples(&out);
 
     // y to start; one object in the bin; Enter twice: the gripper's account (carried, none knocked out).
-    let recorder = Recorder::start(c.shared());
+    let emu = c.shared();
+    let recorder = Recorder::start(move || emu.joints());
     let (result, asked) = run_cell(&options(&config, &out), "y\n1\n\n\n");
     let seen = recorder.stop();
     let text = result.unwrap_or_else(|e| panic!("{e}"));

@@ -9,11 +9,11 @@ use sha2::{Digest, Sha256};
 
 use binpick::geometry::BACKGROUND;
 use binpick::granet::dataset::{DatasetError, FORMAT_VERSION};
-use binpick::grasp::views::view_sources;
 use binpick::granet::dataset_cli::view_cell;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::{Augmentation, Dataset, GraNetConfig, Sample, augment, read_sample, write_sample};
 use binpick::grasp::views::grasp_views;
+use binpick::grasp::views::view_sources;
 use binpick::grasp::workspace::Workspace;
 
 fn synthetic(name: &str, points: usize, seed: u64) -> Sample {

@@ -3,8 +3,9 @@
 //! path and ends at the span's end; a protective stop and a dropped connection mid-trajectory are reported and the
 //! arm stops; bad trajectories are refused before anything moves; the program's watchdog stops an abandoned stream.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+mod common;
+
+use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -16,6 +17,7 @@ use binpick::hw::rtde::{ClientConfig, Emulator, EmulatorConfig, RtdeClient, Safe
 use binpick::hw::urscript::{PROGRAM_MARKER, ProgramParams, Status};
 use binpick::robot::plan::{PickPlan, PickPlanner};
 use binpick::robot::timing::{JointLimits, TimedTrajectory, time_path};
+use common::Recorder;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use tokio::io::AsyncWriteExt;
 use tokio::sync::oneshot;
@@ -107,33 +109,6 @@ fn wait_for(what: &str, mut done: impl FnMut() -> bool) {
     while !done() {
         assert!(begin.elapsed() < PATIENCE, "timed out waiting for {what}");
         std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
-/// Records the emulated joints every few ms until dropped.
-struct Recorder {
-    run: Arc<AtomicBool>,
-    seen: Arc<Mutex<Vec<[f64; 6]>>>,
-    thread: Option<JoinHandle<()>>,
-}
-
-impl Recorder {
-    fn start(joints: impl Fn() -> [f64; 6] + Send + 'static) -> Recorder {
-        let (run, seen) = (Arc::new(AtomicBool::new(true)), Arc::new(Mutex::new(Vec::new())));
-        let (r, s) = (run.clone(), seen.clone());
-        let thread = std::thread::spawn(move || {
-            while r.load(Ordering::SeqCst) {
-                s.lock().unwrap().push(joints());
-                std::thread::sleep(Duration::from_millis(5));
-            }
-        });
-        Recorder { run, seen, thread: Some(thread) }
-    }
-
-    fn stop(mut self) -> Vec<[f64; 6]> {
-        self.run.store(false, Ordering::SeqCst);
-        let _ = self.thread.take().map(JoinHandle::join);
-        std::mem::take(&mut *self.seen.lock().unwrap())
     }
 }
 

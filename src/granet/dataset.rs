@@ -510,5 +510,4 @@ mod tests {
         assert_eq!(Sample::scene_of("train-pile-003"), "train-pile-003");
         assert_eq!(Sample::scene_of("x-vy"), "x-vy");
     }
-
 }

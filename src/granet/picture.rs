@@ -6,9 +6,9 @@ use std::path::Path;
 
 use burn::tensor::activation::softmax;
 
+use super::GranetError;
 use super::predictor::GranetRun;
 use super::tensor::to_vec;
-use super::GranetError;
 use crate::geometry::PointCloud;
 use crate::render::{RenderError, ramp_colour, render_coloured_png};
 
@@ -23,7 +23,12 @@ pub enum StagePictureError {
 }
 
 /// Writes `objects` (objectness of the GFE nodes) and `values` (value of the object nodes).
-pub fn write_stage_pngs(run: &GranetRun, objects: &Path, values: &Path, size: [u32; 2]) -> Result<(), StagePictureError> {
+pub fn write_stage_pngs(
+    run: &GranetRun,
+    objects: &Path,
+    values: &Path,
+    size: [u32; 2],
+) -> Result<(), StagePictureError> {
     let input = &run.input;
     let out = &run.output;
     let cloud = PointCloud::from_points(input.points.iter().map(|p| p + input.centre).collect());

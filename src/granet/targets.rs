@@ -60,7 +60,9 @@ impl SceneTargets {
             let view = argmax(&cloud.view_scores[row * views..(row + 1) * views]);
             let rotation = scene.objects[point.object].pose.rotation.to_rotation_matrix();
             let best_cell = |v: usize| {
-                (0..angles * depths).map(|c| scene.score(point.object, point.point, v * angles * depths + c)).fold(0.0, f32::max)
+                (0..angles * depths)
+                    .map(|c| scene.score(point.object, point.point, v * angles * depths + c))
+                    .fold(0.0, f32::max)
             };
             let sources = &sources_of[point.object][view];
             let source = sources.iter().copied().max_by(|&a, &b| best_cell(a).total_cmp(&best_cell(b))).unwrap_or(view);

@@ -9,17 +9,16 @@
 //! receive task keeps running between calls and `configuration()` reads a fresh state), and blocks on it.
 
 use std::net::SocketAddr;
-use std::thread::JoinHandle;
 use std::time::Duration;
 
 use tokio::io::AsyncWriteExt;
 use tokio::net::TcpStream;
-use tokio::sync::oneshot;
 
 use crate::cell::ports::{Arm, ArmError};
 use crate::hw::rtde::{
     ClientConfig, InputRecipe, RobotMode, RobotState, RtdeClient, RtdeError, RuntimeState, SafetyMode, Value,
 };
+use crate::hw::runtime::RuntimeThread;
 use crate::hw::urscript::{Command, ProgramParams, REG_ACK, REG_STATUS, ScriptError, Status};
 use crate::robot::model::RobotModel;
 use crate::robot::timing::{Joints, TimedTrajectory};
@@ -315,10 +314,8 @@ fn max_error(a: &Joints, b: &Joints) -> f64 {
 /// A UR arm behind the `Arm` port.
 pub struct UrArm {
     config: UrArmConfig,
-    handle: tokio::runtime::Handle,
     link: Option<Link>,
-    shutdown: Option<oneshot::Sender<()>>,
-    thread: Option<JoinHandle<()>>,
+    runtime: RuntimeThread,
 }
 
 impl UrArm {
@@ -328,21 +325,10 @@ impl UrArm {
             return Err(UrArmError::BadFrequency(config.frequency));
         }
         let script = config.program.render()?;
-        let runtime =
-            tokio::runtime::Builder::new_current_thread().enable_all().build().map_err(UrArmError::Runtime)?;
-        let handle = runtime.handle().clone();
-        let (shutdown, stop) = oneshot::channel::<()>();
-        // This thread drives the runtime's I/O and timers, and the RTDE receive task, between and during calls.
-        let thread = std::thread::Builder::new()
-            .name("ur-arm-rtde".into())
-            .spawn(move || {
-                runtime.block_on(async {
-                    let _ = stop.await;
-                })
-            })
-            .map_err(UrArmError::Runtime)?;
-        let mut arm = UrArm { config, handle, link: None, shutdown: Some(shutdown), thread: Some(thread) };
-        let link = arm.handle.clone().block_on(arm.start(&script))?;
+        // Drives the I/O and timers, and the RTDE receive task, between and during calls.
+        let runtime = RuntimeThread::start("ur-arm-rtde").map_err(UrArmError::Runtime)?;
+        let mut arm = UrArm { config, link: None, runtime };
+        let link = arm.runtime.handle().clone().block_on(arm.start(&script))?;
         arm.link = Some(link);
         Ok(arm)
     }
@@ -397,7 +383,7 @@ impl UrArm {
     pub fn run_span(&mut self, trajectory: &TimedTrajectory, span: [f64; 2]) -> Result<(), UrArmError> {
         let points = span_set_points(trajectory, span, self.config.frequency)?;
         validate_set_points(&points, &self.config.limits, self.config.jump_factor)?;
-        let handle = self.handle.clone();
+        let handle = self.runtime.handle().clone();
         let (config, patience) = (self.config.clone(), self.patience());
         let link = self.link()?;
         let result = handle.block_on(stream(link, &config, patience, &points));
@@ -416,7 +402,7 @@ impl UrArm {
     /// A joint-space move (`movej` at the program's speed) to `goal`, for large moves outside a planned trajectory.
     pub fn move_joints(&mut self, goal: Joints, timeout: Duration) -> Result<(), UrArmError> {
         validate_set_points(&[SetPoint { t: 0.0, q: goal }], &self.config.limits, self.config.jump_factor)?;
-        let handle = self.handle.clone();
+        let handle = self.runtime.handle().clone();
         let (tolerance, patience) = (self.config.arrival_tolerance, self.patience());
         let link = self.link()?;
         handle.block_on(async {
@@ -510,12 +496,6 @@ impl Drop for UrArm {
     fn drop(&mut self) {
         // The client's sockets go while the runtime still runs; then the runtime thread ends.
         drop(self.link.take());
-        if let Some(s) = self.shutdown.take() {
-            let _ = s.send(());
-        }
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
     }
 }
 

@@ -7,15 +7,14 @@
 //! dedicated thread and blocks on it.
 
 use std::net::SocketAddr;
-use std::thread::JoinHandle;
 use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
-use tokio::sync::oneshot;
 
 use crate::cell::ports::{Gripper, GripperError, GripperState, ObjectStatus};
 use crate::config::{ConfigFile, Invalid};
 use crate::hw::robotiq::{self, GripperStatus, RobotiqClient, RobotiqError, RobotiqTiming, Var};
+use crate::hw::runtime::RuntimeThread;
 
 /// How to drive the gripper and how to read its position.
 ///
@@ -133,10 +132,8 @@ fn object_status(s: robotiq::ObjectStatus) -> ObjectStatus {
 /// A Robotiq 2F-85 behind the `Gripper` port.
 pub struct RobotiqGripper {
     config: RobotiqGripperConfig,
-    handle: tokio::runtime::Handle,
     client: Option<RobotiqClient>,
-    shutdown: Option<oneshot::Sender<()>>,
-    thread: Option<JoinHandle<()>>,
+    runtime: RuntimeThread,
 }
 
 impl RobotiqGripper {
@@ -146,30 +143,12 @@ impl RobotiqGripper {
         config
             .validate()
             .map_err(|i| GripperError::Fault(format!("config {} = {}: {}", i.field, i.value, i.reason)))?;
-        let runtime = tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()
+        // Drives the I/O and timers during calls.
+        let runtime = RuntimeThread::start("robotiq-gripper")
             .map_err(|e| GripperError::Fault(format!("starting the gripper's runtime: {e}")))?;
-        let handle = runtime.handle().clone();
-        let (shutdown, stop) = oneshot::channel::<()>();
-        // This thread drives the runtime's I/O and timers during calls.
-        let thread = std::thread::Builder::new()
-            .name("robotiq-gripper".into())
-            .spawn(move || {
-                runtime.block_on(async {
-                    let _ = stop.await;
-                })
-            })
-            .map_err(|e| GripperError::Fault(format!("starting the gripper's runtime thread: {e}")))?;
-        let mut gripper = RobotiqGripper {
-            config: config.clone(),
-            handle,
-            client: None,
-            shutdown: Some(shutdown),
-            thread: Some(thread),
-        };
+        let mut gripper = RobotiqGripper { config: config.clone(), client: None, runtime };
         let timing = config.timing();
-        let client = gripper.handle.block_on(async {
+        let client = gripper.runtime.block_on(async {
             let mut client = RobotiqClient::connect(addr, timing).await?;
             let active = client.status().await? == Some(GripperStatus::Active);
             if !(active && client.get(Var::Flt).await? == Some(0)) {
@@ -190,7 +169,7 @@ impl RobotiqGripper {
     /// Moves to `position` and reads where the fingers stopped.
     fn move_to(&mut self, position: u8) -> Result<GripperState, GripperError> {
         let (speed, force, timeout) = (self.config.speed, self.config.force, self.config.move_timeout_s);
-        let handle = self.handle.clone();
+        let handle = self.runtime.handle().clone();
         let client = self.client.as_mut().ok_or_else(|| GripperError::Fault("not connected".into()))?;
         let object = handle.block_on(client.move_to(position, speed, force)).map_err(|e| port_error(e, timeout))?;
         let pos = handle.block_on(read_position(client)).map_err(|e| port_error(e, timeout))?;
@@ -218,7 +197,7 @@ impl Gripper for RobotiqGripper {
 
     fn state(&mut self) -> Result<GripperState, GripperError> {
         let timeout = self.config.move_timeout_s;
-        let handle = self.handle.clone();
+        let handle = self.runtime.handle().clone();
         let client = self.client.as_mut().ok_or_else(|| GripperError::Fault("not connected".into()))?;
         let read = handle.block_on(async {
             let pos = read_position(client).await?;
@@ -235,12 +214,6 @@ impl Drop for RobotiqGripper {
     fn drop(&mut self) {
         // The socket goes while the runtime still runs; then the runtime thread ends.
         drop(self.client.take());
-        if let Some(s) = self.shutdown.take() {
-            let _ = s.send(());
-        }
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
     }
 }
 

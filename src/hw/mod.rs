@@ -10,5 +10,6 @@ pub mod gripper;
 pub mod real_cell;
 pub mod robotiq;
 pub mod rtde;
+pub mod runtime;
 pub mod scanner;
 pub mod urscript;

@@ -24,9 +24,9 @@ use crate::granet::GranetPredictor;
 use crate::grasp::annotate::scene::{SceneLabelOptions, SceneLabels, SceneObject};
 use crate::grasp::annotate::{AnnotateError, LabelParams, ObjectLabels, load_or_annotate, scene_grasps};
 use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
-use crate::grasp::predictor::{GraspPredictor, Observation};
 use crate::grasp::collision::CollisionFilter;
 use crate::grasp::gripper::JawGripper;
+use crate::grasp::predictor::{GraspPredictor, Observation};
 use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, read_npy, write_npy};
 use crate::scene::{Scene, SceneSet, SceneSpec, SceneState};
@@ -329,7 +329,9 @@ fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Res
                 match ctx.options.no_collision_filter {
                     true => grasps,
                     false => grasps.map(|g| {
-                        CollisionFilter::new(&cloud, JawGripper::graspnet(), &ctx.cell.grasping.filter, None).filter(g).kept
+                        CollisionFilter::new(&cloud, JawGripper::graspnet(), &ctx.cell.grasping.filter, None)
+                            .filter(g)
+                            .kept
                     }),
                 }
             }
