@@ -95,9 +95,13 @@ pub fn canonical_order(points: &[Point3<f32>], seed: u64) -> Vec<u32> {
     keyed.into_iter().map(|(_, _, i)| i).collect()
 }
 
-/// SplitMix64's finaliser: a cheap, well-mixed 64-bit hash step.
+/// One SplitMix64 step: the golden-ratio increment, then the finaliser.
 fn splitmix(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    mix64(x.wrapping_add(0x9e37_79b9_7f4a_7c15))
+}
+
+/// SplitMix64's finaliser: a cheap, well-mixed 64-bit hash of `z`.
+pub(crate) fn mix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     z ^ (z >> 31)

@@ -233,7 +233,7 @@ fn neighbours(points: &[Point3<f32>], k: usize, device: &Device) -> Result<Neigh
 
 /// The predicted value of each node: its expected DoV class, sum_c c p_c (smooth, so fewer
 /// ties than the argmax class).
-fn expected_class(logits: Tensor<2>) -> Result<Vec<f32>, GranetError> {
+pub(crate) fn expected_class(logits: Tensor<2>) -> Result<Vec<f32>, GranetError> {
     let [_, classes] = logits.dims();
     let p = to_vec(softmax(logits, 1))?;
     Ok(p.chunks_exact(classes).map(|row| row.iter().enumerate().map(|(c, &p)| c as f32 * p).sum()).collect())

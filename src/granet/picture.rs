@@ -7,6 +7,7 @@ use std::path::Path;
 use burn::tensor::activation::softmax;
 
 use super::GranetError;
+use super::network::expected_class;
 use super::predictor::GranetRun;
 use super::tensor::to_vec;
 use crate::geometry::PointCloud;
@@ -39,11 +40,10 @@ pub fn write_stage_pngs(
     }
     render_coloured_png(objects, &cloud, &colours, size)?;
     let [_, classes] = out.value_logits.dims();
-    let p = to_vec(softmax(out.value_logits.clone(), 1))?;
+    let expected = expected_class(out.value_logits.clone())?;
     let mut colours = vec![GREY; cloud.len()];
-    for (i, &row) in out.object_rows.iter().enumerate() {
-        let expected: f32 = p[i * classes..(i + 1) * classes].iter().enumerate().map(|(c, &p)| c as f32 * p).sum();
-        colours[row as usize] = ramp_colour(expected / (classes - 1).max(1) as f32);
+    for (&row, &value) in out.object_rows.iter().zip(&expected) {
+        colours[row as usize] = ramp_colour(value / (classes - 1).max(1) as f32);
     }
     render_coloured_png(values, &cloud, &colours, size)?;
     Ok(())

@@ -23,6 +23,7 @@ use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 use super::dataset::{Augmentation, Dataset, DatasetError, augment};
+use super::input::mix64;
 use super::loss::{LossValues, granet_loss};
 use super::model::{GranetModel, ModelError};
 use super::network::Guide;
@@ -299,10 +300,7 @@ pub fn prepare(
 
 /// A seed for one (run, epoch, item): SplitMix-style mixing, so neighbouring inputs differ.
 fn mix(seed: u64, epoch: u64, item: u64) -> u64 {
-    let mut z = seed ^ epoch.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ item.wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+    mix64(seed ^ epoch.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ item.wrapping_mul(0xbf58_476d_1ce4_e5b9))
 }
 
 #[derive(Default)]
