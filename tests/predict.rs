@@ -7,7 +7,7 @@ use std::process::Command;
 use nalgebra::{Point3, Vector3};
 
 use binpick::assets::ObjectLibrary;
-use binpick::config::{load_cell, project_file};
+use binpick::config::{CellConfig, load_cell, project_file};
 use binpick::geometry::knn::KnnIndex;
 use binpick::geometry::sampling::sample_surface;
 use binpick::geometry::shapes::cuboid;
@@ -121,15 +121,95 @@ fn edge_grasps_close_across_what_a_top_view_shows() {
     assert!((best.grasp.pose.translation.z - 0.05).abs() < 0.003, "grasp point on the top face");
     // An upright can of radius 0.033: the silhouette test keeps only chords near the centre.
     let can = observe(&top_view(0.1, |x, y| (x - 0.5).hypot(y) < 0.033));
+    // The chord's middle (its contacts'), wherever an approach tilted about it puts the grasp
+    // point; the contacts are the last points seen before each drop, up to a 4 mm bin inside.
     let centred = |c: &Candidate| {
-        let t = c.grasp.pose.translation;
-        (t.x - 0.5).hypot(t.y) < 0.008 && c.grasp.width > 0.066 + 0.005
+        let t = nalgebra::center(&c.contacts[0], &c.contacts[1]);
+        (t.x - 0.5).hypot(t.y) < 0.008 && c.grasp.width > 0.066 + 0.004
     };
     assert!(centred(&can[0]), "best chord {:?}", can[0].grasp);
     assert!(can.iter().take(5).filter(|c| centred(c)).count() >= 4, "off-centre chords among the best five");
     // A plate too wide for the jaw in both directions gives no grasp on it.
     let wide = observe(&top_view(0.03, |x, y| (x - 0.5).abs() < 0.06 && y.abs() < 0.05));
     assert!(wide.iter().all(|c| c.grasp.pose.translation.z < 0.02), "a grasp on the 0.12 x 0.10 plate");
+}
+
+/// What the scanner above the cell's bin sees with one object in it: the floor on a 2 mm grid
+/// where the object does not hide it, the walls' tops in the 5 mm the loop's crop keeps past
+/// their inner faces, and the object's top face, `top(x, y)` metres above the bin's floor
+/// (bin-frame x, y; `None` off the object).
+fn bin_view(cell: &CellConfig, top: impl Fn(f64, f64) -> Option<f64>) -> PointCloud {
+    let (lo, hi) = cell.bin.inner_box();
+    let to_base = cell.bin.isometry();
+    let mut points = Vec::new();
+    let (nx, ny) = (((hi.x + 0.005) / 0.002) as i32, ((hi.y + 0.005) / 0.002) as i32);
+    for i in -nx..=nx {
+        for j in -ny..=ny {
+            let (x, y) = (0.002 * f64::from(i), 0.002 * f64::from(j));
+            let z = if x.abs() > hi.x || y.abs() > hi.y { hi.z } else { lo.z + top(x, y).unwrap_or(0.0) };
+            points.push((to_base * Point3::new(x, y, z)).cast::<f32>());
+        }
+    }
+    PointCloud::from_points(points)
+}
+
+/// The candidates of the default baseline on `cloud` that the loop's filter passes with the
+/// gripper fully open, as `binpick trials` tests them.
+fn collision_free(cell: &CellConfig, cloud: &PointCloud) -> Vec<Candidate> {
+    let viewpoint = Point3::from(cell.scanner.isometry().translation.vector);
+    let predictor = BaselinePredictor::new(BaselineConfig::default()).unwrap();
+    let (candidates, _) = predictor.sample(&Observation::new(cloud, viewpoint)).unwrap();
+    let filter = CollisionFilter::from_cell(cloud, cell).unwrap();
+    let open = |g: &binpick::grasp::Grasp| binpick::grasp::Grasp { width: cell.gripper.stroke, ..*g };
+    candidates
+        .into_iter()
+        .filter(|c| c.grasp.width <= cell.gripper.stroke && filter.check(&open(&c.grasp)).is_ok())
+        .collect()
+}
+
+#[test]
+fn an_object_against_a_bin_wall_is_grasped_along_the_wall_with_the_palm_tilted_away() {
+    // A 30 mm cube on the floor against the +y wall: the only closing direction the jaw has is
+    // along the wall (the other puts a finger into it), and a palm above a vertical approach
+    // meets the wall, so the approach must lean away from it.
+    let cell = load_cell(None).unwrap();
+    let (_, hi) = cell.bin.inner_box();
+    let cube = |x: f64, y: f64| (x.abs() < 0.015 && y > hi.y - 0.03).then_some(0.03);
+    let cloud = bin_view(&cell, cube);
+    let free = collision_free(&cell, &cloud);
+    let to_bin = cell.bin.isometry().inverse();
+    let on_cube = |c: &&Candidate| c.contacts.iter().all(|p| (to_bin * p).z > 0.03);
+    let mut on_it = free.iter().filter(on_cube).peekable();
+    assert!(on_it.peek().is_some(), "no collision-free grasp on the cube against the wall");
+    for c in on_it {
+        let (approach, closing) = (to_bin * c.grasp.approach(), to_bin * c.grasp.closing());
+        assert!(closing.x.abs() > 0.95, "closing {closing:?} is not along the wall");
+        // The palm leans away from the +y wall: the approach points toward it.
+        assert!(approach.y > 0.2, "approach {approach:?} does not lean away from the wall");
+        assert!(c.grasp.width <= cell.gripper.stroke && c.grasp.width > 0.03, "width {}", c.grasp.width);
+    }
+}
+
+#[test]
+fn a_low_flat_object_gets_an_edge_grasp_whose_fingertips_clear_the_floor() {
+    // A 100 x 25 mm bar 15 mm tall in the open (too long for the jaw): the fingertips have 15 mm
+    // of its sides to reach down before the floor, less than the 2 cm an edge grasp reaches where
+    // there is room.
+    let cell = load_cell(None).unwrap();
+    let (lo, _) = cell.bin.inner_box();
+    let floor = (cell.bin.isometry() * lo).z;
+    let bar = |x: f64, y: f64| (x.abs() < 0.05 && y.abs() < 0.0125).then_some(0.015);
+    let cloud = bin_view(&cell, bar);
+    let config = BaselineConfig::default();
+    let on_bar: Vec<Candidate> =
+        collision_free(&cell, &cloud).into_iter().filter(|c| c.contacts.iter().all(|p| p.z > floor + 0.01)).collect();
+    assert!(on_bar.iter().any(|c| c.edge && c.grasp.closing().y.abs() > 0.97), "none across the bar: {on_bar:?}");
+    for c in &on_bar {
+        let g = &c.grasp;
+        let tips = g.pose.translation.vector + g.approach() * g.depth;
+        assert!(tips.z >= floor + config.edge_clearance - 1e-3, "fingertips at {:.4} m, the floor at {floor}", tips.z);
+        assert!(tips.z <= floor + 0.015 - config.edge_min_depth + 1e-3, "fingertips at {:.4} m: too shallow", tips.z);
+    }
 }
 
 /// The label of the scanned points nearest a contact (majority of five).

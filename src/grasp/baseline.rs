@@ -8,7 +8,10 @@
 //!   a bin sees vertical faces at over 80 degrees, past its grazing limit), so a surface seen
 //!   from above is followed along a closing line to where it drops away, and the two drops
 //!   are taken as contacts when the silhouette there is within the friction cone of the line
-//!   (the 2D antipodal test of depth-image grasp planners).
+//!   (the 2D antipodal test of depth-image grasp planners). Seeds lie where a deeper surface
+//!   is in the jaw's reach (not on the bin floor); the fingertips stop short of the surface
+//!   beyond the edges (the floor under a low object), and the approach also leans about the
+//!   closing line through the fingertips, so the palm clears a bin wall beside the object.
 //!
 //! Scores combine antipodality, support (points between the fingers), how well the approach
 //! follows the view ray into the bin, and the opening left to the jaw. Deterministic for a
@@ -30,6 +33,10 @@ use crate::geometry::sampling::voxel_key;
 
 /// How far past the widest opening an edge grasp looks for the surface beyond an edge, m.
 const LOOK_PAST_EDGE: f64 = 0.03;
+/// A drop this deep past an edge is a clear edge (full quality; half at half of it), m.
+const CLEAR_DROP: f64 = 0.04;
+/// Cell of the grid that tells edge seeds with a deeper surface in reach from the rest, m.
+const DROP_GRID_CELL: f32 = 0.01;
 
 /// Where the sampler's normals come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -72,7 +79,10 @@ pub struct BaselineConfig {
     pub height: f64,
     /// Length of the finger pads along the approach, for the support region (0.04).
     pub finger_length: f64,
-    /// Approach rotations about the closing axis, degrees from the view-aligned approach.
+    /// Approach rotations about the closing axis, degrees from the view-aligned approach, for
+    /// both kinds of candidates (0, +-20, +-40): tilted approaches reach objects lying against
+    /// a bin wall with the closing axis along it, where the palm above a vertical approach
+    /// would meet the wall.
     pub approach_angles_deg: Vec<f64>,
     /// Points between the fingers at which support counts as full (20).
     pub support_points: usize,
@@ -97,8 +107,15 @@ pub struct BaselineConfig {
     pub edge_step: f64,
     /// Narrowest surface an edge grasp closes across (0.012: thinner is a wall or noise).
     pub edge_min_width: f64,
-    /// Shallowest depth of an edge grasp below the surface's top (0.02).
+    /// Depth of an edge grasp's fingertips below the surface's top where there is room (0.02).
+    pub edge_depth: f64,
+    /// Shallowest reach of an edge grasp's fingertips below each edge it closes on (0.01): an
+    /// edge is passable where the surface beyond it lies at least this plus `edge_clearance`
+    /// deeper, so objects down to about 15 mm tall on the floor get edge grasps.
     pub edge_min_depth: f64,
+    /// How far the fingertips of an edge grasp stay above the surface beyond either edge (the
+    /// floor, a lower neighbour), along the view ray (0.004): the grasp's depth is cut to it.
+    pub edge_clearance: f64,
     /// Antipodality credited to inferred contacts, whose normals are unseen (0.5).
     pub edge_antipodal: f64,
     /// Most grasps returned, best first (3000).
@@ -132,7 +149,9 @@ impl Default for BaselineConfig {
             edge_gap: 0.01,
             edge_step: 0.006,
             edge_min_width: 0.012,
-            edge_min_depth: 0.02,
+            edge_depth: 0.02,
+            edge_min_depth: 0.01,
+            edge_clearance: 0.004,
             edge_antipodal: 0.5,
             max_grasps: 3000,
             seed: 0,
@@ -193,9 +212,20 @@ impl BaselineConfig {
         if !self.weights.iter().all(|w| in_range(*w, 0.0, 1.0)) || (sum - 1.0).abs() > 1e-6 {
             return bad("weights", &self.weights, "must be non-negative and sum to 1");
         }
-        let edge = [self.edge_gap, self.edge_step, self.edge_min_width, self.edge_min_depth];
+        let edge = [
+            self.edge_gap,
+            self.edge_step,
+            self.edge_min_width,
+            self.edge_depth,
+            self.edge_min_depth,
+            self.edge_clearance,
+        ];
         if self.edge_angles == 0 || !edge.iter().all(|v| in_range(*v, 0.0, 0.2)) {
-            return bad("edge_angles/edge_gap/edge_step/edge_min_width/edge_min_depth", &edge, "out of range");
+            return bad(
+                "edge_angles/edge_gap/edge_step/edge_min_width/edge_depth/edge_min_depth/edge_clearance",
+                &edge,
+                "out of range",
+            );
         }
         if !in_range(self.edge_antipodal, 0.0, 1.0) {
             return bad("edge_antipodal", &self.edge_antipodal, "must be 0..=1");
@@ -308,9 +338,16 @@ impl BaselinePredictor {
             .collect();
         let mut edge_seeds: Vec<usize> = Vec::new();
         if c.edge_grasps {
-            // Surfaces facing the sensor within 60 degrees: tops the fingers can straddle.
-            edge_seeds =
-                (0..points.len()).filter(|&i| normals[i].dot(&(viewpoint - points[i]).normalize()) >= 0.5).collect();
+            // Surfaces facing the sensor within 60 degrees: tops the fingers can straddle, where a
+            // surface deep enough for a fingertip lies within the jaw's reach, away from the
+            // cloud's border. The bin floor (nothing lies deeper) and the walls' tops at the crop's
+            // edge (too narrow, and nothing is seen beyond them) get no seed.
+            let reach = (c.max_opening - c.width_margin + LOOK_PAST_EDGE) as f32;
+            let drop = (0.5 * (c.edge_min_depth + c.edge_clearance)) as f32;
+            let deeper = deeper_within(&points, &viewpoint, reach, drop, c.edge_min_width as f32);
+            edge_seeds = (0..points.len())
+                .filter(|&i| deeper[i] && normals[i].dot(&(viewpoint - points[i]).normalize()) >= 0.5)
+                .collect();
             edge_seeds.shuffle(&mut ChaCha8Rng::seed_from_u64(c.seed ^ 0x9e37_79b9_7f4a_7c15));
             edge_seeds.truncate(c.edge_seeds);
             edge_seeds.sort_unstable();
@@ -425,8 +462,9 @@ impl BaselinePredictor {
         let max_width = c.max_opening - c.width_margin;
         // (depth along the approach, e1, e2) of every point the jaw could span from the seed,
         // and a margin beyond, where the surface past an edge (across a shadow) is seen.
+        let radius = max_width + LOOK_PAST_EDGE;
         let near: Vec<[f64; 3]> = index
-            .within(&points[i], (max_width + LOOK_PAST_EDGE) as f32)
+            .within(&points[i], radius as f32)
             .into_iter()
             .map(|k| {
                 let d = points[k].cast::<f64>() - seed;
@@ -442,10 +480,10 @@ impl BaselinePredictor {
         for a in 0..c.edge_angles {
             let angle = std::f64::consts::PI * a as f64 / c.edge_angles as f64;
             let (sin, cos) = angle.sin_cos();
-            let strip = profile(&near, cos, sin, 0.0, half_h, c.voxel);
+            let strip = profile(&near, cos, sin, 0.0, half_h, c.voxel, radius);
             // Follow the surface both ways from the seed's bin (the seed sits at 0).
             let Some(start) = strip.iter().position(|&(y, _)| (y / c.voxel).round() == 0.0) else { continue };
-            let Some([(lo, lo_quality), (hi, hi_quality)]) = self.follow(&strip, start) else { continue };
+            let Some([(lo, lo_drop), (hi, hi_drop)]) = self.follow(&strip, start) else { continue };
             let span = strip[hi].0 - strip[lo].0;
             if span < c.edge_min_width || span > max_width {
                 continue;
@@ -457,7 +495,7 @@ impl BaselinePredictor {
                 .min_by(|p, q| (p.0 - middle).abs().total_cmp(&(q.0 - middle).abs()))
                 .map_or(0.0, |p| p.1);
             let ends_beside = |side: f64| -> Option<[f64; 2]> {
-                let beside = profile(&near, cos, sin, side * offset, half_h, c.voxel);
+                let beside = profile(&near, cos, sin, side * offset, half_h, c.voxel, radius);
                 let start = beside
                     .iter()
                     .enumerate()
@@ -476,28 +514,55 @@ impl BaselinePredictor {
                 continue;
             }
             let fit = (q - cos_cone) / (1.0 - cos_cone);
-            let antipodal = c.edge_antipodal * fit * (lo_quality + hi_quality) / 2.0;
+            let quality = |drop: f64| (drop / CLEAR_DROP).min(1.0);
+            let antipodal = c.edge_antipodal * fit * (quality(lo_drop) + quality(hi_drop)) / 2.0;
             let run = &strip[lo..=hi];
             let top = run.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
             let bottom = run.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+            // The fingertips reach `edge_min_depth` past the lower of the two edges at least, and
+            // `edge_depth` below the top and `reach` past the run's lowest point where there is
+            // room: they stay `edge_clearance` above the surface beyond either edge (the floor
+            // under a low object, a lower neighbour). Depths below the top, along the view ray.
+            let needed = strip[lo].1.max(strip[hi].1) - top + c.edge_min_depth;
+            let room = (strip[lo].1 + lo_drop).min(strip[hi].1 + hi_drop) - top - c.edge_clearance;
+            let wanted = (bottom - top + c.reach).max(c.edge_depth).max(needed);
             let closing = e1 * cos + e2 * sin;
-            let binormal = approach.cross(&closing);
             let point = seed + approach * top + closing * middle;
             let [min_depth, max_depth] = c.depth_range;
-            let depth = (bottom - top + c.reach).max(c.edge_min_depth).clamp(min_depth, max_depth);
             let contact = |(y, x): (f64, f64)| seed + approach * x + closing * y;
-            let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[approach, closing, binormal]));
             let support = (run.len() as f64 / c.support_points as f64).min(1.0);
-            // Edge grasps approach along the view ray: full alignment.
-            let grasp = scored_grasp(c, &point, &rotation, span + c.width_margin, depth, [antipodal, support, 1.0]);
-            out.push(Candidate {
-                grasp,
-                contacts: [contact(strip[lo]), contact(strip[hi])],
-                antipodal,
-                support,
-                alignment: 1.0,
-                edge: true,
-            });
+            let depth = wanted.min(room).clamp(min_depth, max_depth);
+            if depth < needed - 1e-9 || depth > room + 1e-9 {
+                continue;
+            }
+            // Tilted approaches turn about the closing line through the fingertips: the tips
+            // stay where the view-ray grasp puts them while fingers and palm lean away (from a
+            // bin wall beside the object, say); the fingers' lower edges, half the grasp height
+            // off the tip line, dip by that much times the tilt's sine.
+            let tips = point + approach * depth;
+            let axis = Unit::new_unchecked(closing);
+            for tilt in &c.approach_angles_deg {
+                let (sin_t, cos_t) = tilt.to_radians().sin_cos();
+                if depth + c.height / 2.0 * sin_t.abs() > room + 1e-9 {
+                    continue;
+                }
+                let tilted = Rotation3::from_axis_angle(&axis, tilt.to_radians()) * approach;
+                let point = tips - tilted * depth;
+                let binormal = tilted.cross(&closing);
+                let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[tilted, closing, binormal]));
+                // The approach's cosine with the view ray through the seed.
+                let alignment = cos_t.max(0.0);
+                let grasp =
+                    scored_grasp(c, &point, &rotation, span + c.width_margin, depth, [antipodal, support, alignment]);
+                out.push(Candidate {
+                    grasp,
+                    contacts: [contact(strip[lo]), contact(strip[hi])],
+                    antipodal,
+                    support,
+                    alignment,
+                    edge: true,
+                });
+            }
         }
         out
     }
@@ -505,14 +570,15 @@ impl BaselinePredictor {
 
 impl BaselinePredictor {
     /// Follows one surface along a height profile from `start` both ways; returns each end
-    /// (index, quality) or `None` when an end is blocked. An end is passable when the next
-    /// point seen (past any unseen stretch: shadows, steep sides) is deeper by at least the
-    /// shallowest edge depth (quality 0.5, rising to 1 at twice that: a clear edge); it is
-    /// blocked when the surface rises, drops too little for a fingertip, or is never seen
-    /// again within the jaw's reach (a cloud border is no edge).
+    /// (index, drop past it) or `None` when an end is blocked. An end is passable when the next
+    /// point seen (past any unseen stretch: shadows, steep sides) is deeper by at least
+    /// `edge_min_depth + edge_clearance` (room for a fingertip); it is blocked when the surface
+    /// rises, drops too little for a fingertip, or is never seen again within the jaw's reach
+    /// (a cloud border is no edge).
     fn follow(&self, strip: &[(f64, f64)], start: usize) -> Option<[(usize, f64); 2]> {
         let c = &self.config;
         let max_width = c.max_opening - c.width_margin;
+        let min_drop = c.edge_min_depth + c.edge_clearance;
         let walk = |step: isize| -> Option<(usize, f64)> {
             let mut at = start;
             loop {
@@ -526,7 +592,7 @@ impl BaselinePredictor {
                 let continues = rise.abs() <= c.edge_step;
                 // A gap with the surface going on at the same depth is a hole in it, not an end.
                 if !continues {
-                    return (-rise >= c.edge_min_depth).then(|| (at, (0.5 * -rise / c.edge_min_depth).min(1.0)));
+                    return (-rise >= min_drop).then_some((at, -rise));
                 }
                 if (cand.0 - strip[start].0).abs() > max_width {
                     return None;
@@ -538,22 +604,92 @@ impl BaselinePredictor {
     }
 }
 
-/// The height profile of `near` (depth, e1, e2 about the seed) along a closing line: the
-/// points in a strip `half_h` wide at `offset` across the line (direction cos, sin in the
-/// e1-e2 plane), binned every `bin` along it, each bin keeping its point nearest the sensor
-/// (the surface a finger meets first) as (position along the line, depth), in line order.
-fn profile(near: &[[f64; 3]], cos: f64, sin: f64, offset: f64, half_h: f64, bin: f64) -> Vec<(f64, f64)> {
-    // Bins indexed from the most negative position seen: a dense array, no hashing.
-    let reach = near.iter().map(|p| p[1].abs().max(p[2].abs())).fold(0.0, f64::max) * std::f64::consts::SQRT_2;
-    let first = -(reach / bin).round() as i64 - 1;
-    let mut bins = vec![(0.0, f64::INFINITY); (2 * (-first) + 1).max(1) as usize];
-    for &[x, u, w] in near {
-        let (y, z) = (cos * u + sin * w, -sin * u + cos * w);
-        if (z - offset).abs() < half_h {
-            let k = (((y / bin).round() as i64) - first).clamp(0, bins.len() as i64 - 1) as usize;
-            if x < bins[k].1 {
-                bins[k] = (y, x);
+/// Whether each point has a point at least `drop` deeper than itself within about `radius`
+/// across the view (depths along the view ray through the cloud's centroid) and lies at least
+/// `border` inside the cloud's extent across the view: the deepest point of each cell of a grid
+/// across the view, spread over a square window of half-side `radius` (a superset of the disc:
+/// a seed is kept rather than lost).
+fn deeper_within(points: &[Point3<f32>], viewpoint: &Point3<f32>, radius: f32, drop: f32, border: f32) -> Vec<bool> {
+    if points.is_empty() {
+        return Vec::new();
+    }
+    let centroid = points.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / points.len() as f32;
+    let down = (Point3::from(centroid) - viewpoint).try_normalize(1e-6).unwrap_or_else(|| -Vector3::z());
+    let u = down.cross(&Vector3::x()).try_normalize(1e-3).unwrap_or_else(|| down.cross(&Vector3::y()).normalize());
+    let w = down.cross(&u);
+    let local: Vec<[f32; 3]> = points
+        .iter()
+        .map(|p| {
+            let d = p - viewpoint;
+            [d.dot(&u), d.dot(&w), d.dot(&down)]
+        })
+        .collect();
+    let (lo, hi) = local.iter().fold(([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]), |(lo, hi), q| {
+        ([lo[0].min(q[0]), lo[1].min(q[1])], [hi[0].max(q[0]), hi[1].max(q[1])])
+    });
+    // Coarser cells for clouds spread wider than a few metres: the grid stays small.
+    let mut cell = DROP_GRID_CELL;
+    let dims = loop {
+        let dims = [0, 1].map(|k| ((hi[k] - lo[k]) / cell) as usize + 1);
+        if dims[0] * dims[1] <= 1 << 20 {
+            break dims;
+        }
+        cell *= 2.0;
+    };
+    let index = |q: &[f32; 3]| {
+        let [a, b] = [0, 1].map(|k| (((q[k] - lo[k]) / cell) as usize).min(dims[k] - 1));
+        a + dims[0] * b
+    };
+    let mut deepest = vec![f32::NEG_INFINITY; dims[0] * dims[1]];
+    for q in &local {
+        let slot = &mut deepest[index(q)];
+        *slot = slot.max(q[2]);
+    }
+    // A separable running maximum: along a, then along b.
+    let half = (radius / cell).ceil() as usize;
+    let spread = |values: &[f32], stride: usize, len: usize, lines: usize, step: usize| {
+        let mut out = values.to_vec();
+        for line in 0..lines {
+            let at = |k: usize| line * step + k * stride;
+            for k in 0..len {
+                let (from, to) = (k.saturating_sub(half), (k + half).min(len - 1));
+                out[at(k)] = (from..=to).map(|j| values[at(j)]).fold(f32::NEG_INFINITY, f32::max);
             }
+        }
+        out
+    };
+    let along_a = spread(&deepest, 1, dims[0], dims[1], dims[0]);
+    let around = spread(&along_a, dims[0], dims[1], dims[0], 1);
+    let inside = |q: &[f32; 3]| (0..2).all(|k| q[k] - lo[k] >= border && hi[k] - q[k] >= border);
+    local.iter().map(|q| inside(q) && around[index(q)] - q[2] >= drop).collect()
+}
+
+/// The height profile of `near` (depth, e1, e2 about the seed, all within `reach` of it) along
+/// a closing line: the points in a strip `half_h` wide at `offset` across the line (direction
+/// cos, sin in the e1-e2 plane), binned every `bin` along it, each bin keeping its point nearest
+/// the sensor (the surface a finger meets first) as (position along the line, depth), in line
+/// order.
+fn profile(near: &[[f64; 3]], cos: f64, sin: f64, offset: f64, half_h: f64, bin: f64, reach: f64) -> Vec<(f64, f64)> {
+    // The points in the strip, gathered without a branch per point: most lie outside it.
+    let mut inside = vec![0_u32; near.len()];
+    let mut count = 0;
+    for (k, &[_, u, w]) in near.iter().enumerate() {
+        inside[count] = k as u32;
+        count += usize::from((cos * w - sin * u - offset).abs() < half_h);
+    }
+    // Bins indexed from the most negative position possible: a dense array, no hashing. Bin b
+    // holds the positions that round to b + first bins; positions are at least first + 1 bins,
+    // so the shifted value is positive and the cast floors it.
+    let first = -(reach / bin).round() as i64 - 1;
+    let len = (2 * (-first) + 1).max(1) as usize;
+    let (inv, shift) = (1.0 / bin, 0.5 - first as f64);
+    let mut bins = vec![(0.0, f64::INFINITY); len];
+    for &k in &inside[..count] {
+        let [x, u, w] = near[k as usize];
+        let y = cos * u + sin * w;
+        let b = ((y * inv + shift) as usize).min(len - 1);
+        if x < bins[b].1 {
+            bins[b] = (y, x);
         }
     }
     bins.into_iter().filter(|b| b.1.is_finite()).collect()
@@ -643,6 +779,78 @@ mod tests {
         assert!(c.validate().unwrap_err().to_string().contains("weights"));
         let c = BaselineConfig { voxel: f64::NAN, ..Default::default() };
         assert!(BaselinePredictor::new(c).unwrap_err().to_string().contains("voxel"));
+        let c = BaselineConfig { edge_clearance: -0.001, ..Default::default() };
+        assert!(c.validate().unwrap_err().to_string().contains("edge_clearance"));
+        let c = BaselineConfig { edge_depth: f64::INFINITY, ..Default::default() };
+        assert!(c.validate().unwrap_err().to_string().contains("edge_depth"));
+    }
+
+    /// A floor at z = 0 seen from 1 m above on a 4 mm grid, with a 4 cm block's top at z = 0.04
+    /// on x, y in 0..0.04.
+    fn floor_and_block() -> Vec<Point3<f32>> {
+        let mut points = Vec::new();
+        for i in -50..50 {
+            for j in -50..50 {
+                let (x, y) = (0.004 * i as f32, 0.004 * j as f32);
+                let on_block = (0.0..0.04).contains(&x) && (0.0..0.04).contains(&y);
+                points.push(Point3::new(x, y, if on_block { 0.04 } else { 0.0 }));
+            }
+        }
+        points
+    }
+
+    #[test]
+    fn edge_seeds_need_a_deeper_surface_in_reach_and_lie_inside_the_cloud() {
+        let points = floor_and_block();
+        let viewpoint = Point3::new(0.0, 0.0, 1.0);
+        let deeper = deeper_within(&points, &viewpoint, 0.1, 0.007, 0.012);
+        let at = |x: f32, y: f32| {
+            let k = points.iter().position(|p| (p.x - x).abs() < 1e-4 && (p.y - y).abs() < 1e-4).unwrap();
+            deeper[k]
+        };
+        assert!(at(0.02, 0.02), "the block's top has the floor in reach");
+        assert!(!at(-0.1, -0.1) && !at(0.12, 0.0), "the floor has nothing deeper");
+        // The block itself is no deeper surface for the floor beside it.
+        assert!(!at(-0.008, 0.02));
+        // A block top at the cloud's border (within 12 mm of its extent) is no seed either.
+        let mut border = points.clone();
+        border.iter_mut().filter(|p| p.x > 0.19).for_each(|p| p.z = 0.04);
+        let deeper = deeper_within(&border, &viewpoint, 0.1, 0.007, 0.012);
+        assert!(border.iter().zip(&deeper).all(|(p, d)| !(*d && p.x > 0.18)));
+        assert!(deeper_within(&[], &viewpoint, 0.1, 0.007, 0.012).is_empty());
+        // One point: nothing deeper, and no panic on a degenerate grid.
+        assert_eq!(deeper_within(&[Point3::origin()], &viewpoint, 0.1, 0.0, 0.0), vec![true]);
+    }
+
+    #[test]
+    fn edge_grasps_leave_the_floor_out_and_lean_about_the_fingertips() {
+        let cloud = PointCloud::from_points(floor_and_block());
+        let viewpoint = Point3::new(0.02, 0.02, 1.0);
+        let config = BaselineConfig::default();
+        let predictor = BaselinePredictor::new(config.clone()).unwrap();
+        let (candidates, stats) = predictor.sample(&Observation::new(&cloud, viewpoint)).unwrap();
+        // Only the block's top (100 voxels) is seeded, not the 10 000 of the floor.
+        assert!(stats.edge_seeds > 0 && stats.edge_seeds <= 100, "{stats:?}");
+        assert!(!candidates.is_empty());
+        let tips = |c: &Candidate| c.grasp.pose.translation.vector + c.grasp.approach() * c.grasp.depth;
+        for c in candidates.iter().filter(|c| c.edge) {
+            // The fingertips stop edge_clearance above the floor, or higher.
+            assert!(tips(c).z >= config.edge_clearance - 1e-3, "tips at {:?}", tips(c));
+            // The view-ray grasp's point is on the block's top.
+            if c.alignment > 0.999 {
+                assert!(c.grasp.pose.translation.z > 0.039, "grasp point {:?}", c.grasp.pose.translation);
+            }
+        }
+        // Each tilt of one chord keeps the fingertips where the view-ray grasp puts them.
+        let upright = candidates.iter().find(|c| c.edge && c.alignment > 0.999).unwrap();
+        let tilted: Vec<&Candidate> =
+            candidates.iter().filter(|c| c.edge && c.contacts == upright.contacts && c.alignment < 0.99).collect();
+        assert!(!tilted.is_empty(), "no tilted variant of {upright:?}");
+        for c in tilted {
+            assert!((tips(c) - tips(upright)).norm() < 1e-9);
+            assert!(c.grasp.closing().dot(&upright.grasp.closing()) > 1.0 - 1e-9);
+            assert!(c.grasp.score < upright.grasp.score, "a tilt scores below the view-ray grasp");
+        }
     }
 
     #[test]
