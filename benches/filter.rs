@@ -1,5 +1,6 @@
 //! Collision filter: 1000 grasps against a 12000-point cloud of a settled 10-object YCB pile
-//! plus the bin and table (DESIGN.md budget: 5 ms; graspnet-baseline's numpy detector ~430 ms).
+//! plus the bin and table (budget 5 ms, docs/performance.md;
+//! graspnet-baseline's numpy detector ~430 ms).
 
 mod common;
 

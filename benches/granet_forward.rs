@@ -1,5 +1,5 @@
 //! GraNet's whole forward pass on the flex CPU device (inference, `Guide::Predicted`) on a
-//! synthetic pile, at the CPU-sized config (DESIGN.md budget: 150 ms) and the paper's:
+//! synthetic pile, at the CPU-sized config (budget 150 ms, docs/performance.md) and the paper's:
 //! criterion times the scene preparation (`SceneInput`: kNN graph, SIGN hops) plus the
 //! forward; before that, a table of each stage's median time over 10 passes, its FLOPs
 //! (`granet::flops`) and the achieved GFLOP/s. `BINPICK_GRANET_DEVICE=cuda` (in a build with

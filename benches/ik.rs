@@ -1,4 +1,4 @@
-//! UR5 analytic inverse kinematics (DESIGN.md budget: all 8 solutions in <= 5 us).
+//! UR5 analytic inverse kinematics (budget in docs/performance.md: all 8 solutions in <= 5 us).
 
 use std::f64::consts::{PI, TAU};
 use std::hint::black_box;

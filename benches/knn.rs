@@ -1,6 +1,6 @@
-//! The kNN graph GraNet builds on its input (DESIGN.md budget: 12000 points, k = 32, <= 20 ms
-//! on 2 cores), on points of a scanned bin: a simulated scan of the first paper-novel scene
-//! cropped to the bin, a seeded random 12000 of its points.
+//! The kNN graph GraNet builds on its input (budget in docs/performance.md: 12000 points, k =
+//! 32, <= 20 ms on 2 cores), on points of a scanned bin: a simulated scan of the first
+//! paper-novel scene cropped to the bin, a seeded random 12000 of its points.
 
 mod common;
 

@@ -1,6 +1,6 @@
 //! One simulated pick attempt: the arm follows a planned pick carrying the gripper, which
-//! closes on a soup can in the bin and releases it over the drop zone (DESIGN.md budget:
-//! 2 s wall per attempt).
+//! closes on a soup can in the bin and releases it over the drop zone (budget in
+//! docs/performance.md: 2 s wall per attempt).
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use nalgebra::Isometry3;

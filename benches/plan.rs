@@ -1,5 +1,5 @@
-//! Pick planning per grasp tried (DESIGN.md: under 2 ms per grasp): the bin-centre top-down
-//! grasp planned, timed and verified from home, and an unreachable grasp rejected.
+//! Pick planning per grasp tried (docs/performance.md: under 2 ms per grasp): the bin-centre
+//! top-down grasp planned, timed and verified from home, and an unreachable grasp rejected.
 
 use std::hint::black_box;
 

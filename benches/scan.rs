@@ -1,6 +1,6 @@
 //! Full-resolution simulated scan (1032 x 772, projector shadows, labels) of the default cell
 //! with 8 synthetic objects of about 2k triangles each, and of a settled 10-object pile of
-//! real YCB meshes (DESIGN.md budget: 80 ms).
+//! real YCB meshes (budget in docs/performance.md: 80 ms).
 
 mod common;
 

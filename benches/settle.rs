@@ -1,4 +1,4 @@
-//! Settling a 5-object pile of real library objects (DESIGN.md budget: 1 s wall).
+//! Settling a 5-object pile of real library objects (budget in docs/performance.md: 1 s wall).
 
 mod common;
 

@@ -1,6 +1,6 @@
-//! Jerk-limited trajectory timing (DESIGN.md budget: <= 20 us for one 6-DoF segment), with the
-//! shipped sim limits: one rest-to-rest pick segment, a 10-waypoint path, and for comparison
-//! rsruckig's own intermediate-waypoint solver on the same path.
+//! Jerk-limited trajectory timing (budget in docs/performance.md: <= 20 us for one 6-DoF
+//! segment), with the shipped sim limits: one rest-to-rest pick segment, a 10-waypoint path,
+//! and for comparison rsruckig's own intermediate-waypoint solver on the same path.
 
 use std::hint::black_box;
 

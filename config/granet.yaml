@@ -1,5 +1,5 @@
 # GraNet sizes, CPU-sized default (GraNetConfig; `GraNetConfig::paper()` holds the paper's).
-# Chosen so that a forward pass fits the 150 ms budget of DESIGN.md on 2 cores and training
+# Chosen so that a forward pass fits the 150 ms budget (docs/performance.md) on 2 cores and training
 # fits this machine. Label-sized outputs (views, angles, value classes) and the gripper's
 # crop geometry stay as in the paper, so the labels and the evaluation are unchanged.
 
@@ -21,7 +21,7 @@ crop:
   behind: 0.02
   depths: [0.01, 0.02, 0.03, 0.04]   # the labels' 4 depths
 
-# Hidden widths halved from the paper's (GRANET.md); only these are free choices.
+# Hidden widths halved from the paper's (docs/granet.md); only these are free choices.
 widths:
   hop_hidden: 16      # paper 32
   hop: 32             # paper 64 (H_local, h_global, H_pos: H is 96 wide, paper 192)

@@ -384,7 +384,7 @@ fn baseline_grasps_carry_objects_in_the_simulated_cell() {
     }
     eprintln!("{}\n{carried}/{tried} carried", log.join("\n"));
     assert!(tried >= 4, "only {tried} of the top grasps could be planned");
-    // A floor, not the figure: the README quotes the measured rate (11 of 11 with the friction
+    // A floor, not the figure: docs/baseline.md quotes the measured rate (11 of 11 with the friction
     // grip; 7 of 11 when rapier's point contacts held the objects).
     assert!(4 * carried >= 3 * tried, "{carried} of {tried} executed grasps delivered an object");
 }

@@ -1,5 +1,5 @@
 //! The shipped UR5 description (`robots/ur5/`): joints and limits as the URDF states them,
-//! flange poses against the UR5 DH parameters of CELL.md (by hand and by an independent DH
+//! flange poses against the UR5 DH parameters of docs/robot.md (by hand and by an independent DH
 //! product), the TCP, collision pieces per link, and clear errors for broken URDF files.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -59,7 +59,7 @@ fn shipped_urdf_has_six_revolute_joints_with_the_package_limits() {
         names,
         ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
     );
-    // CELL.md: +-2 pi on every joint; this package (like the ROS 2 description) limits the
+    // docs/robot.md: +-2 pi on every joint; this package (like the ROS 2 description) limits the
     // elbow to +-pi. The file writes them to 11 decimals (6.28318530718, 3.14159265359).
     // Velocities are the package's 3.15 / 3.2 rad/s, not exactly pi.
     let limit = [TAU, TAU, PI, TAU, TAU, TAU];

@@ -12,7 +12,7 @@ use crate::config::{ConfigError, ConfigFile, Invalid, in_range, parse, project_f
 /// The CPU-sized default, embedded so that it is at hand without the checkout.
 pub const DEFAULT_GRANET_YAML: &str = include_str!("../../config/granet.yaml");
 
-/// Every size of the network (GRANET.md names them).
+/// Every size of the network (docs/granet.md, 'Sizes', names them).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraNetConfig {
@@ -82,7 +82,7 @@ pub struct WidthConfig {
 }
 
 impl GraNetConfig {
-    /// The paper's sizes (GRANET.md).
+    /// The paper's sizes (docs/granet.md).
     pub fn paper() -> Self {
         Self {
             points: 12000,

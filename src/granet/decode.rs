@@ -1,7 +1,7 @@
-//! Decoding GraNet's outputs into grasps (GRANET.md step 4, as graspnet-baseline): per grasp
-//! point the crop's view, per depth the angle of the largest angle logit and the score and
-//! width there, the depth of the best score; width x 1.2 clipped to 0.1 m, height 0.02 m;
-//! grasp points predicted as background are dropped.
+//! Decoding GraNet's outputs into grasps (docs/granet.md, 'Decoding', as graspnet-baseline):
+//! per grasp point the crop's view, per depth the angle of the largest angle logit and the
+//! score and width there, the depth of the best score; width x 1.2 clipped to 0.1 m, height
+//! 0.02 m; grasp points predicted as background are dropped.
 
 use nalgebra::{Isometry3, Translation3};
 

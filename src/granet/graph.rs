@@ -1,7 +1,7 @@
 //! The scene graph as a sparse (CSR) normalised adjacency, its product with dense node
 //! features, and the SIGN hop features `[A X, A^2 X, ..., A^P X]` GraNet precomputes.
 //!
-//! # Convention (`Normalisation::Symmetric`, GRANET.md's A = D^-1/2 W D^-1/2)
+//! # Convention (`Normalisation::Symmetric`, the paper's A = D^-1/2 W D^-1/2)
 //! - W is binary: W_ij = 1 when j is among the k nearest of i *or* i among the k nearest
 //!   of j (the kNN relation symmetrised by union, as `dgl.add_reverse_edges` followed by
 //!   deduplication), 0 otherwise.
@@ -25,7 +25,7 @@ use crate::geometry::knn::{KnnGraph, knn_graph};
 /// How the kNN relation becomes an operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Normalisation {
-    /// D^-1/2 W D^-1/2 over the union-symmetrised kNN graph with self loops (GRANET.md).
+    /// D^-1/2 W D^-1/2 over the union-symmetrised kNN graph with self loops (docs/granet.md).
     #[default]
     Symmetric,
     /// D^-1 W over the directed kNN graph: the mean over each point's k nearest (GraNet's code).

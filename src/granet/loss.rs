@@ -1,6 +1,6 @@
-//! GraNet's loss (GRANET.md step 5): L = 0.5 L_GPS + 0.3 L_view + 0.2 (L_score + L_angle +
-//! L_width), with L_GPS = 0.5 CE(objectness) + 0.5 focal(DoV). Terms over an empty mask are
-//! 0 (still in the graph, so a batch without any grasp label trains the rest).
+//! GraNet's loss (docs/granet.md, 'Loss'): L = 0.5 L_GPS + 0.3 L_view + 0.2 (L_score +
+//! L_angle + L_width), with L_GPS = 0.5 CE(objectness) + 0.5 focal(DoV). Terms over an empty
+//! mask are 0 (still in the graph, so a batch without any grasp label trains the rest).
 //!
 //! - objectness: cross entropy over the GFE nodes;
 //! - DoV: focal loss (gamma 2) over the object nodes, class weights n / (classes present x
@@ -20,7 +20,7 @@ use super::targets::{SceneTargets, argmax};
 use super::tensor::to_vec;
 use super::{GraNetConfig, GranetError};
 
-/// GRANET.md's weights and constants.
+/// The paper's weights and constants (docs/granet.md, 'Loss').
 pub const GPS_WEIGHT: f32 = 0.5;
 pub const VIEW_WEIGHT: f32 = 0.3;
 pub const OPERATION_WEIGHT: f32 = 0.2;

@@ -1,4 +1,4 @@
-//! GraNet (GRANET.md) in burn: the graph machinery in plain Rust (the scene graph's
+//! GraNet (docs/granet.md) in burn: the graph machinery in plain Rust (the scene graph's
 //! normalised adjacency and SIGN hops, farthest point sampling, top-k, row gathers, the
 //! cylinder crop), the modules, the whole network with its loss, and the network's sizes.
 

@@ -1,11 +1,12 @@
-//! `GraNet`: the whole network of GRANET.md as one burn `Module` — GFE, the EdgeConv after
+//! `GraNet`: the whole network of docs/granet.md as one burn `Module` — GFE, the EdgeConv after
 //! FPS, OPS, VPS and GPG — and its forward pass over one scene, which interleaves the
 //! modules with the graph work between them (FPS, kNN graphs, top-k, cylinder crops) on the
 //! CPU. Selections read the predictions back, so they carry no gradient, as in the paper.
 //!
-//! Training feeds the selections the labels instead (`Guide::Labels`, GRANET.md's teacher
-//! forcing): the labelled object points for the object FPS, the top nodes by labelled value
-//! as grasp points, the labelled best view for each crop. Every head still gets its loss.
+//! Training feeds the selections the labels instead (`Guide::Labels`, the paper's teacher
+//! forcing, docs/granet.md): the labelled object points for the object FPS, the top nodes by
+//! labelled value as grasp points, the labelled best view for each crop. Every head still
+//! gets its loss.
 //!
 //! # Shapes (n1 = gfe_nodes, n2 = object_nodes, n3 = grasp_nodes)
 //!

@@ -1,7 +1,7 @@
 //! `binpick train`: GraNet trained on a dataset of `granet::dataset` samples with the paper's
-//! recipe (GRANET.md step 6): the full loss, Adam, batch 2, lr 1e-3 then 5e-4 for the last
-//! epochs, teacher forcing; augmentation by rotation about the vertical and jitter; the
-//! network's N points sampled afresh every epoch.
+//! recipe (docs/granet.md, 'Training recipe'): the full loss, Adam, batch 2, lr 1e-3 then
+//! 5e-4 for the last epochs, teacher forcing; augmentation by rotation about the vertical and
+//! jitter; the network's N points sampled afresh every epoch.
 //!
 //! The output folder holds:
 //! - `train.json`: the options (but `--epochs`) and the network config (a resume with

@@ -1,4 +1,4 @@
-//! `EdgeConv` and `ResidualEdgeConv` (GRANET.md): h_i' = max_j ( W_r (h_j - h_i) + W_c h_i + b )
+//! `EdgeConv` and `ResidualEdgeConv` (docs/granet.md): h_i' = max_j ( W_r (h_j - h_i) + W_c h_i + b )
 //! over node i's kNN, computed in projection-before-gather form.
 //!
 //! The edge term is linear, so it splits into a neighbour part and a centre part:
@@ -126,7 +126,7 @@ pub struct ResidualEdgeConvConfig {
     pub norm: bool,
 }
 
-/// G' = G + EdgeConv(G) (GRANET.md's G_res + G), width kept.
+/// G' = G + EdgeConv(G) (the paper's G_res + G, docs/granet.md), width kept.
 #[derive(Module, Debug)]
 pub struct ResidualEdgeConv {
     conv: EdgeConv,

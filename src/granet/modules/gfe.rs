@@ -1,5 +1,6 @@
-//! `Gfe`: GraNet's graph feature embedding (GRANET.md step 2) up to the concatenated node
-//! features H = [H_local, h_global, H_pos]; FPS and the EdgeConv after it follow outside.
+//! `Gfe`: GraNet's graph feature embedding (docs/granet.md, 'Graph feature embedding') up to
+//! the concatenated node features H = [H_local, h_global, H_pos]; FPS and the EdgeConv after
+//! it follow outside.
 //!
 //! - per-hop MLPs H_p = phi_p(A^p X) on the precomputed SIGN hops (no gradient through A^p X);
 //! - hop attention S = softmax_p( psi(max_f H) + psi(avg_f H) ) with one Linear psi: P -> P

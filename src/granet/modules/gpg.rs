@@ -1,9 +1,10 @@
-//! `Gpg`: GraNet's grasp pose generation (GRANET.md step 4, as graspnet-baseline): two
-//! residual EdgeConvs and an MLP over the grasp points' kNN graph, the approach head's 300
-//! view scores, and the operation head over cylinder crops of the raw input xyz (one crop
-//! per gripper depth, a shared MLP and a max over the samples) with 12 scores, 12 angle
-//! logits and 12 widths per (grasp point, depth). The crops themselves are graph work
-//! outside the module (`cylinder_crop`): they depend on the chosen approach, not on weights.
+//! `Gpg`: GraNet's grasp pose generation (docs/granet.md, 'Grasp pose generation', as
+//! graspnet-baseline): two residual EdgeConvs and an MLP over the grasp points' kNN graph,
+//! the approach head's 300 view scores, and the operation head over cylinder crops of the raw
+//! input xyz (one crop per gripper depth, a shared MLP and a max over the samples) with 12
+//! scores, 12 angle logits and 12 widths per (grasp point, depth). The crops themselves are
+//! graph work outside the module (`cylinder_crop`): they depend on the chosen approach, not
+//! on weights.
 //!
 //! # Shapes
 //!
@@ -23,7 +24,7 @@ use crate::granet::tensor::Neighbours;
 #[derive(Config, Debug)]
 pub struct GpgConfig {
     pub conv: ResidualEdgeConvConfig,
-    /// Residual EdgeConvs before the MLP (GRANET.md: 2).
+    /// Residual EdgeConvs before the MLP (docs/granet.md: 2).
     #[config(default = 2)]
     pub convs: usize,
     /// features -> .. -> features.

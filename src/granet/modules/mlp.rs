@@ -1,6 +1,6 @@
 //! `Mlp`: the shared (per-node) multilayer perceptron every GraNet stage uses — Linear, then
 //! batch or layer norm, ReLU and dropout between layers — with `MlpConfig` constructors for
-//! each MLP of GRANET.md, sized by `GraNetConfig`.
+//! each MLP of docs/granet.md, sized by `GraNetConfig`.
 //!
 //! # Shapes
 //!
@@ -31,7 +31,7 @@ pub struct MlpConfig {
     pub widths: Vec<usize>,
     #[config(default = "Norm::Batch")]
     pub norm: Norm,
-    /// Dropout after every activation (GRANET.md: 0.2 in the hop MLPs and the GPG MLP).
+    /// Dropout after every activation (docs/granet.md: 0.2 in the hop MLPs and the GPG MLP).
     #[config(default = 0.0)]
     pub dropout: f64,
     /// Norm + ReLU (+ dropout) after the last Linear too: feature MLPs want it, heads

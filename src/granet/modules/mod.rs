@@ -1,4 +1,4 @@
-//! GraNet's burn modules (GRANET.md), each a `Module` with its `Config`, sized by
+//! GraNet's burn modules (docs/granet.md), each a `Module` with its `Config`, sized by
 //! `GraNetConfig`; they run on one graph at a time (`[nodes, channels]` features; the
 //! network runs a batch scene by scene).
 

@@ -1,6 +1,7 @@
-//! `Ops`: GraNet's object point selection head (GRANET.md step 3): an MLP that classifies
-//! every GFE node as background (class 0) or object (class 1). The FPS among the predicted
-//! object points that follows it is graph work outside the module (`masked_farthest_point_sample`).
+//! `Ops`: GraNet's object point selection head (docs/granet.md, 'Grasp point selection'): an
+//! MLP that classifies every GFE node as background (class 0) or object (class 1). The FPS
+//! among the predicted object points that follows it is graph work outside the module
+//! (`masked_farthest_point_sample`).
 //!
 //! # Shapes
 //!

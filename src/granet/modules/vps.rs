@@ -1,7 +1,7 @@
-//! `Vps`: GraNet's value point selection head (GRANET.md step 3): a residual EdgeConv over
-//! the object nodes' kNN graph, then an MLP that classifies each node's degree of value
-//! (DoV, M classes). The top-k by predicted value that follows it is graph work outside
-//! the module (`top_k`).
+//! `Vps`: GraNet's value point selection head (docs/granet.md, 'Grasp point selection'): a
+//! residual EdgeConv over the object nodes' kNN graph, then an MLP that classifies each
+//! node's degree of value (DoV, M classes). The top-k by predicted value that follows it is
+//! graph work outside the module (`top_k`).
 //!
 //! # Shapes
 //!

@@ -143,7 +143,7 @@ mod tests {
         }
         assert_eq!(Command::parse("load "), None);
         assert_eq!(Command::parse("power  on"), None);
-        assert_eq!(Command::parse("robotmode").unwrap().line(), "robotmode", "CELL.md spelling");
+        assert_eq!(Command::parse("robotmode").unwrap().line(), "robotmode", "docs/cell.md spelling");
     }
 
     #[test]

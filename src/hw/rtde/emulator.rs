@@ -387,7 +387,7 @@ impl Controller {
     }
 }
 
-/// UR5 forward kinematics (standard DH, `shared/CELL.md`): TCP pose as x, y, z and a rotation vector.
+/// UR5 forward kinematics (standard DH, `docs/robot.md`): TCP pose as x, y, z and a rotation vector.
 pub fn ur5_tcp_pose(q: &[f64; 6]) -> [f64; 6] {
     const D: [f64; 6] = [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823];
     const A: [f64; 6] = [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0];

@@ -448,10 +448,10 @@ mod tests {
 
     #[test]
     fn client_packets_are_byte_exact() {
-        // CELL.md: protocol v2 request.
+        // docs/cell.md, 'Protocol facts': protocol v2 request.
         client_exact(ClientPacket::RequestProtocolVersion(2), V2, &[0x00, 0x05, 0x56, 0x00, 0x02]);
         client_exact(ClientPacket::GetUrControlVersion, V2, &[0x00, 0x03, 0x76]);
-        // CELL.md: setup outputs at 500 Hz for actual_q,actual_qd.
+        // docs/cell.md: setup outputs at 500 Hz for actual_q,actual_qd.
         let expected = [
             &[0x00, 0x1d][..],                                 // size 29
             &[0x4f],                                           // 'O'
@@ -510,7 +510,7 @@ mod tests {
         ];
         let v = ControllerVersion { major: 3, minor: 15, bugfix: 8, build: 106339 };
         server_exact(ServerPacket::UrControlVersion(v), V2, &expected);
-        // CELL.md: the reply to the 500 Hz actual_q,actual_qd request.
+        // docs/cell.md: the reply to the 500 Hz actual_q,actual_qd request.
         let expected = [
             &[0x00, 0x15][..],    // size 21
             &[0x4f],              // 'O'
