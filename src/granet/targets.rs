@@ -7,7 +7,7 @@
 //! best view and, per scene angle, at the nearest object angle.
 //!
 //! Only the best view's grid is kept because training feeds the crop the labelled best view
-//! (GRANET.md, teacher forcing): the operation head is never asked about another view
+//! (docs/granet.md, "Training": teacher forcing): the operation head is never asked about another view
 //! during training, so its targets are `depths x angles` per grasp point, not the whole
 //! `views x angles x depths` grid.
 

@@ -1,4 +1,4 @@
-//! Labels per point of a captured cloud, the targets GraNet trains on (GRANET.md "Labels"):
+//! Labels per point of a captured cloud, the targets GraNet trains on (docs/grasps.md, "What the labels mean"):
 //! objectness, the nearest visible annotated grasp point of the same object, GraNet's value
 //! and its degree-of-value class, and per-view scores.
 //!
