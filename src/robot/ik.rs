@@ -5,7 +5,7 @@
 //! # Frames and units
 //! Radians and metres. `forward` maps joint angles to the pose of the DH flange frame in the
 //! DH base frame. These are the URDF's `base` and `tool0` frames (the controller's base and
-//! flange; `tests/kinematics.rs` checks it against the shipped URDF), the frames of the cell.
+//! flange; `tests/it/robot/kinematics.rs` checks it against the shipped URDF), the frames of the cell.
 
 use std::f64::consts::{PI, TAU};
 

@@ -7,12 +7,12 @@
 
 use std::net::SocketAddr;
 use std::process::{Command, Stdio};
-use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use binpick::hw::rtde::emulator::ur5_tcp_pose;
 use binpick::hw::rtde::{Emulator, EmulatorConfig, RTDE_PORT};
-use tokio::sync::oneshot;
+
+use crate::support::OnRuntimeThread;
 
 /// Reads one state through ur_rtde and prints it as JSON.
 const SCRIPT: &str = r#"
@@ -51,35 +51,6 @@ fn missing_client(python: &str) -> Option<String> {
             String::from_utf8_lossy(&o.stderr).trim().lines().last().unwrap_or("")
         )),
         Err(e) => Some(format!("cannot run {python}: {e}")),
-    }
-}
-
-/// The emulator on its own runtime thread, so the test thread can wait for the client process.
-struct Controller {
-    emu: Option<Emulator>,
-    stop: Option<oneshot::Sender<()>>,
-    thread: Option<JoinHandle<()>>,
-}
-
-impl Controller {
-    fn start(config: EmulatorConfig, addr: SocketAddr) -> std::io::Result<Controller> {
-        let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build()?;
-        let emu = runtime.block_on(Emulator::start_at(config, addr))?;
-        let (stop, stopped) = oneshot::channel::<()>();
-        let thread = std::thread::spawn(move || {
-            runtime.block_on(async {
-                let _ = stopped.await;
-            })
-        });
-        Ok(Controller { emu: Some(emu), stop: Some(stop), thread: Some(thread) })
-    }
-}
-
-impl Drop for Controller {
-    fn drop(&mut self) {
-        drop(self.emu.take());
-        let _ = self.stop.take().map(|s| s.send(()));
-        let _ = self.thread.take().map(JoinHandle::join);
     }
 }
 
@@ -122,9 +93,10 @@ fn check_against(config: EmulatorConfig, python: &str, protective_stop: bool) ->
     let q0 = [0.1, -1.2, 1.3, -1.4, 1.5, 0.6];
     let config = EmulatorConfig { initial_q: q0, ..config };
     let addr = SocketAddr::from(([127, 0, 0, 1], RTDE_PORT));
-    let controller = Controller::start(config, addr)
+    // On its own runtime thread, so the test thread can wait for the client process.
+    let controller = OnRuntimeThread::try_start(Emulator::start_at(config, addr))
         .map_err(|e| format!("cannot listen on {addr} (ur_rtde connects only there): {e}"))?;
-    let emu = controller.emu.as_ref().unwrap();
+    let emu = controller.get();
     if protective_stop {
         emu.inject_protective_stop();
     }

@@ -1,4 +1,4 @@
-//! Helpers shared by the integration tests of the real-cell adapters.
+//! Records the joints an emulated controller reports, for tests of motion on the real-cell adapters.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};

@@ -6,14 +6,12 @@
 //! line on disk; the safety wrapper refuses an out-of-workspace or too fast trajectory before
 //! anything moves; a bad config is a clear error. Tests for a real robot are `#[ignore]`d.
 
-mod common;
-
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use crate::support::{OnRuntimeThread, Recorder};
 use binpick::assets::ObjectLibrary;
 use binpick::cell::safety::{SafeArm, SafetyConfig, SafetyLimits, WorkspaceBox};
 use binpick::cell::trial_log::read_lines;
@@ -30,68 +28,38 @@ use binpick::robot::model::RobotModel;
 use binpick::robot::timing::{JointLimits, time_path};
 use binpick::scene::SceneSet;
 use binpick::sim::SimScanner;
-use common::Recorder;
-use tokio::sync::oneshot;
 
 /// Generous: the test machine is loaded and none of these tests is about timing.
 const PATIENCE: Duration = Duration::from_secs(60);
 
 /// The three emulators on one runtime thread, so the blocking adapters run on the test thread.
-struct Controller {
-    emu: Option<Arc<Emulator>>,
-    dashboard: Option<DashboardEmulator>,
-    robotiq: Option<RobotiqEmulator>,
-    stop: Option<oneshot::Sender<()>>,
-    thread: Option<JoinHandle<()>>,
-}
+struct Controller(OnRuntimeThread<(Arc<Emulator>, DashboardEmulator, RobotiqEmulator)>);
 
 impl Controller {
     fn start(config: EmulatorConfig) -> Controller {
-        let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
-        let (emu, dashboard, robotiq) = runtime.block_on(async {
+        Controller(OnRuntimeThread::start(async {
             let emu = Emulator::start(config).await.unwrap();
             let dashboard = DashboardEmulator::start(emu.controller(), &[]).await.unwrap();
             // Something 2/3 into the stroke: the gripper closes on it (OBJ 2).
             let gripper = RobotiqEmulatorConfig { object_at: Some(150), ..RobotiqEmulatorConfig::default() };
-            (emu, dashboard, RobotiqEmulator::start(gripper).await.unwrap())
-        });
-        let (stop, stopped) = oneshot::channel::<()>();
-        let thread = std::thread::spawn(move || {
-            runtime.block_on(async {
-                let _ = stopped.await;
-            })
-        });
-        Controller {
-            emu: Some(Arc::new(emu)),
-            dashboard: Some(dashboard),
-            robotiq: Some(robotiq),
-            stop: Some(stop),
-            thread: Some(thread),
-        }
+            (Arc::new(emu), dashboard, RobotiqEmulator::start(gripper).await.unwrap())
+        }))
     }
 
     fn emu(&self) -> &Emulator {
-        self.emu.as_ref().unwrap()
+        &self.0.get().0
     }
 
     fn shared(&self) -> Arc<Emulator> {
-        self.emu.clone().unwrap()
+        self.0.get().0.clone()
     }
 
     fn dashboard(&self) -> &DashboardEmulator {
-        self.dashboard.as_ref().unwrap()
+        &self.0.get().1
     }
 
     fn robotiq(&self) -> &RobotiqEmulator {
-        self.robotiq.as_ref().unwrap()
-    }
-}
-
-impl Drop for Controller {
-    fn drop(&mut self) {
-        drop((self.emu.take(), self.dashboard.take(), self.robotiq.take()));
-        let _ = self.stop.take().map(|s| s.send(()));
-        let _ = self.thread.take().map(JoinHandle::join);
+        &self.0.get().2
     }
 }
 

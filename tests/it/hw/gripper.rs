@@ -3,37 +3,25 @@
 //! that goes away or never answers. The last test needs a real gripper and is ignored.
 
 use std::net::SocketAddr;
-use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use binpick::cell::ports::{Gripper, GripperError, ObjectStatus};
 use binpick::hw::gripper::{RobotiqGripper, RobotiqGripperConfig};
 use binpick::hw::robotiq::{RobotiqEmulator, RobotiqEmulatorConfig};
-use tokio::sync::oneshot;
+
+use crate::support::OnRuntimeThread;
 
 /// An emulated gripper on its own runtime thread, so the blocking adapter can run on the test thread.
-struct Emulated {
-    emu: Option<RobotiqEmulator>,
-    stop: Option<oneshot::Sender<()>>,
-    thread: Option<JoinHandle<()>>,
-}
+struct Emulated(OnRuntimeThread<RobotiqEmulator>);
 
 impl Emulated {
     fn start(object_at: Option<u8>) -> Emulated {
-        let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
         let config = RobotiqEmulatorConfig { object_at, ..Default::default() };
-        let emu = runtime.block_on(RobotiqEmulator::start(config)).unwrap();
-        let (stop, stopped) = oneshot::channel::<()>();
-        let thread = std::thread::spawn(move || {
-            runtime.block_on(async {
-                let _ = stopped.await;
-            })
-        });
-        Emulated { emu: Some(emu), stop: Some(stop), thread: Some(thread) }
+        Emulated(OnRuntimeThread::start(async { RobotiqEmulator::start(config).await.unwrap() }))
     }
 
     fn emu(&self) -> &RobotiqEmulator {
-        self.emu.as_ref().unwrap()
+        self.0.get()
     }
 
     fn addr(&self) -> SocketAddr {
@@ -42,15 +30,7 @@ impl Emulated {
 
     /// The gripper socket goes away (its connections close) while its runtime keeps running.
     fn go_away(&mut self) {
-        drop(self.emu.take());
-    }
-}
-
-impl Drop for Emulated {
-    fn drop(&mut self) {
-        drop(self.emu.take());
-        let _ = self.stop.take().map(|s| s.send(()));
-        let _ = self.thread.take().map(JoinHandle::join);
+        self.0.go_away();
     }
 }
 

@@ -3,12 +3,11 @@
 //! path and ends at the span's end; a protective stop and a dropped connection mid-trajectory are reported and the
 //! arm stops; bad trajectories are refused before anything moves; the program's watchdog stops an abandoned stream.
 
-mod common;
-
 use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use crate::support::{OnRuntimeThread, Recorder};
 use binpick::cell::doubles::RecordingGripper;
 use binpick::cell::{Arm, ArmError, GripperState, ObjectStatus, execute_pick};
 use binpick::config::{CellConfig, load_cell};
@@ -17,20 +16,14 @@ use binpick::hw::rtde::{ClientConfig, Emulator, EmulatorConfig, RtdeClient, Safe
 use binpick::hw::urscript::{PROGRAM_MARKER, ProgramParams, Status};
 use binpick::robot::plan::{PickPlan, PickPlanner};
 use binpick::robot::timing::{JointLimits, TimedTrajectory, time_path};
-use common::Recorder;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use tokio::io::AsyncWriteExt;
-use tokio::sync::oneshot;
 
 /// Generous: the test machine is loaded and none of these tests is about timing.
 const PATIENCE: Duration = Duration::from_secs(10);
 
 /// An emulator on its own runtime thread, so the blocking `UrArm` can run on the test thread.
-struct Controller {
-    emu: Option<Arc<Emulator>>,
-    stop: Option<oneshot::Sender<()>>,
-    thread: Option<JoinHandle<()>>,
-}
+struct Controller(OnRuntimeThread<Arc<Emulator>>);
 
 impl Controller {
     fn start(initial_q: [f64; 6]) -> Controller {
@@ -38,32 +31,16 @@ impl Controller {
     }
 
     fn with(config: EmulatorConfig) -> Controller {
-        let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
-        let emu = runtime.block_on(Emulator::start(config)).unwrap();
-        let (stop, stopped) = oneshot::channel::<()>();
-        let thread = std::thread::spawn(move || {
-            runtime.block_on(async {
-                let _ = stopped.await;
-            })
-        });
-        Controller { emu: Some(Arc::new(emu)), stop: Some(stop), thread: Some(thread) }
+        Controller(OnRuntimeThread::start(async { Arc::new(Emulator::start(config).await.unwrap()) }))
     }
 
     fn emu(&self) -> &Emulator {
-        self.emu.as_ref().unwrap()
+        self.0.get()
     }
 
     /// For helper threads; the emulator stops when the last handle goes.
     fn shared(&self) -> Arc<Emulator> {
-        self.emu.clone().unwrap()
-    }
-}
-
-impl Drop for Controller {
-    fn drop(&mut self) {
-        drop(self.emu.take());
-        let _ = self.stop.take().map(|s| s.send(()));
-        let _ = self.thread.take().map(JoinHandle::join);
+        self.0.get().clone()
     }
 }
 

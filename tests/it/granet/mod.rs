@@ -1,0 +1,8 @@
+//! GraNet: graph machinery, modules, the network, its dataset and training, the shipped model.
+
+mod dataset;
+mod graph;
+mod modules;
+mod network;
+mod shipped_model;
+mod train;

@@ -1,0 +1,15 @@
+//! binpick's integration tests, one binary: a module per part of `src/` (`robot::plan` tests
+//! `src/robot/plan.rs`), `support` for what several of them share. Run one part with
+//! `cargo test --release --test it hw::` (or any test-name filter).
+
+mod support;
+
+mod assets;
+mod cli;
+mod granet;
+mod grasp;
+mod hw;
+mod robot;
+mod scene;
+mod shipped_files;
+mod sim;
