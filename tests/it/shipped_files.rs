@@ -1,9 +1,13 @@
-//! Every shipped YAML file loads and validates, and the shipped scene sets generate.
+//! Every shipped YAML file loads and validates with the loader for its kind, and the shipped
+//! scene sets generate.
 
 use std::path::{Path, PathBuf};
 
 use binpick::assets::ObjectLibrary;
 use binpick::config::{self, CellConfig};
+use binpick::granet::config::GraNetConfig;
+use binpick::hw::real_cell::RealCell;
+use binpick::robot::gripper_model::GripperGeometry;
 use binpick::scene::SceneSet;
 
 fn yaml_files(dir: &str) -> Vec<PathBuf> {
@@ -17,14 +21,53 @@ fn yaml_files(dir: &str) -> Vec<PathBuf> {
     files
 }
 
-#[test]
-fn every_shipped_cell_config_loads() {
-    let configs: Vec<PathBuf> = yaml_files("config").into_iter().filter(|p| p.ends_with("sim.yaml")).collect();
-    assert!(!configs.is_empty());
-    for path in configs {
-        let cell: CellConfig = config::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        assert!(cell.objects.join("index.yaml").is_file(), "{}: object library missing", path.display());
+/// Every `.yaml` under `dir` (relative to the repository), at any depth, sorted.
+fn yaml_files_below(dir: &str) -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|x| x == "yaml") {
+                out.push(path);
+            }
+        }
     }
+    let mut files = Vec::new();
+    walk(&Path::new(env!("CARGO_MANIFEST_DIR")).join(dir), &mut files);
+    files.sort();
+    files
+}
+
+#[test]
+fn every_shipped_yaml_file_loads_with_the_loader_for_its_kind() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut loaded = 0;
+    for dir in ["config", "scenes", "robots"] {
+        for path in yaml_files_below(dir) {
+            let name = path.strip_prefix(root).unwrap().to_string_lossy().into_owned();
+            let result = match name.as_str() {
+                "config/sim.yaml" => config::load::<CellConfig>(&path)
+                    .map(|cell| assert!(cell.objects.join("index.yaml").is_file(), "{name}: object library missing"))
+                    .map_err(|e| e.to_string()),
+                "config/ur5_cell.yaml" => RealCell::load(&path).map(drop).map_err(|e| e.to_string()),
+                "config/granet.yaml" => config::load::<GraNetConfig>(&path).map(drop).map_err(|e| e.to_string()),
+                "robots/robotiq_2f85/gripper.yaml" => {
+                    config::load::<GripperGeometry>(&path).map(drop).map_err(|e| e.to_string())
+                }
+                "scenes/objects/index.yaml" => {
+                    ObjectLibrary::load(path.parent().unwrap()).map(drop).map_err(|e| e.to_string())
+                }
+                n if n.starts_with("scenes/") && path.parent() == Some(&root.join("scenes")) => {
+                    SceneSet::load(&path).map(drop).map_err(|e| e.to_string())
+                }
+                _ => panic!("{name}: a shipped YAML file no test loads; name its loader here"),
+            };
+            result.unwrap_or_else(|e| panic!("{name}: {e}"));
+            loaded += 1;
+        }
+    }
+    assert!(loaded >= 10, "three configs, the gripper, the object index and five scene sets: {loaded}");
 }
 
 #[test]
