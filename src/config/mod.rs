@@ -2,6 +2,7 @@
 //! relative paths resolved against the file, `validate()` before use) and the cell config.
 
 mod cell;
+mod data_root;
 mod grasping;
 mod trials;
 
@@ -9,6 +10,7 @@ pub use cell::{
     BinConfig, CellConfig, ContactModel, DropZoneConfig, GripperConfig, Obstacle, PhysicsConfig, ScannerConfig,
     SeedConfig, TableConfig,
 };
+pub use data_root::{DATA_ENV, DataOrigin, DataRoot, check_data_root, data_root, project_file, set_data_root};
 pub use grasping::{AnnotationConfig, EvaluationGripper, FilterConfig, FilterGripper, GraspingConfig};
 pub use trials::TrialsConfig;
 
@@ -27,6 +29,11 @@ pub enum ConfigError {
     Parse { path: PathBuf, message: String },
     #[error("{path}: {field} = {value}: {reason}")]
     Invalid { path: PathBuf, field: String, value: String, reason: String },
+    #[error(
+        "{path} ({origin}) does not hold binpick's data (config/, robots/, scenes/, models/): \
+         pass --data DIR or set BINPICK_DATA to a checkout of the repository"
+    )]
+    DataRoot { path: PathBuf, origin: DataOrigin },
 }
 
 /// A value check that failed: which field, its value, and why it is wrong.
@@ -75,13 +82,6 @@ pub fn parse<T: ConfigFile>(text: &str, origin: &Path, base: &Path) -> Result<T,
         reason,
     })?;
     Ok(value)
-}
-
-/// A shipped file or folder (`config/...`, `scenes/...`) for defaults: in the source checkout
-/// the binary was built from when that still exists, else relative to the working directory.
-pub fn project_file(relative: &str) -> PathBuf {
-    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
-    if built.exists() { built } else { PathBuf::from(relative) }
 }
 
 /// Folder that relative paths of the embedded cell config resolve against.
