@@ -1,0 +1,151 @@
+//! Test controls: what tests read and inject (registers, stops, stalls, disconnects); the dashboard's handle.
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+
+use super::controller::SAFETY_BIT_NORMAL;
+use super::{Emulator, EmulatorConfig, Shared, lock};
+use crate::hw::rtde::state::{RobotMode, RuntimeState, SAFETY_BIT_PROTECTIVE_STOP, SafetyMode};
+use crate::hw::urscript::{REG_STATUS, Status};
+
+impl Emulator {
+    pub fn addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// The emulated secondary interface (TCP 30002 on a real controller): URScript text in, nothing out.
+    pub fn secondary_addr(&self) -> SocketAddr {
+        self.secondary_addr
+    }
+
+    /// The last script received on the secondary interface.
+    pub fn uploaded_script(&self) -> Option<String> {
+        lock(&self.shared.scripts).last.clone()
+    }
+
+    /// Why the last script did not start, if it did not.
+    pub fn script_error(&self) -> Option<String> {
+        lock(&self.shared.scripts).error.clone()
+    }
+
+    /// The control program's status register, while the program runs.
+    pub fn program_status(&self) -> Option<Status> {
+        let c = self.shared.lock();
+        c.program.as_ref().map(|_| Status::from_code(c.output_int[REG_STATUS]).unwrap_or(Status::NotRunning))
+    }
+
+    /// Current joint speeds (rad/s).
+    pub fn joint_speeds(&self) -> [f64; 6] {
+        self.shared.lock().qd
+    }
+
+    pub fn output_int_register(&self, n: usize) -> Option<i32> {
+        self.shared.lock().output_int.get(n).copied()
+    }
+
+    pub fn config(&self) -> &EmulatorConfig {
+        &self.shared.config
+    }
+
+    /// Current joint positions.
+    pub fn joints(&self) -> [f64; 6] {
+        self.shared.lock().q
+    }
+
+    /// Controller time (s), advanced one cycle at a time.
+    pub fn time(&self) -> f64 {
+        self.shared.lock().time
+    }
+
+    pub fn input_double_register(&self, n: usize) -> Option<f64> {
+        self.shared.lock().input_double.get(n).copied()
+    }
+
+    pub fn input_int_register(&self, n: usize) -> Option<i32> {
+        self.shared.lock().input_int.get(n).copied()
+    }
+
+    /// What the control program would report; `false` for an index >= 48.
+    pub fn set_output_int_register(&self, n: usize, value: i32) -> bool {
+        self.shared.lock().output_int.get_mut(n).map(|r| *r = value).is_some()
+    }
+
+    pub fn set_output_double_register(&self, n: usize, value: f64) -> bool {
+        self.shared.lock().output_double.get_mut(n).map(|r| *r = value).is_some()
+    }
+
+    /// A protective stop: safety mode 3, status bit 2, the program pauses and the joints stop.
+    pub fn inject_protective_stop(&self) {
+        let mut c = self.shared.lock();
+        c.safety_mode = SafetyMode::ProtectiveStop;
+        c.safety_status_bits = (c.safety_status_bits & !SAFETY_BIT_NORMAL) | SAFETY_BIT_PROTECTIVE_STOP;
+        c.runtime_state = RuntimeState::Paused;
+        c.qd = [0.0; 6];
+    }
+
+    /// What "unlock protective stop" does: normal safety mode; the program stays paused until played.
+    pub fn clear_protective_stop(&self) {
+        self.controller().unlock_protective_stop();
+    }
+
+    /// Resumes the (emulated) program after a pause.
+    pub fn play(&self) {
+        self.shared.lock().runtime_state = RuntimeState::Playing;
+    }
+
+    /// Closes every open client connection (a controller reboot or a pulled cable noticed by TCP).
+    pub fn disconnect_all(&self) {
+        self.shared.disconnect.send_modify(|n| *n += 1);
+    }
+
+    /// Stops (or resumes) data packages while keeping sockets open: a link that dies silently.
+    pub fn set_stalled(&self, stalled: bool) {
+        self.shared.stalled.store(stalled, Ordering::SeqCst);
+    }
+
+    /// Connections open now.
+    pub fn connections(&self) -> u64 {
+        self.shared.connections.load(Ordering::SeqCst)
+    }
+}
+
+/// The controller modes another emulated interface (the dashboard server) reads and drives.
+#[derive(Clone)]
+pub struct ControllerHandle(Arc<Shared>);
+
+impl ControllerHandle {
+    pub fn robot_mode(&self) -> RobotMode {
+        self.0.lock().robot_mode
+    }
+
+    pub fn set_robot_mode(&self, mode: RobotMode) {
+        self.0.lock().robot_mode = mode;
+    }
+
+    pub fn safety_mode(&self) -> SafetyMode {
+        self.0.lock().safety_mode
+    }
+
+    pub fn runtime_state(&self) -> RuntimeState {
+        self.0.lock().runtime_state
+    }
+
+    pub fn set_runtime_state(&self, state: RuntimeState) {
+        self.0.lock().runtime_state = state;
+    }
+
+    /// Leaves a protective stop (the program stays paused).
+    pub fn unlock_protective_stop(&self) {
+        let mut c = self.0.lock();
+        c.safety_mode = SafetyMode::Normal;
+        c.safety_status_bits = SAFETY_BIT_NORMAL;
+    }
+}
+
+impl Emulator {
+    /// A handle on the controller state for the dashboard emulator.
+    pub fn controller(&self) -> ControllerHandle {
+        ControllerHandle(self.shared.clone())
+    }
+}
