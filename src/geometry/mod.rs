@@ -2,6 +2,7 @@
 
 pub mod camera;
 pub mod cloud;
+pub mod convert;
 pub mod knn;
 pub mod mesh;
 pub mod normals;

@@ -1,7 +1,7 @@
 //! The collision filter between prediction and planning: graspnet-baseline's model-free
 //! detector (cloud points counted inside the gripper's volumes, in voxels) plus the
 //! gripper's boxes against the bin and table as parry shapes. parry's glam types stay in
-//! this module (poses cross over by `robot::collision::to_parry`).
+//! this module (poses cross over by `geometry::convert`).
 //!
 //! A grasp collides with the cloud when the voxelised points inside its fingers, palm and
 //! approach corridor exceed `threshold` times the volume of those boxes counted in voxels
@@ -23,8 +23,8 @@ use super::Grasp;
 use super::gripper::{GraspBox, GripperBoxes, JawGripper, Part};
 use crate::config::{CellConfig, ConfigError, FilterConfig, FilterGripper, Obstacle};
 use crate::geometry::PointCloud;
+use crate::geometry::convert::pose_to_rapier;
 use crate::geometry::sampling::voxel_down_sample;
-use crate::robot::collision::to_parry;
 use crate::robot::gripper_model::GripperGeometry;
 
 /// Grid cells hold this many voxels along each side.
@@ -120,7 +120,7 @@ impl CollisionFilter {
                 .into_iter()
                 .map(|(obstacle, half, pose)| ObstacleShape {
                     obstacle,
-                    pose: to_parry(&pose),
+                    pose: pose_to_rapier(&pose),
                     shape: Cuboid::new(Vector::new(half.x as f32, half.y as f32, half.z as f32)),
                     to_local: pose.inverse(),
                     half,
@@ -231,7 +231,7 @@ impl CollisionFilter {
                 return false;
             }
             let (parry_pose, shape) = parry_box.get_or_insert_with(|| {
-                (to_parry(&box_pose), Cuboid::new(Vector::new(half.x as f32, half.y as f32, half.z as f32)))
+                (pose_to_rapier(&box_pose), Cuboid::new(Vector::new(half.x as f32, half.y as f32, half.z as f32)))
             });
             intersection_test(parry_pose, shape, &o.pose, &o.shape).map_or(true, |hit| hit.intersecting)
         })

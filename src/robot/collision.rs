@@ -1,13 +1,13 @@
 //! Collision checking of the UR5 with its gripper against the static cell (table, bin slabs,
 //! scanner housing): configurations and joint-space segments. parry's glam types stay inside
-//! this module (see `to_parry`); the API is nalgebra.
+//! this module (poses cross over by `geometry::convert`); the API is nalgebra.
 //!
 //! Each link's convex pieces and the gripper's boxes are parry convex polyhedra. A broad phase
 //! (each piece's bounding sphere against each obstacle box) gives a lower bound on the
 //! clearance and sends only near pairs to parry's exact GJK distance. Self-collision is not checked.
 
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
-use rapier3d::math::{Pose, Rotation, Vector};
+use rapier3d::math::{Pose, Vector};
 use rapier3d::parry::query::details::distance_support_map_support_map;
 use rapier3d::parry::shape::{ConvexPolyhedron, Cuboid};
 
@@ -15,6 +15,7 @@ use super::gripper_model::{GripperBox, GripperGeometry};
 use super::model::{DOF, FLANGE_LINK, RobotModel};
 pub use crate::config::Obstacle;
 use crate::config::{CellConfig, ConfigError};
+use crate::geometry::convert::pose_to_rapier;
 use crate::geometry::shapes::box_corners;
 
 /// Links that stand on the table by construction: their contact with it is not a collision.
@@ -204,7 +205,7 @@ impl ArmCollision {
                     clearance = clearance.min(gap);
                     continue;
                 }
-                let piece_pose = *parry_pose.get_or_insert_with(|| to_parry(pose));
+                let piece_pose = *parry_pose.get_or_insert_with(|| pose_to_rapier(pose));
                 let pos12 = piece_pose.inv_mul(&obstacle.parry_pose);
                 // GJK distance, 0 when the shapes overlap; less the f32 rounding of the poses.
                 let distance = distance_support_map_support_map(&pos12, &piece.shape, &obstacle.shape) as f64;
@@ -304,7 +305,7 @@ impl Piece {
 impl ObstacleBox {
     fn new(obstacle: Obstacle, half: Vector3<f64>, pose: Isometry3<f64>) -> Self {
         let shape = Cuboid::new(Vector::new(half.x as f32, half.y as f32, half.z as f32));
-        Self { obstacle, inverse: pose.inverse(), half, parry_pose: to_parry(&pose), shape }
+        Self { obstacle, inverse: pose.inverse(), half, parry_pose: pose_to_rapier(&pose), shape }
     }
 
     /// Distance from a base-frame point to the box (0 inside).
@@ -375,15 +376,6 @@ fn set_reach(model: &RobotModel, pieces: &mut [Piece]) -> Result<(), CollisionEr
         }
     }
     Ok(())
-}
-
-/// nalgebra pose to parry's glam pose (f32).
-pub(crate) fn to_parry(pose: &Isometry3<f64>) -> Pose {
-    let (t, q) = (pose.translation.vector, pose.rotation.quaternion());
-    Pose::from_parts(
-        Vector::new(t.x as f32, t.y as f32, t.z as f32),
-        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
-    )
 }
 
 #[cfg(test)]

@@ -6,10 +6,10 @@ use std::collections::BTreeSet;
 
 use rapier3d::prelude::*;
 
-use super::convert::{point_to_rapier, pose_to_rapier};
 use super::gripper::SimGripper;
 use super::trace::PickTrace;
 use super::world::{CellWorld, SimError};
+use crate::geometry::convert::{point_to_rapier, pose_to_rapier};
 use crate::robot::model::RobotModel;
 use crate::robot::timing::TimedTrajectory;
 

@@ -3,7 +3,6 @@
 
 pub mod arm;
 pub mod campaign;
-mod convert;
 mod frustum_grid;
 pub mod gripper;
 pub mod referee;

@@ -4,10 +4,10 @@
 use nalgebra::{Isometry3, Point3};
 use rapier3d::prelude::*;
 
-use super::convert::{point_to_rapier, pose_from_rapier, pose_to_rapier, vector_from_rapier};
 use crate::assets::ObjectModel;
 use crate::config::{CellConfig, PhysicsConfig};
 use crate::geometry::BACKGROUND;
+use crate::geometry::convert::{point_to_rapier, pose_from_rapier, pose_to_rapier, vector_from_rapier};
 
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {

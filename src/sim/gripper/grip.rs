@@ -19,7 +19,7 @@ use rapier3d::prelude::*;
 
 use super::GripperSpec;
 use super::patch::{FaceSample, GripCapacity, PadRubber, Patch, advance, patch};
-use crate::sim::convert::{pose_from_rapier, pose_to_rapier};
+use crate::geometry::convert::{pose_from_rapier, pose_to_rapier};
 use crate::sim::world::CellWorld;
 
 /// Slip (m) and turn (rad) after which the patches are found again at the object's new pose.

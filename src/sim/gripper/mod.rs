@@ -25,10 +25,10 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 
 use self::grip::{Grip, GripTrace};
-use super::convert::{pose_to_rapier, vector_from_rapier};
 use super::world::{CellWorld, PAD_GROUP};
 use crate::cell::{GripperState, ObjectStatus};
 use crate::config::{CellConfig, ConfigError, ContactModel};
+use crate::geometry::convert::{pose_to_rapier, vector_from_rapier};
 use crate::robot::gripper_model::{GripperBox, GripperGeometry};
 
 /// Geometry and drive of the gripper.

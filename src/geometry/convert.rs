@@ -1,8 +1,9 @@
-//! The one boundary between the library's nalgebra types and rapier's glam types.
+//! The one boundary between the library's nalgebra types and rapier's (and parry's) glam types.
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::math::{Pose, Rotation, Vector};
 
+/// A nalgebra pose as rapier's f32 pose.
 pub fn pose_to_rapier(iso: &Isometry3<f64>) -> Pose {
     let t = iso.translation.vector;
     let q = iso.rotation.quaternion();
@@ -12,6 +13,7 @@ pub fn pose_to_rapier(iso: &Isometry3<f64>) -> Pose {
     )
 }
 
+/// A rapier pose as a nalgebra f64 pose.
 pub fn pose_from_rapier(pose: &Pose) -> Isometry3<f64> {
     let t = pose.translation;
     let q = pose.rotation;
@@ -22,10 +24,12 @@ pub fn pose_from_rapier(pose: &Pose) -> Isometry3<f64> {
     )
 }
 
+/// A nalgebra point as a rapier vector.
 pub fn point_to_rapier(p: &Point3<f32>) -> Vector {
     Vector::new(p.x, p.y, p.z)
 }
 
+/// A rapier vector as a nalgebra f64 vector.
 pub fn vector_from_rapier(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x as f64, v.y as f64, v.z as f64)
 }
