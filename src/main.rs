@@ -258,7 +258,7 @@ fn scan(pick: &ScenePick, saved: Option<&Path>, out: &Path) -> Result<()> {
     let picture_path = cloud_path.with_extension("png");
     std::fs::write(&scene_path, yaml_serde::to_string(&scene.state)?)
         .with_context(|| format!("writing {}", scene_path.display()))?;
-    binpick::geometry::ply::write_cloud(&cloud_path, &cloud)?;
+    binpick::render::write_cloud(&cloud_path, &cloud)?;
     render_cloud_png(&picture_path, &cloud, ColourBy::Auto, [1600, 700])?;
     let labels = cloud.labels.as_deref().unwrap_or_default();
     println!(

@@ -34,6 +34,12 @@ pub enum ColourBy {
     Height,
 }
 
+/// Writes a cloud as binary PLY (`geometry::ply::write_cloud`) with colours for viewers: by
+/// label, or by height without labels.
+pub fn write_cloud(path: &Path, cloud: &PointCloud) -> Result<(), crate::geometry::ply::PlyError> {
+    crate::geometry::ply::write_cloud(path, cloud, &point_colours(cloud, ColourBy::Auto))
+}
+
 /// Background grey, then one well-separated hue per object label.
 pub fn label_colour(label: u32) -> [u8; 3] {
     if label == BACKGROUND {

@@ -119,7 +119,7 @@ fn write_scan(dir: &Path) -> PathBuf {
         normals.iter_mut().for_each(|n| *n = to_scanner.rotation * *n);
     }
     let path = dir.join("scan.ply");
-    binpick::geometry::ply::write_cloud(&path, &cloud).unwrap();
+    binpick::render::write_cloud(&path, &cloud).unwrap();
     path
 }
 

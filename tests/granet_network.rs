@@ -344,7 +344,7 @@ fn the_predictor_decodes_grasps_on_the_cloud_and_predict_runs_it() {
         (out.status.success(), String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr))
     };
     let ply = dir.path().join("pile.ply");
-    binpick::geometry::ply::write_cloud(&ply, &cloud).unwrap();
+    binpick::render::write_cloud(&ply, &cloud).unwrap();
     let out = dir.path().join("g.json");
     let (ply, out, model) = (ply.to_str().unwrap(), out.to_str().unwrap(), model_dir.to_str().unwrap());
     let (ok, text) = binpick(&["predict", ply, "--predictor", "granet", "--model", model, "--out", out, "--no-filter"]);

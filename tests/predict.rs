@@ -283,7 +283,7 @@ fn predict_writes_grasps_and_a_picture_and_names_bad_input() {
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
     let mut cloud = box_cloud();
     cloud.normals = None;
-    binpick::geometry::ply::write_cloud(dir.path().join("box.ply").as_path(), &cloud).unwrap();
+    binpick::render::write_cloud(dir.path().join("box.ply").as_path(), &cloud).unwrap();
     let (ok, out, err) = binpick(&["predict", &path("box.ply"), "--out", &path("out/g.json"), "--top", "5"]);
     assert!(ok, "{out}{err}");
     assert!(out.contains("kept") && out.contains("g.png"), "{out}");
@@ -301,7 +301,7 @@ fn predict_writes_grasps_and_a_picture_and_names_bad_input() {
     let (ok, _, err) = binpick(&["predict", &path("missing.ply")]);
     assert!(!ok && err.contains("missing.ply") && !err.contains("panicked"), "{err}");
     let far = PointCloud::from_points(vec![Point3::new(5.0, 5.0, 5.0); 10]);
-    binpick::geometry::ply::write_cloud(dir.path().join("far.ply").as_path(), &far).unwrap();
+    binpick::render::write_cloud(dir.path().join("far.ply").as_path(), &far).unwrap();
     let (ok, _, err) = binpick(&["predict", &path("far.ply")]);
     assert!(!ok && err.contains("far.ply") && err.contains("--no-crop"), "{err}");
     let (ok, _, err) = binpick(&["predict", &path("far.ply"), "--no-crop", "--no-filter"]);

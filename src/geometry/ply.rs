@@ -383,10 +383,16 @@ pub fn read_mesh(path: &Path) -> Result<(TriMesh, Option<Vec<u16>>), PlyError> {
 }
 
 /// Writes a cloud as binary PLY: `x y z`, `nx ny nz` and `label` where the cloud has them,
-/// and `red green blue` coloured by label (or by height without labels) for viewers.
-pub fn write_cloud(path: &Path, cloud: &PointCloud) -> Result<(), PlyError> {
-    let colours = crate::render::point_colours(cloud, crate::render::ColourBy::Auto);
-    write_vertices(path, cloud, cloud.labels.as_deref(), Some(&colours))
+/// and `red green blue` from `colours`, one per point, for viewers (the caller picks them:
+/// `render::write_cloud` colours by label, or by height without labels).
+pub fn write_cloud(path: &Path, cloud: &PointCloud, colours: &[[u8; 3]]) -> Result<(), PlyError> {
+    if colours.len() != cloud.len() {
+        return Err(PlyError::Format {
+            path: path.into(),
+            message: format!("{} colours for {} points", colours.len(), cloud.len()),
+        });
+    }
+    write_vertices(path, cloud, cloud.labels.as_deref(), Some(colours))
 }
 
 /// Writes what a scanner gives of a cloud as binary PLY: `x y z`, and `nx ny nz` where the
@@ -488,7 +494,7 @@ mod tests {
     fn cloud_round_trip_is_exact() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("c.ply");
-        write_cloud(&path, &sample_cloud()).unwrap();
+        write_cloud(&path, &sample_cloud(), &[[1, 2, 3], [4, 5, 6]]).unwrap();
         assert_eq!(read_cloud(&path, Unit::Metres).unwrap(), sample_cloud());
     }
 

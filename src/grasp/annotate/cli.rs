@@ -163,7 +163,7 @@ fn label_scene(
 
     let out = &options.out;
     std::fs::create_dir_all(out).map_err(|error| AnnotateError::Io { path: out.clone(), error })?;
-    crate::geometry::ply::write_cloud(&out.join("cloud.ply"), &cloud)?;
+    crate::render::write_cloud(&out.join("cloud.ply"), &cloud)?;
     write_point_labels(&out.join("labels.csv"), &cloud, &cloud_labels)?;
     let rows = cloud_labels.view_scores.len() / cloud_labels.views.max(1);
     write_npy_f32(&out.join("view_scores.npy"), &cloud_labels.view_scores, [rows, cloud_labels.views])?;
