@@ -13,7 +13,7 @@ use binpick::config::load_cell;
 use binpick::grasp::annotate::{
     LabelParams, SceneLabelOptions, SceneLabels, SceneObject, annotate_object, load_or_annotate,
 };
-use binpick::scene::generate;
+use binpick::sim::settle::generate;
 
 fn annotate(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");

@@ -14,8 +14,8 @@ use binpick::config::load_cell;
 use binpick::geometry::{BACKGROUND, PointCloud};
 use binpick::grasp::Grasp;
 use binpick::grasp::collision::CollisionFilter;
-use binpick::scene::generate;
 use binpick::sim::SimScanner;
+use binpick::sim::settle::generate;
 
 fn filter(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");

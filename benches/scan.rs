@@ -12,7 +12,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use binpick::assets::{ObjectLibrary, Split};
 use binpick::config::load_cell;
 use binpick::geometry::shapes::{ellipsoid, tessellated_cuboid};
-use binpick::scene::generate;
+use binpick::sim::settle::generate;
 use binpick::sim::{ScanObject, SimScanner};
 
 fn scan(c: &mut Criterion) {

@@ -6,7 +6,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 use binpick::assets::{ObjectLibrary, Split};
 use binpick::config::load_cell;
-use binpick::scene::generate;
+use binpick::sim::settle::generate;
 
 fn settle(c: &mut Criterion) {
     let cell = load_cell(None).expect("embedded cell config");

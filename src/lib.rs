@@ -1,5 +1,6 @@
 //! binpick: closed-loop robot bin picking — simulated cell, grasp prediction, UR5 planning.
 
+pub mod app;
 pub mod assets;
 pub mod cell;
 pub mod config;

@@ -7,7 +7,8 @@ use binpick::assets::ObjectLibrary;
 use binpick::config::CellConfig;
 use binpick::geometry::ply::Unit;
 use binpick::render::{ColourBy, render_cloud_png};
-use binpick::scene::{Scene, SceneSet, SceneState};
+use binpick::scene::{SceneSet, SceneState};
+use binpick::sim::Scene;
 use binpick::sim::SimScanner;
 use clap::{Parser, Subcommand};
 
@@ -80,7 +81,7 @@ enum Command {
     Annotate(binpick::grasp::annotate::AnnotateOptions),
     /// GraNet training data: `dataset generate` builds labelled samples from a scene set.
     #[command(subcommand)]
-    Dataset(binpick::granet::dataset_cli::DatasetCommand),
+    Dataset(binpick::app::dataset::DatasetCommand),
     /// Train GraNet on a dataset: checkpoints every epoch (an interrupted run resumes), loss and
     /// AP curves, the model folder `--predictor granet --model` reads.
     Train(binpick::granet::train::TrainOptions),
@@ -180,7 +181,7 @@ impl ScenePick {
             bar.set_message(spec.name.clone());
             let path = dir.join(format!("{}.yaml", spec.name));
             if !path.exists() {
-                let scene = binpick::scene::generate(&cell, &library, spec)?;
+                let scene = binpick::sim::settle::generate(&cell, &library, spec)?;
                 // Written whole: a killed run leaves no half file to skip later.
                 let yaml = yaml_serde::to_string(&scene.state)?;
                 binpick::files::write_bytes(&path, yaml.as_bytes())?;
@@ -197,7 +198,7 @@ impl ScenePick {
             format!("{}: no scene named `{}`", set_path.display(), self.name.as_deref().unwrap_or_default())
         })?;
         spec.seed = self.seed.or(spec.seed);
-        let scene = binpick::scene::generate(&cell, &library, &spec)?;
+        let scene = binpick::sim::settle::generate(&cell, &library, &spec)?;
         tracing::info!(
             scene = %spec.name,
             objects = scene.state.objects.len(),
@@ -409,7 +410,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Assets(AssetsCommand::Import(options)) => print!("{}", binpick::assets::import::run(&options)?),
         Command::Assets(AssetsCommand::Robot(options)) => print!("{}", binpick::robot::description::run(&options)?),
         Command::Annotate(options) => print!("{}", binpick::grasp::annotate::run(&options)?),
-        Command::Dataset(command) => print!("{}", binpick::granet::dataset_cli::run(&command)?),
+        Command::Dataset(command) => print!("{}", binpick::app::dataset::run(&command)?),
         Command::Train(options) => {
             let history = binpick::granet::train::run(&options)?;
             println!("trained {} epochs; model in {}", history.len(), options.out.display());

@@ -110,7 +110,7 @@ fn write_scan(dir: &Path) -> PathBuf {
     let library = ObjectLibrary::load(&cell.objects).unwrap();
     let set = SceneSet::load(&project_file("scenes/paper-novel.yaml")).unwrap();
     let spec = set.find(Some("novel-a"), cell.seeds.scenes).unwrap();
-    let scene = binpick::scene::generate(&cell, &library, &spec).unwrap();
+    let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
     let mut cloud =
         SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
     let to_scanner = cell.scanner.isometry().inverse().cast::<f32>();

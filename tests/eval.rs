@@ -15,7 +15,8 @@ use binpick::grasp::eval::{
     EvalConfig, EvalObject, ObjectEvalModel, SceneModel, bin_points, evaluate_scene, select_top,
 };
 use binpick::grasp::predictor::{PredictError, RecordingPredictor};
-use binpick::scene::{SceneSet, generate};
+use binpick::scene::SceneSet;
+use binpick::sim::settle::generate;
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -7,9 +7,9 @@ use std::process::Command;
 use nalgebra::{Rotation3, Vector3};
 use sha2::{Digest, Sha256};
 
+use binpick::app::dataset::view_cell;
 use binpick::geometry::BACKGROUND;
 use binpick::granet::dataset::{DatasetError, FORMAT_VERSION};
-use binpick::granet::dataset_cli::view_cell;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::{Augmentation, Dataset, GraNetConfig, Sample, augment, read_sample, write_sample};
 use binpick::grasp::views::grasp_views;
@@ -377,7 +377,7 @@ fn generate_writes_labelled_samples_resumes_and_shards() {
         assert!(t.row.iter().zip(&t.objectness).all(|(r, &o)| o || r.is_none()), "{name}: background has no rows");
         let view = index % 2;
         let spec = &specs[index / 2];
-        let scene = binpick::scene::generate(&cell, &library, spec).unwrap();
+        let scene = binpick::sim::settle::generate(&cell, &library, spec).unwrap();
         let moved = view_cell(&cell, 0, scene.state.seed, view).unwrap();
         let seed = scene.capture_seed(&cell, view as u64);
         let cloud = binpick::sim::SimScanner::new(&moved).capture(&scene.scan_objects().unwrap(), seed).unwrap();

@@ -141,7 +141,7 @@ fn upward_imports(src: &Path) -> Vec<String> {
 }
 
 #[test]
-#[ignore = "issue 17: 25 upward imports left"]
+#[ignore = "issue 17: 23 upward imports left"]
 fn no_import_runs_up_the_layers() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let up = upward_imports(&src);
@@ -163,9 +163,10 @@ fn every_top_level_module_has_a_layer() {
 #[test]
 fn the_reader_finds_plain_and_grouped_paths_and_skips_tests() {
     assert_eq!(crate_names("use crate::sim::CellWorld;"), ["sim"]);
-    assert_eq!(crate_names("let x = crate::render::point_colours(c, crate::render::ColourBy::Auto);"), [
-        "render", "render"
-    ]);
+    assert_eq!(
+        crate_names("let x = crate::render::point_colours(c, crate::render::ColourBy::Auto);"),
+        ["render", "render"]
+    );
     assert_eq!(crate_names("use crate::{geometry::Pose, sim::{a, b}, cell};"), ["geometry", "sim", "cell"]);
     assert!(crate_names("use super::x;").is_empty());
     let text = "use crate::a;\n#[cfg(test)]\nmod tests {\n use crate::b;\n}\n";

@@ -163,7 +163,8 @@ fn a_held_object_is_checked_from_the_grasp_to_the_release() {
 fn planned_picks_in_a_generated_scene_keep_every_link_out_of_the_bin_walls() {
     use binpick::assets::ObjectLibrary;
     use binpick::robot::model::RobotModel;
-    use binpick::scene::{SceneSet, generate};
+    use binpick::scene::SceneSet;
+    use binpick::sim::settle::generate;
     let cell = cell();
     let planner = PickPlanner::new(&cell).unwrap();
     let model = RobotModel::from_cell(&cell).unwrap();

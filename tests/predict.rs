@@ -239,7 +239,7 @@ fn top_grasps_on_scanned_scenes_are_antipodal_on_one_object() {
     {
         let set = SceneSet::load(&project_file(set)).unwrap();
         let spec = set.find((!name.is_empty()).then_some(name), cell.seeds.scenes).unwrap();
-        let scene = binpick::scene::generate(&cell, &library, &spec).unwrap();
+        let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
         let mut cloud = scanner.capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
         // The workspace crop of the pick loop: the bin and what sticks out of it.
         let points = cloud.points.clone();
@@ -318,7 +318,7 @@ fn baseline_grasps_carry_objects_in_the_simulated_cell() {
     use binpick::robot::gripper_model::GripperGeometry;
     use binpick::robot::model::RobotModel;
     use binpick::robot::plan::PickPlanner;
-    use binpick::scene::Scene;
+    use binpick::sim::Scene;
     use binpick::sim::gripper::GripperSpec;
     use binpick::sim::rig::SimRig;
 
@@ -334,7 +334,7 @@ fn baseline_grasps_carry_objects_in_the_simulated_cell() {
     for (set, name) in scenes {
         let set = SceneSet::load(&project_file(&format!("scenes/{set}.yaml"))).unwrap();
         let spec = set.find(Some(name), cell.seeds.scenes).unwrap();
-        let scene = binpick::scene::generate(&cell, &library, &spec).unwrap();
+        let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
         let mut cloud =
             SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
         let points = cloud.points.clone();

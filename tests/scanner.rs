@@ -340,10 +340,11 @@ fn the_scanner_port_sees_the_rigs_world_with_each_capture_seeded_like_the_scene(
     use binpick::assets::ObjectLibrary;
     use binpick::cell::Scanner;
     use binpick::robot::model::RobotModel;
-    use binpick::scene::{SceneSet, generate};
+    use binpick::scene::SceneSet;
     use binpick::sim::gripper::GripperSpec;
     use binpick::sim::rig::SimRig;
     use binpick::sim::scanner_port::SimScannerPort;
+    use binpick::sim::settle::generate;
 
     let cell = cell();
     let library = ObjectLibrary::load(&cell.objects).unwrap();

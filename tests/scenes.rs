@@ -3,7 +3,8 @@
 
 use binpick::assets::ObjectLibrary;
 use binpick::config::{self, project_file};
-use binpick::scene::{SceneSet, generate};
+use binpick::scene::SceneSet;
+use binpick::sim::settle::generate;
 
 #[test]
 fn paper_novel_scenes_settle_in_the_bin_and_repeat_exactly() {
@@ -23,7 +24,7 @@ fn paper_novel_scenes_settle_in_the_bin_and_repeat_exactly() {
         }
         let again = generate(&cell, &library, spec).unwrap();
         let poses =
-            |s: &binpick::scene::Scene| s.state.objects.iter().map(|o| (o.id.clone(), o.pose)).collect::<Vec<_>>();
+            |s: &binpick::sim::Scene| s.state.objects.iter().map(|o| (o.id.clone(), o.pose)).collect::<Vec<_>>();
         assert_eq!(poses(&scene), poses(&again), "{}: same seed, different poses", spec.name);
     }
 }

@@ -136,7 +136,8 @@ fn one_attempt_config(dir: &Path) -> PathBuf {
 #[test]
 fn ground_truth_and_the_oracle_run_in_the_loop_on_the_objects_in_the_bin() {
     use binpick::assets::ObjectLibrary;
-    use binpick::scene::{SceneSet, generate};
+    use binpick::scene::SceneSet;
+    use binpick::sim::settle::generate;
     let dir = tempfile::tempdir().unwrap();
     let set = scene_set(
         dir.path(),

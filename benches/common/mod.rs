@@ -8,8 +8,9 @@ use rand_chacha::ChaCha8Rng;
 
 use binpick::assets::{ObjectLibrary, Split};
 use binpick::config::{CellConfig, project_file};
-use binpick::scene::{Layout, SampleRule, SceneSet, SceneSpec, generate};
+use binpick::scene::{Layout, SampleRule, SceneSet, SceneSpec};
 use binpick::sim::SimScanner;
+use binpick::sim::settle::generate;
 
 /// A pile of `count` objects of `split`, seeded.
 pub fn pile(name: &str, split: Split, count: usize, seed: u64) -> SceneSpec {

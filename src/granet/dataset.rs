@@ -1,7 +1,7 @@
 //! GraNet's training dataset on disk: one file per sample (a workspace-cropped capture, its
 //! viewpoint and its [`SceneTargets`]), the folder's `dataset.json`, the scene-wise
 //! train/validation split, seeded epoch orders and augmentation. `binpick dataset generate`
-//! ([`super::dataset_cli`]) writes the folders.
+//! (`app::dataset`) writes the folders.
 //!
 //! # Sample file `<scene>-v<view>.bpds` (little endian)
 //! `b"BPGRDSMP"`, format version (u32), the payload's raw and compressed lengths (u64 each),
@@ -63,22 +63,6 @@ pub enum DatasetError {
     Folder { dir: PathBuf, reason: String },
     #[error("{dir}: holds a different dataset ({what}); resume with the same options or use another --out")]
     Mismatch { dir: PathBuf, what: String },
-    #[error(transparent)]
-    Shard(Box<crate::sim::campaign::CampaignError>),
-    #[error("option {option}: {reason}")]
-    Option { option: &'static str, reason: String },
-    #[error(transparent)]
-    Config(#[from] crate::config::ConfigError),
-    #[error(transparent)]
-    Asset(#[from] crate::assets::AssetError),
-    #[error(transparent)]
-    Scene(#[from] crate::scene::SceneError),
-    #[error(transparent)]
-    Sim(#[from] crate::sim::SimError),
-    #[error(transparent)]
-    Scan(#[from] crate::sim::ScanError),
-    #[error(transparent)]
-    Annotate(#[from] crate::grasp::annotate::AnnotateError),
     #[error("scene `{scene}`, view {view}: {error}")]
     Targets { scene: String, view: usize, error: GranetError },
 }

@@ -5,7 +5,6 @@
 pub mod config;
 pub mod crop;
 pub mod dataset;
-pub mod dataset_cli;
 pub mod decode;
 pub mod error;
 pub mod flops;

@@ -1,7 +1,8 @@
-//! Scene specs (YAML) and their generation: seeded piles and packed layouts in the bin.
+//! Scene specs (YAML) and settled scenes as data: seeded piles and packed layouts in the bin.
+//! Settling them takes the simulator: `sim::settle`.
 
-pub mod generate;
 pub mod spec;
+pub mod state;
 
-pub use generate::{LostObject, PlacedObject, PoseRecord, Scene, SceneError, SceneState, capture_seed, generate};
 pub use spec::{GeneratorSpec, Layout, SampleRule, SceneSet, SceneSpec};
+pub use state::{LostObject, PlacedObject, PoseRecord, SceneState, SettleStats, capture_seed};

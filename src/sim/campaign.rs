@@ -14,6 +14,7 @@ use super::gripper::GripperSpec;
 use super::referee::SimReferee;
 use super::rig::SimRig;
 use super::scanner_port::SimScannerPort;
+use super::settle::generate;
 use super::truth::{CapturedPoses, PoseRecordingScanner, TruthKind, TruthPredictor};
 use crate::assets::ObjectLibrary;
 use crate::cell::Scanner;
@@ -30,7 +31,7 @@ use crate::grasp::eval::truth::SceneTruth;
 use crate::grasp::predictor::GraspPredictor;
 use crate::robot::model::RobotModel;
 use crate::robot::plan::PickPlanner;
-use crate::scene::{SceneSet, SceneSpec, generate};
+use crate::scene::{SceneSet, SceneSpec};
 
 /// Campaign description written to (and checked against on resume) `campaign.json`.
 const CAMPAIGN_FILE: &str = "campaign.json";

@@ -10,9 +10,13 @@ pub mod referee;
 pub mod rig;
 pub mod scanner;
 pub mod scanner_port;
+pub mod settle;
 pub mod trace;
 pub mod truth;
 pub mod world;
 
+/// How a settle ended (data, kept with the scene states it is part of).
+pub use crate::scene::SettleStats;
 pub use scanner::{ScanError, ScanObject, SimScanner};
-pub use world::{CellWorld, SettleStats, SimError, SimObject};
+pub use settle::{Scene, SceneError};
+pub use world::{CellWorld, SimError, SimObject};

@@ -7,9 +7,9 @@ use std::rc::Rc;
 use nalgebra::Point3;
 
 use super::rig::SimRig;
+use super::settle::ABOVE_RIM_ALLOWANCE;
 use crate::cell::trials::{Census, Referee};
 use crate::config::CellConfig;
-use crate::scene::generate::ABOVE_RIM_ALLOWANCE;
 
 /// Slack around the drop zone's box (m).
 const DROP_ZONE_SLACK: f64 = 0.05;

@@ -8,6 +8,7 @@ use super::convert::{point_to_rapier, pose_from_rapier, pose_to_rapier, vector_f
 use crate::assets::ObjectModel;
 use crate::config::{CellConfig, PhysicsConfig};
 use crate::geometry::BACKGROUND;
+use crate::scene::SettleStats;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
@@ -39,18 +40,6 @@ const GRIP_PGS_ITERATIONS: usize = 16;
 
 /// Natural frequency of firm contacts (Hz), see [`CellWorld::set_firm_contacts`].
 const FIRM_CONTACT_HZ: Real = 1000.0;
-
-/// How a settle ended.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SettleStats {
-    pub steps: u32,
-    pub sim_time: f64,
-    /// False when the time cap ended it before everything came to rest.
-    pub at_rest: bool,
-    /// Fastest object at the end: (linear m/s, angular rad/s).
-    pub residual_speed: [f64; 2],
-}
 
 pub struct CellWorld {
     /// Shared with the simulated arm, which adds its link bodies.

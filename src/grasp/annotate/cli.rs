@@ -21,7 +21,8 @@ use crate::config::CellConfig;
 use crate::files::write_atomically;
 use crate::geometry::{BACKGROUND, PointCloud};
 use crate::render::{ColourBy, label_colour, ramp_colour, render_cloud_png};
-use crate::scene::{Scene, SceneState};
+use crate::scene::SceneState;
+use crate::sim::Scene;
 use crate::sim::SimScanner;
 
 /// Command-line options of `binpick annotate`.

@@ -51,7 +51,7 @@ pub enum AnnotateError {
     #[error(transparent)]
     Config(#[from] crate::config::ConfigError),
     #[error(transparent)]
-    Scene(#[from] crate::scene::SceneError),
+    Scene(#[from] crate::sim::SceneError),
     #[error(transparent)]
     Sim(#[from] crate::sim::SimError),
     #[error(transparent)]

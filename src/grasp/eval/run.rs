@@ -26,7 +26,8 @@ use crate::grasp::gripper::JawGripper;
 use crate::grasp::predictor::{GraspPredictor, Observation};
 use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, read_npy, write_npy};
-use crate::scene::{Scene, SceneSet, SceneSpec, SceneState};
+use crate::scene::{SceneSet, SceneSpec, SceneState};
+use crate::sim::Scene;
 use crate::sim::SimScanner;
 
 /// Which grasps are evaluated.
@@ -277,7 +278,7 @@ fn load_scene(ctx: &Context, spec: &SceneSpec) -> Result<Scene, String> {
             let state: SceneState = config::load(&path).map_err(|e| e.to_string())?;
             Scene::restore(ctx.cell, ctx.library, state).map_err(|e| e.to_string())
         }
-        None => crate::scene::generate(ctx.cell, ctx.library, spec).map_err(|e| e.to_string()),
+        None => crate::sim::settle::generate(ctx.cell, ctx.library, spec).map_err(|e| e.to_string()),
     }
 }
 

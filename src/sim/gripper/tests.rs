@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use super::*;
 use crate::assets::ObjectModel;
 use crate::config::load_cell;
-use crate::scene::generate::tests::box_library;
+use crate::sim::settle::tests::box_library;
 
 const G: f64 = 9.81;
 

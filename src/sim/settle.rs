@@ -1,5 +1,6 @@
-//! Scene generation: choose objects, drop them into the bin (pile) or set them side by side
-//! (packed), step rapier until at rest, re-drop or remove objects that left the bin.
+//! Scene settling: choose objects, drop them into the bin (pile) or set them side by side
+//! (packed), step rapier until at rest, re-drop or remove objects that left the bin; and
+//! restoring a saved [`SceneState`] into a live world.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -8,13 +9,11 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use serde::{Deserialize, Serialize};
 
-use super::spec::{Layout, SceneSpec};
+use super::{CellWorld, ScanObject, SimError};
 use crate::assets::{AssetError, ObjectLibrary, ObjectModel, Split};
-use crate::config::{CellConfig, ConfigFile, Invalid};
-use crate::geometry::BACKGROUND;
-use crate::sim::{CellWorld, ScanObject, SettleStats, SimError};
+use crate::config::CellConfig;
+use crate::scene::{Layout, LostObject, PlacedObject, SceneSpec, SceneState, SettleStats, capture_seed};
 
 /// How many times an object that left the bin is dropped again before it is removed.
 const MAX_REDROPS: u32 = 2;
@@ -23,6 +22,7 @@ pub const ABOVE_RIM_ALLOWANCE: f64 = 0.15;
 /// Tries at a free spot on the floor for a packed object before it is dropped instead.
 const PACKED_TRIES: usize = 60;
 
+/// Why a scene could not be generated or restored.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error(transparent)]
@@ -31,67 +31,6 @@ pub enum SceneError {
     Sim(#[from] SimError),
     #[error("scene `{scene}`: split `{split}` has no objects in the library")]
     EmptySplit { scene: String, split: Split },
-}
-
-/// A pose as written to scene files: translation and unit quaternion (x, y, z, w).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PoseRecord {
-    pub xyz: [f64; 3],
-    pub quat_xyzw: [f64; 4],
-}
-
-impl From<&Isometry3<f64>> for PoseRecord {
-    fn from(iso: &Isometry3<f64>) -> Self {
-        let t = iso.translation.vector;
-        let q = iso.rotation.quaternion();
-        Self { xyz: [t.x, t.y, t.z], quat_xyzw: [q.i, q.j, q.k, q.w] }
-    }
-}
-
-impl PoseRecord {
-    pub fn isometry(&self) -> Isometry3<f64> {
-        let [x, y, z, w] = self.quat_xyzw;
-        let q = Quaternion::new(w, x, y, z);
-        // Quaternions this module wrote are unit to f32 precision: keep them bit for bit, so a
-        // saved scene restores exactly; renormalise anything else.
-        let rotation = if (q.norm() - 1.0).abs() < 1e-6 {
-            UnitQuaternion::new_unchecked(q)
-        } else {
-            UnitQuaternion::from_quaternion(q)
-        };
-        Isometry3::from_parts(Translation3::new(self.xyz[0], self.xyz[1], self.xyz[2]), rotation)
-    }
-}
-
-/// An object at rest in the bin. `label` is what the scanner writes on its points.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PlacedObject {
-    pub label: u32,
-    pub id: String,
-    pub pose: PoseRecord,
-}
-
-/// An object that would not stay in the bin and was taken out of the scene.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LostObject {
-    pub id: String,
-    pub reason: String,
-}
-
-/// The settled scene as data.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SceneState {
-    pub name: String,
-    pub seed: u64,
-    pub layout: Layout,
-    pub objects: Vec<PlacedObject>,
-    pub lost: Vec<LostObject>,
-    pub redrops: u32,
-    pub settle: SettleStats,
 }
 
 /// A settled scene with its live physics world and the models of its objects (by label).
@@ -121,36 +60,6 @@ impl Scene {
     /// mixed with the scene seed, so scenes and captures get unrelated noise.
     pub fn capture_seed(&self, cell: &CellConfig, index: u64) -> u64 {
         capture_seed(cell.seeds.scanner, self.state.seed, index)
-    }
-}
-
-/// Seed of the scanner noise of capture `index` of the scene seeded `scene_seed`.
-pub fn capture_seed(scanner_seed: u64, scene_seed: u64, index: u64) -> u64 {
-    let mut rng = ChaCha8Rng::seed_from_u64(scanner_seed);
-    rng.set_stream(scene_seed);
-    rng.set_word_pos(u128::from(index) * 2);
-    rng.random()
-}
-
-impl ConfigFile for SceneState {
-    fn validate(&self) -> Result<(), Invalid> {
-        let mut labels = std::collections::HashSet::new();
-        for (i, o) in self.objects.iter().enumerate() {
-            if o.label == BACKGROUND || !labels.insert(o.label) {
-                return Err(Invalid::new(format!("objects[{i}].label"), o.label, "must be 1 or more and unique"));
-            }
-            let PoseRecord { xyz, quat_xyzw } = o.pose;
-            let norm = quat_xyzw.iter().map(|q| q * q).sum::<f64>().sqrt();
-            let unit = (norm - 1.0).abs() < 1e-3; // false for NaN too
-            if !xyz.iter().all(|v| v.is_finite()) || !unit {
-                return Err(Invalid::new(
-                    format!("objects[{i}].pose"),
-                    o.pose,
-                    "needs finite xyz and a unit quaternion",
-                ));
-            }
-        }
-        Ok(())
     }
 }
 
