@@ -4,13 +4,13 @@
 
 use std::sync::Arc;
 
+use binpick::app::eval::{EvalOptions, PredictorChoice, run_with_predictor};
 use binpick::assets::ObjectLibrary;
 use binpick::config::{self, CellConfig, project_file};
 use binpick::geometry::shapes::cuboid;
 use binpick::grasp::Grasp;
 use binpick::grasp::eval::metrics::{ApSummary, precision_table};
 use binpick::grasp::eval::oracle::oracle_grasps;
-use binpick::grasp::eval::run::{EvalOptions, PredictorChoice, run_with_predictor};
 use binpick::grasp::eval::{
     EvalConfig, EvalObject, ObjectEvalModel, SceneModel, bin_points, evaluate_scene, select_top,
 };
@@ -271,11 +271,11 @@ fn dumped_grasps_evaluate_as_they_did_when_predicted() {
         captures: 2,
         ..options(&dir.path().join("a"), project_file("scenes/paper-novel.yaml"))
     };
-    let predicted = binpick::grasp::eval::run::run(&first).unwrap();
+    let predicted = binpick::app::eval::run(&first).unwrap();
     let dumped = dir.path().join("a").join("grasps");
     assert!(dumped.join("paper-novel").is_dir(), "grasps are dumped per set and scene");
     let again = EvalOptions { grasps: Some(dumped), out: dir.path().join("b"), ..first.clone() };
-    let replayed = binpick::grasp::eval::run::run(&again).unwrap();
+    let replayed = binpick::app::eval::run(&again).unwrap();
     assert_eq!(replayed.predict_errors, 0);
     assert_eq!(predicted.rows, replayed.rows);
     let novel = predicted.rows.iter().find(|r| r.split == "novel").unwrap();

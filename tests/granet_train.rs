@@ -5,11 +5,12 @@
 use std::path::Path;
 use std::sync::Mutex;
 
+use binpick::app::train::run;
 use binpick::granet::dataset::{Sample, write_sample};
 use binpick::granet::model::GranetModel;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
-use binpick::granet::train::{EpochRecord, TrainError, TrainOptions, run};
+use binpick::granet::train::{EpochRecord, TrainError, TrainOptions};
 use binpick::granet::{GraNetConfig, Guide, SceneInput};
 use nalgebra::Point3;
 

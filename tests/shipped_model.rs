@@ -2,11 +2,11 @@
 //! its AP on the first three `seen` scenes stays above a floor recorded when it was trained
 //! (a regression guard for the network, the decoding and the evaluation around it).
 
+use binpick::app::eval::{EvalOptions, PredictorChoice, run_with_predictor};
 use binpick::assets::ObjectLibrary;
 use binpick::config::{load_cell, project_file};
 use binpick::granet::tensor::cpu_device;
 use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor};
-use binpick::grasp::eval::run::{EvalOptions, PredictorChoice, run_with_predictor};
 use binpick::grasp::workspace::Workspace;
 
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml

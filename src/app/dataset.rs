@@ -13,6 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use super::annotate::scene_objects;
 use crate::assets::ObjectLibrary;
 use crate::config::{CellConfig, ConfigFile, project_file};
 use crate::geometry::PoseSpec;
@@ -21,7 +22,6 @@ use crate::granet::dataset::{
     write_sample,
 };
 use crate::granet::targets::SceneTargets;
-use crate::grasp::annotate::cli::scene_objects;
 use crate::grasp::annotate::{CloudLabels, LabelParams, SceneLabelOptions, SceneLabels, cache_path, load_or_annotate};
 use crate::grasp::workspace::Workspace;
 use crate::scene::{SceneSet, SceneSpec, capture_seed};

@@ -1,4 +1,207 @@
 //! The command line: the one place that uses clap and wires adapters (simulator, real cell,
-//! predictors) into the domain modules. One module per command.
+//! predictors) into the domain modules. One module per command; `main` parses, calls
+//! [`run`] and prints the [`Error`].
 
+pub mod annotate;
 pub mod dataset;
+mod error;
+pub mod eval;
+pub mod ik;
+pub mod plan;
+pub mod predict;
+pub mod scene;
+pub mod train;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use crate::geometry::ply::Unit;
+use crate::render::{ColourBy, render_cloud_png};
+pub use error::Error;
+
+/// The `binpick` command line.
+#[derive(Parser)]
+#[command(name = "binpick", version, about = "Closed-loop robot bin picking: simulated cell, grasps, UR5")]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check or print cell configuration.
+    #[command(subcommand)]
+    Config(ConfigCommand),
+    /// Generate a scene (drop objects into the bin, settle) and print or save its poses.
+    Scene {
+        #[command(flatten)]
+        pick: scene::ScenePick,
+        /// Write the settled scene as YAML here instead of printing it (a folder with --all).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Generate every scene of the set, one YAML file each, into the --out folder
+        /// (scenes whose file exists are kept: an interrupted run resumes).
+        #[arg(long, requires = "out", conflicts_with = "name")]
+        all: bool,
+    },
+    /// Generate a scene and scan it with the simulated scanner: cloud.ply, cloud.scene.yaml, cloud.png.
+    /// (The main job until `binpick trials` lands.)
+    Scan {
+        #[command(flatten)]
+        pick: scene::ScenePick,
+        /// Scan this settled scene (a YAML file from `binpick scene --out`) instead of
+        /// generating one from the scene set.
+        #[arg(long, conflicts_with_all = ["scenes", "name", "seed"])]
+        scene: Option<PathBuf>,
+        /// Output folder, or a `.ply` path (the scene YAML and PNG go beside it).
+        #[arg(long, default_value = "runs/scan")]
+        out: PathBuf,
+    },
+    /// Draw a PLY point cloud as a PNG: a top and an oblique view.
+    Render {
+        /// PLY file (binpick's, or a scanner's organised cloud).
+        cloud: PathBuf,
+        /// PNG to write (default: the cloud's path with .png).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t)]
+        colour: ColourBy,
+        /// Length unit of the PLY coordinates.
+        #[arg(long, value_enum, default_value_t)]
+        unit: Unit,
+        /// Picture width and height in pixels.
+        #[arg(long, num_args = 2, default_values_t = [1600, 700])]
+        size: Vec<u32>,
+    },
+    /// Predict grasps on a PLY cloud: crop to the bin, sample, collision-filter, NMS; grasps
+    /// as JSON (or .npy) and a picture of the best.
+    Predict(predict::PredictOptions),
+    /// Pick trials in simulation (the main job): attempts per scene until the bin is empty or
+    /// the protocol ends it; SR and CR per scene; `trials merge` combines shards.
+    Trials(crate::sim::campaign::TrialsOptions),
+    /// Run the real UR5 cell (config/ur5_cell.yaml): one scene of the trial protocol, logged as
+    /// `trials` logs; --dry-run plans one attempt and moves nothing.
+    Cell(crate::hw::real_cell::CellOptions),
+    /// Build or maintain the object library.
+    #[command(subcommand)]
+    Assets(AssetsCommand),
+    /// Ground-truth grasp labels: fill the per-object cache, or label a saved scene (--scene).
+    Annotate(annotate::AnnotateOptions),
+    /// GraNet training data: `dataset generate` builds labelled samples from a scene set.
+    #[command(subcommand)]
+    Dataset(dataset::DatasetCommand),
+    /// Train GraNet on a dataset: checkpoints every epoch (an interrupted run resumes), loss and
+    /// AP curves, the model folder `--predictor granet --model` reads.
+    Train(crate::granet::train::TrainOptions),
+    /// AP of a grasp predictor on scene sets, as graspnetAPI computes it (Table I rows: seen / similar / novel).
+    Eval(eval::EvalOptions),
+    /// Inverse kinematics of the UR5: every joint solution for a tool pose, and the one chosen.
+    Ik {
+        /// Target pose in the base frame: x y z (m) roll pitch yaw (degrees, URDF convention).
+        #[arg(long, num_args = 6, allow_negative_numbers = true, value_names = ["X", "Y", "Z", "ROLL", "PITCH", "YAW"])]
+        pose: Vec<f64>,
+        /// Whether the pose is the tool centre point's or the flange's (`tool0`).
+        #[arg(long, value_enum, default_value_t = ik::IkFrame::Tcp)]
+        frame: ik::IkFrame,
+        /// Joint configuration to stay near, degrees (default: the config's home).
+        #[arg(long, num_args = 6, allow_negative_numbers = true)]
+        near_deg: Option<Vec<f64>>,
+        /// Cell config (default: the embedded config/sim.yaml).
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+    /// Plan a collision-checked, timed pick from home for one grasp: trajectory.csv (500 Hz) and
+    /// trajectory.png; exits non-zero with the reason when the grasp is rejected.
+    Plan {
+        /// TCP pose at the grasp in the base frame (z = approach): x y z (m) roll pitch yaw (degrees).
+        #[arg(long, num_args = 6, allow_negative_numbers = true, value_names = ["X", "Y", "Z", "ROLL", "PITCH", "YAW"])]
+        grasp: Vec<f64>,
+        /// Cell config (default: the embedded config/sim.yaml).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// A settled scene (YAML from `binpick scene --out`): the simulated arm then runs the
+        /// plan in it and reports the objects it touches.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// With --scene: write a physics trace of the pick into this folder (`trace.csv`, one row
+        /// per simulation step, and `slip.png`).
+        #[arg(long, requires = "scene")]
+        trace: Option<PathBuf>,
+        #[arg(long, default_value = "runs/plan")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum AssetsCommand {
+    /// Import YCB and pybullet meshes into an object library (see scripts/import-assets.sh).
+    Import(crate::assets::import::ImportOptions),
+    /// Convert a robot description package into robots/<robot>/ (see scripts/build-robot.sh).
+    Robot(crate::robot::description::RobotImportOptions),
+}
+
+#[derive(Subcommand)]
+enum ConfigCommand {
+    /// Load and validate a cell config file; print what is wrong, if anything.
+    Check { file: PathBuf },
+    /// Print the effective config (the embedded default unless --config is given).
+    Show {
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<(), Error> {
+    match cli.command {
+        Command::Config(ConfigCommand::Check { file }) => {
+            crate::config::load_cell(Some(&file))?;
+            println!("{}: ok", file.display());
+        }
+        Command::Config(ConfigCommand::Show { config }) => {
+            let cell = crate::config::load_cell(config.as_deref())?;
+            print!("{}", yaml_serde::to_string(&cell)?);
+        }
+        Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
+        Command::Ik { pose, frame, near_deg, config } => ik::ik(&pose, frame, near_deg.as_deref(), config.as_deref())?,
+        Command::Plan { grasp, config, scene, trace, out } => {
+            plan::plan(&grasp, config.as_deref(), scene.as_deref(), trace.as_deref(), &out)?
+        }
+        Command::Scan { pick, scene, out } => scene::scan(&pick, scene.as_deref(), &out)?,
+        Command::Render { cloud, out, colour, unit, size } => {
+            let points = crate::geometry::ply::read_cloud(&cloud, unit)?;
+            let out = out.unwrap_or_else(|| cloud.with_extension("png"));
+            render_cloud_png(&out, &points, colour, [size[0], size[1]])?;
+            println!("{} points -> {}", points.len(), out.display());
+        }
+        Command::Scene { pick, out, .. } => {
+            let (_, scene) = pick.generate()?;
+            let yaml = yaml_serde::to_string(&scene.state)?;
+            match out {
+                Some(path) => std::fs::write(&path, yaml).map_err(|source| Error::Writing { path, source })?,
+                None => print!("{yaml}"),
+            }
+        }
+        Command::Trials(options) => print!("{}", crate::sim::campaign::run(&options)?),
+        Command::Cell(options) => {
+            let (stdin, mut stdout) = (std::io::stdin(), std::io::stdout());
+            print!("{}", crate::hw::real_cell::run(&options, &mut stdin.lock(), &mut stdout)?);
+        }
+        Command::Predict(options) => println!("{}", predict::run(&options)?),
+        Command::Assets(AssetsCommand::Import(options)) => print!("{}", crate::assets::import::run(&options)?),
+        Command::Assets(AssetsCommand::Robot(options)) => print!("{}", crate::robot::description::run(&options)?),
+        Command::Annotate(options) => print!("{}", annotate::run(&options)?),
+        Command::Dataset(command) => print!("{}", dataset::run(&command)?),
+        Command::Train(options) => {
+            let history = train::run(&options)?;
+            println!("trained {} epochs; model in {}", history.len(), options.out.display());
+        }
+        Command::Eval(options) => {
+            let report = eval::run(&options)?;
+            print!("{}", crate::grasp::eval::report::markdown(&report));
+            println!("\nwrote {}/table.md, table.json, scenes.jsonl", options.out.display());
+        }
+    }
+    Ok(())
+}

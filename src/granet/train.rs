@@ -12,6 +12,10 @@
 //! - `config.json` + `weights.bpk`: the latest model, loadable with `--model`;
 //! - `history.json` (per epoch: learning rate, mean train and validation loss terms, AP on
 //!   held-out scenes when enabled) and `curves.png`.
+//!
+//! The loop evaluates and draws nothing itself: its caller's [`EpochHooks`] give the AP of
+//! each epoch's model and draw the curves (`app::train` runs `binpick eval`'s evaluation and
+//! writes `curves.png`).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -27,15 +31,11 @@ use super::input::mix64;
 use super::loss::{LossValues, granet_loss};
 use super::model::{GranetModel, ModelError};
 use super::network::Guide;
-use super::predictor::{GranetPredictor, sample_indices};
+use super::predictor::sample_indices;
 use super::tensor::device_named;
 use super::{GraNetConfig, GranetError, SceneInput};
-use crate::assets::ObjectLibrary;
-use crate::config::{self, ConfigError, project_file};
+use crate::config::{self, ConfigError};
 use crate::files;
-use crate::grasp::eval::run::{EvalOptions, EvalRunError, PredictorChoice, run_with_predictor};
-use crate::grasp::workspace::Workspace;
-use crate::plot::{Figure, Panel, Series, palette, write_figure_png};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, clap::Args)]
 pub struct TrainOptions {
@@ -102,8 +102,9 @@ pub enum TrainError {
     Model(#[from] ModelError),
     #[error(transparent)]
     Granet(#[from] GranetError),
+    /// The per-epoch evaluation of the caller's [`EpochHooks`] failed.
     #[error(transparent)]
-    Eval(#[from] Box<EvalRunError>),
+    Eval(Box<dyn std::error::Error + Send + Sync>),
     #[error(transparent)]
     Asset(#[from] crate::assets::AssetError),
     #[error("--{option} {value}: {reason}")]
@@ -145,8 +146,31 @@ pub struct EpochRecord {
     pub seconds: f64,
 }
 
-/// Trains (or resumes) and returns the history.
-pub fn run(options: &TrainOptions) -> Result<Vec<EpochRecord>, TrainError> {
+/// What the caller adds to the training loop; every hook does nothing by default.
+pub trait EpochHooks {
+    /// Called once before the first epoch (after the options, the dataset, the output folder
+    /// and the model are checked): e.g. load what the evaluation needs.
+    fn start(&mut self, _options: &TrainOptions) -> Result<(), TrainError> {
+        Ok(())
+    }
+    /// AP of the model after epoch `epoch` (0-based) on held-out scenes; `None`: no AP.
+    fn evaluate(&mut self, _model: &GranetModel, _epoch: usize) -> Result<Option<ApFigures>, TrainError> {
+        Ok(None)
+    }
+    /// Called with the history after each epoch's checkpoint, model and `history.json` are
+    /// written: e.g. draw the curves.
+    fn on_epoch(&mut self, _history: &[EpochRecord]) -> Result<(), TrainError> {
+        Ok(())
+    }
+}
+
+/// Hooks that do nothing: training without evaluation or pictures.
+pub struct NoHooks;
+
+impl EpochHooks for NoHooks {}
+
+/// Trains (or resumes) and returns the history, calling `hooks` around every epoch.
+pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<EpochRecord>, TrainError> {
     check_options(options)?;
     let network: GraNetConfig = match &options.config {
         Some(path) => config::load(path)?,
@@ -181,7 +205,7 @@ pub fn run(options: &TrainOptions) -> Result<Vec<EpochRecord>, TrainError> {
         }
         None => (GranetModel::new(network.clone(), &device, options.seed)?, AdamConfig::new().init(), Vec::new()),
     };
-    let eval = EvalSetup::new(options)?;
+    hooks.start(options)?;
     let augmentation = Augmentation { rotate: !options.no_rotate, jitter: options.jitter };
     for epoch in history.len()..options.epochs {
         let started = Instant::now();
@@ -226,7 +250,7 @@ pub fn run(options: &TrainOptions) -> Result<Vec<EpochRecord>, TrainError> {
         bar.finish_and_clear();
         let snapshot = GranetModel { network: model.network.valid(), ..model.clone() };
         let validation = validation_loss(&snapshot, &dataset, &held_out, options.seed)?;
-        let ap = eval.ap(&snapshot, &options.out, epoch)?;
+        let ap = hooks.evaluate(&snapshot, epoch)?;
         let record = EpochRecord {
             epoch,
             lr,
@@ -251,7 +275,7 @@ pub fn run(options: &TrainOptions) -> Result<Vec<EpochRecord>, TrainError> {
         save_checkpoint(&options.out, epoch, &finished, &optimizer, &history)?;
         finished.save(&options.out)?;
         write_json(&options.out.join(HISTORY_FILE), &history)?;
-        curves_png(&options.out.join("curves.png"), &history)?;
+        hooks.on_epoch(&history)?;
         model.provenance = finished.provenance;
     }
     Ok(history)
@@ -345,59 +369,6 @@ fn validation_loss(
     Ok(sums.mean())
 }
 
-/// The per-epoch AP evaluation, when enabled.
-struct EvalSetup {
-    context: Option<(crate::config::CellConfig, ObjectLibrary, PathBuf, usize, Option<PathBuf>)>,
-}
-
-impl EvalSetup {
-    fn new(options: &TrainOptions) -> Result<Self, TrainError> {
-        if options.eval_limit == 0 {
-            return Ok(Self { context: None });
-        }
-        let cell = config::load_cell(options.cell_config.as_deref())?;
-        let library = ObjectLibrary::load(&cell.objects)?;
-        let scenes = options.eval_scenes.clone().unwrap_or_else(|| project_file("scenes/seen.yaml"));
-        Ok(Self { context: Some((cell, library, scenes, options.eval_limit, options.cell_config.clone())) })
-    }
-
-    fn ap(&self, model: &GranetModel, out: &Path, epoch: usize) -> Result<Option<ApFigures>, TrainError> {
-        let Some((cell, library, scenes, limit, cell_config)) = &self.context else { return Ok(None) };
-        let options = EvalOptions {
-            scenes: vec![scenes.clone()],
-            predictor: PredictorChoice::Granet,
-            model: None,
-            grasps: None,
-            config: cell_config.clone(),
-            out: out.join("eval").join(format!("epoch-{:03}", epoch + 1)),
-            limit: Some(*limit),
-            saved: None,
-            captures: 1,
-            model_voxel: 0.008,
-            no_collision_filter: false,
-        };
-        let predictor =
-            GranetPredictor::new(model.clone(), 0).with_crop(Workspace::from_config(&cell.trials), cell.bin);
-        let report = run_with_predictor(&options, cell, library, Box::new(predictor)).map_err(Box::new)?;
-        let scenes: usize = report.rows.iter().map(|r| r.scenes).sum();
-        // The set's scenes share one split; a mixed set reports its splits' mean.
-        let summaries: Vec<_> = report.rows.iter().filter_map(|r| r.summary.as_ref()).collect();
-        if summaries.is_empty() {
-            return Ok(None);
-        }
-        let mean = |f: &dyn Fn(&crate::grasp::eval::metrics::ApSummary) -> Option<f64>| -> Option<f64> {
-            let v: Vec<f64> = summaries.iter().filter_map(|s| f(s)).collect();
-            (!v.is_empty()).then(|| 100.0 * v.iter().sum::<f64>() / v.len() as f64)
-        };
-        Ok(Some(ApFigures {
-            scenes,
-            ap: mean(&|s| Some(s.ap)).unwrap_or(0.0),
-            ap_08: mean(&|s| s.ap_08),
-            ap_04: mean(&|s| s.ap_04),
-        }))
-    }
-}
-
 fn describe(r: &EpochRecord) -> String {
     let mut s = format!("lr {:.0e}, train loss {:.4}", r.lr, r.train.total);
     if let Some(v) = &r.validation {
@@ -476,28 +447,4 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, TrainErro
     let io = |reason: String| TrainError::Io { path: path.into(), reason };
     let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
     serde_json::from_slice(&bytes).map_err(|e| io(e.to_string()))
-}
-
-/// Loss (train and validation) and AP per epoch.
-fn curves_png(path: &Path, history: &[EpochRecord]) -> Result<(), TrainError> {
-    let series = |label: &str, i: usize, f: &dyn Fn(&EpochRecord) -> Option<f64>| Series {
-        label: label.into(),
-        colour: palette(i),
-        points: history.iter().filter_map(|r| f(r).map(|y| [r.epoch as f64 + 1.0, y])).collect(),
-    };
-    let mut panels = vec![Panel {
-        title: "loss".into(),
-        series: vec![
-            series("train", 0, &|r| Some(f64::from(r.train.total))),
-            series("validation", 1, &|r| r.validation.map(|v| f64::from(v.total))),
-        ],
-    }];
-    if history.iter().any(|r| r.ap.is_some()) {
-        panels.push(Panel {
-            title: "AP (percent) on held-out scenes".into(),
-            series: vec![series("AP", 2, &|r| r.ap.map(|a| a.ap))],
-        });
-    }
-    let figure = Figure { panels, x_label: "epoch".into(), markers: Vec::new() };
-    write_figure_png(path, &figure, [900, 600]).map_err(|e| TrainError::Io { path: path.into(), reason: e.to_string() })
 }

@@ -11,7 +11,6 @@ pub mod eval;
 pub mod gripper;
 pub mod nms;
 pub mod picture;
-pub mod predict_cli;
 pub mod predictor;
 pub mod types;
 pub mod views;

@@ -12,10 +12,10 @@
 //! - [`scene`]: collision labels of a scene.
 //! - [`cloud`]: per cloud point labels for training.
 //! - [`grasps`]: labels as [`crate::grasp::Grasp`]s.
-//! - [`cli`]: `binpick annotate`.
+//!
+//! `binpick annotate` is `app::annotate`.
 
 pub mod cache;
-pub mod cli;
 pub mod cloud;
 pub mod grasps;
 pub mod grid;
@@ -24,7 +24,6 @@ pub mod object;
 pub mod scene;
 
 pub use cache::{CacheError, LoadedFrom, cache_path, load_or_annotate, read_labels, write_labels};
-pub use cli::{AnnotateOptions, run};
 pub use cloud::{CloudLabels, DOV_CLASSES};
 pub use grasps::scene_grasps;
 pub use grid::{LabelParams, ObjectLabels, WIDTH_STEP};
@@ -50,14 +49,6 @@ pub enum AnnotateError {
     Asset(#[from] crate::assets::AssetError),
     #[error(transparent)]
     Config(#[from] crate::config::ConfigError),
-    #[error(transparent)]
-    Scene(#[from] crate::sim::SceneError),
-    #[error(transparent)]
-    Sim(#[from] crate::sim::SimError),
-    #[error(transparent)]
-    Scan(#[from] crate::sim::ScanError),
-    #[error(transparent)]
-    Render(#[from] crate::render::RenderError),
     #[error(transparent)]
     Ply(#[from] crate::geometry::ply::PlyError),
     #[error(transparent)]

@@ -2,13 +2,13 @@
 //! model (object model points at their poses plus the bin as points), the per-scene protocol
 //! (width clip, NMS, assignment to the nearest object, top 10 per object and top 50 overall,
 //! evaluation-gripper collision and empty checks, force-closure friction scores), the
-//! Precision@k / AP metrics with their aggregation over scenes and splits, and `binpick eval`.
+//! Precision@k / AP metrics with their aggregation over scenes and splits (`binpick eval` is
+//! `app::eval`).
 
 pub mod metrics;
 pub mod oracle;
 pub mod protocol;
 pub mod report;
-pub mod run;
 pub mod scene_model;
 pub mod truth;
 

@@ -10,20 +10,44 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::AnnotateError;
-use super::cache::{LoadedFrom, load_or_annotate};
-use super::cloud::{CloudLabels, DOV_CLASSES};
-use super::grasps::scene_grasps;
-use super::grid::LabelParams;
-use super::scene::{SceneLabelOptions, SceneLabels, SceneObject};
 use crate::assets::{ObjectLibrary, Split};
 use crate::config::CellConfig;
 use crate::files::write_atomically;
 use crate::geometry::{BACKGROUND, PointCloud};
+use crate::grasp::annotate::AnnotateError;
+use crate::grasp::annotate::cache::{LoadedFrom, load_or_annotate};
+use crate::grasp::annotate::cloud::{CloudLabels, DOV_CLASSES};
+use crate::grasp::annotate::grasps::scene_grasps;
+use crate::grasp::annotate::grid::LabelParams;
+use crate::grasp::annotate::scene::{SceneLabelOptions, SceneLabels, SceneObject};
 use crate::render::{ColourBy, label_colour, ramp_colour, render_cloud_png};
 use crate::scene::SceneState;
-use crate::sim::Scene;
-use crate::sim::SimScanner;
+use crate::sim::{Scene, SimScanner};
+
+/// Why `binpick annotate` stopped: labelling's own errors and the simulation's.
+#[derive(Debug, thiserror::Error)]
+pub enum AnnotateCliError {
+    #[error(transparent)]
+    Annotate(#[from] AnnotateError),
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    #[error(transparent)]
+    Asset(#[from] crate::assets::AssetError),
+    #[error(transparent)]
+    Scene(#[from] crate::sim::SceneError),
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
+    #[error(transparent)]
+    Scan(#[from] crate::sim::ScanError),
+    #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+    #[error(transparent)]
+    Ply(#[from] crate::geometry::ply::PlyError),
+    #[error(transparent)]
+    Grasp(#[from] crate::grasp::GraspError),
+    #[error(transparent)]
+    Write(#[from] crate::files::WriteError),
+}
 
 /// Command-line options of `binpick annotate`.
 #[derive(Debug, Clone, clap::Args)]
@@ -52,11 +76,11 @@ pub struct AnnotateOptions {
 }
 
 /// Runs `binpick annotate`; returns the report to print.
-pub fn run(options: &AnnotateOptions) -> Result<String, AnnotateError> {
+pub fn run(options: &AnnotateOptions) -> Result<String, AnnotateCliError> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(jobs) = options.jobs {
         if jobs == 0 {
-            return Err(AnnotateError::Option { option: "--jobs", reason: "must be 1 or more".into() });
+            return Err(AnnotateError::Option { option: "--jobs", reason: "must be 1 or more".into() }.into());
         }
         pool = pool.num_threads(jobs);
     }
@@ -77,7 +101,11 @@ fn bar(len: u64, what: &str) -> ProgressBar {
 }
 
 /// Annotates the chosen objects into the cache and reports the time, extrapolated to the library.
-fn fill_cache(cell: &CellConfig, library: &ObjectLibrary, options: &AnnotateOptions) -> Result<String, AnnotateError> {
+fn fill_cache(
+    cell: &CellConfig,
+    library: &ObjectLibrary,
+    options: &AnnotateOptions,
+) -> Result<String, AnnotateCliError> {
     let params = LabelParams::from_config(&cell.grasping.annotation)?;
     let ids: Vec<String> = match (&options.split, options.objects.is_empty()) {
         (Some(split), _) => library.ids_in(*split).into_iter().map(String::from).collect(),
@@ -144,7 +172,7 @@ fn label_scene(
     library: &ObjectLibrary,
     path: &Path,
     options: &AnnotateOptions,
-) -> Result<String, AnnotateError> {
+) -> Result<String, AnnotateCliError> {
     let params = LabelParams::from_config(&cell.grasping.annotation)?;
     let state: SceneState = crate::config::load(path)?;
     let scene = Scene::restore(cell, library, state)?;
@@ -237,7 +265,7 @@ pub fn scene_objects<'a>(
 }
 
 /// x, y, z, label, objectness, dov, value and the row of `view_scores.npy` (-1: none) per cloud point.
-fn write_point_labels(path: &Path, cloud: &PointCloud, labels: &CloudLabels) -> Result<(), AnnotateError> {
+fn write_point_labels(path: &Path, cloud: &PointCloud, labels: &CloudLabels) -> Result<(), AnnotateCliError> {
     let object = cloud.labels.as_deref().unwrap_or_default();
     write_atomically(path, |out| {
         writeln!(out, "x,y,z,label,objectness,dov,value,view_row")?;
@@ -253,7 +281,7 @@ fn write_point_labels(path: &Path, cloud: &PointCloud, labels: &CloudLabels) -> 
 }
 
 /// A little-endian f32 `.npy` of `shape` (NumPy format 1.0).
-fn write_npy_f32(path: &Path, data: &[f32], shape: [usize; 2]) -> Result<(), AnnotateError> {
+fn write_npy_f32(path: &Path, data: &[f32], shape: [usize; 2]) -> Result<(), AnnotateCliError> {
     let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}", shape[0], shape[1]);
     // Magic (6) + version (2) + length (2) + header + newline, padded to 64 bytes.
     while (10 + header.len() + 1) % 64 != 0 {

@@ -12,9 +12,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
 use rayon::prelude::*;
 
-use super::report::{EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows};
-use super::truth::{SceneTruth, TruthObject};
-use super::{EvalConfig, EvalError, SceneModel, evaluate_scene};
 use crate::assets::ObjectLibrary;
 use crate::config::{self, CellConfig, ConfigError};
 use crate::files::{WriteError, write_atomically, write_bytes};
@@ -22,6 +19,11 @@ use crate::granet::GranetPredictor;
 use crate::grasp::annotate::AnnotateError;
 use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
 use crate::grasp::collision::CollisionFilter;
+use crate::grasp::eval::report::{
+    EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows,
+};
+use crate::grasp::eval::truth::{SceneTruth, TruthObject};
+use crate::grasp::eval::{EvalConfig, EvalError, SceneModel, evaluate_scene};
 use crate::grasp::gripper::JawGripper;
 use crate::grasp::predictor::{GraspPredictor, Observation};
 use crate::grasp::workspace::Workspace;

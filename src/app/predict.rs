@@ -9,15 +9,15 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Point3;
 
-use super::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
-use super::collision::CollisionFilter;
-use super::picture::render_grasps_png;
-use super::predictor::{Observation, PredictError};
-use super::workspace::Workspace;
-use super::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 use crate::geometry::ply::{Unit, read_cloud};
 use crate::granet::GranetPredictor;
 use crate::granet::picture::write_stage_pngs;
+use crate::grasp::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
+use crate::grasp::collision::CollisionFilter;
+use crate::grasp::picture::render_grasps_png;
+use crate::grasp::predictor::{Observation, PredictError};
+use crate::grasp::workspace::Workspace;
+use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 
 /// Which predictor `binpick predict` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -87,9 +87,9 @@ pub enum PredictCliError {
     #[error("--top must be 1 or more")]
     ZeroTop,
     #[error(transparent)]
-    Write(#[from] super::GraspError),
+    Write(#[from] crate::grasp::GraspError),
     #[error(transparent)]
-    Picture(#[from] super::picture::PictureError),
+    Picture(#[from] crate::grasp::picture::PictureError),
     #[error("creating {path}: {error}")]
     CreateDir { path: PathBuf, error: std::io::Error },
 }
@@ -156,8 +156,8 @@ impl fmt::Display for PredictSummary {
 }
 
 /// Rejection reasons without their counts, so equal causes group ("the palm hits the bin").
-fn reason_key(why: &super::collision::Rejection) -> String {
-    use super::collision::Rejection;
+fn reason_key(why: &crate::grasp::collision::Rejection) -> String {
+    use crate::grasp::collision::Rejection;
     match why {
         Rejection::Cloud { part, .. } => format!("cloud points in the {}", part.name()),
         other => other.to_string(),
@@ -242,9 +242,9 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         }
     }
     if out.extension().is_some_and(|e| e == "npy") {
-        super::write_npy(&out, &kept)?;
+        crate::grasp::write_npy(&out, &kept)?;
     } else {
-        super::write_json(&out, &kept)?;
+        crate::grasp::write_json(&out, &kept)?;
     }
     render_grasps_png(&picture, &cloud, &kept, [1600, 700])?;
     let mut written = vec![out, picture.clone()];

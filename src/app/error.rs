@@ -1,0 +1,86 @@
+//! The command line's one error: every domain error a command can meet, as it came (the
+//! messages are the domain's own), and the few the command line makes itself.
+
+use std::path::PathBuf;
+
+/// What stopped a command. `main` prints it with its chain of sources.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    #[error(transparent)]
+    Asset(#[from] crate::assets::AssetError),
+    #[error(transparent)]
+    Scene(#[from] crate::sim::SceneError),
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
+    #[error(transparent)]
+    Scan(#[from] crate::sim::ScanError),
+    #[error(transparent)]
+    Ply(#[from] crate::geometry::ply::PlyError),
+    #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    #[error(transparent)]
+    Write(#[from] crate::files::WriteError),
+    #[error(transparent)]
+    Model(#[from] crate::robot::model::ModelError),
+    #[error(transparent)]
+    Planner(#[from] crate::robot::plan::PlannerError),
+    #[error(transparent)]
+    Timing(#[from] crate::robot::timing::TimingError),
+    #[error(transparent)]
+    Execute(#[from] crate::cell::execute::ExecuteError),
+    #[error(transparent)]
+    Predict(#[from] super::predict::PredictCliError),
+    #[error(transparent)]
+    Eval(#[from] super::eval::EvalRunError),
+    #[error(transparent)]
+    Annotate(#[from] super::annotate::AnnotateCliError),
+    #[error(transparent)]
+    Dataset(#[from] super::dataset::GenerateError),
+    #[error(transparent)]
+    Train(#[from] crate::granet::train::TrainError),
+    #[error(transparent)]
+    Trials(#[from] crate::sim::campaign::CampaignError),
+    #[error(transparent)]
+    Cell(#[from] crate::hw::real_cell::RealCellError),
+    #[error(transparent)]
+    Import(#[from] crate::assets::import::ImportError),
+    #[error(transparent)]
+    RobotImport(#[from] crate::robot::description::DescriptionError),
+    #[error(transparent)]
+    Yaml(#[from] yaml_serde::Error),
+    #[error(transparent)]
+    ProgressTemplate(#[from] indicatif::style::TemplateError),
+    /// A folder could not be made.
+    #[error("creating {path}")]
+    Create { path: PathBuf, source: std::io::Error },
+    /// A file could not be written.
+    #[error("writing {path}")]
+    Writing { path: PathBuf, source: std::io::Error },
+    /// `--name` names no scene of the set.
+    #[error("{path}: no scene named `{name}`")]
+    NoScene { path: PathBuf, name: String },
+    /// `binpick ik`: no joint solution reaches the pose.
+    #[error("no joint solution within the limits reaches that pose (tool0 at {x:.3}, {y:.3}, {z:.3} m)")]
+    Unreachable { x: f64, y: f64, z: f64 },
+    /// `binpick plan`: the planner rejected the grasp.
+    #[error("grasp rejected: {0}")]
+    Rejected(crate::robot::plan::Rejection),
+}
+
+impl Error {
+    /// The error and its sources, joined by `: ` (as `error: {e:#}` printed them before).
+    pub fn chain(&self) -> String {
+        let mut text = self.to_string();
+        let mut source = std::error::Error::source(self);
+        while let Some(e) = source {
+            text += &format!(": {e}");
+            source = e.source();
+        }
+        text
+    }
+}

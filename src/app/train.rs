@@ -1,0 +1,124 @@
+//! `binpick train`: the training loop (`granet::train`) with the hooks the command adds: the
+//! AP of every epoch's model on held-out scenes (`binpick eval`'s evaluation, when
+//! `--eval-limit` is not 0) and `curves.png`.
+
+use std::path::{Path, PathBuf};
+
+use super::eval::{EvalOptions, PredictorChoice, run_with_predictor};
+use crate::assets::ObjectLibrary;
+use crate::config::{self, CellConfig, project_file};
+use crate::granet::model::GranetModel;
+use crate::granet::predictor::GranetPredictor;
+use crate::granet::train::{ApFigures, EpochHooks, EpochRecord, TrainError, TrainOptions, train};
+use crate::grasp::workspace::Workspace;
+use crate::plot::{Figure, Panel, Series, palette, write_figure_png};
+
+/// Trains (or resumes) as `binpick train` does and returns the history.
+pub fn run(options: &TrainOptions) -> Result<Vec<EpochRecord>, TrainError> {
+    let mut hooks = CommandHooks { eval: None, out: options.out.clone() };
+    train(options, &mut hooks)
+}
+
+/// The command's hooks: per-epoch AP when enabled, and the curves.
+struct CommandHooks {
+    eval: Option<EvalSetup>,
+    out: PathBuf,
+}
+
+/// What the per-epoch AP evaluation needs, loaded once.
+struct EvalSetup {
+    cell: CellConfig,
+    library: ObjectLibrary,
+    scenes: PathBuf,
+    limit: usize,
+    cell_config: Option<PathBuf>,
+}
+
+impl EpochHooks for CommandHooks {
+    fn start(&mut self, options: &TrainOptions) -> Result<(), TrainError> {
+        if options.eval_limit == 0 {
+            return Ok(());
+        }
+        let cell = config::load_cell(options.cell_config.as_deref())?;
+        let library = ObjectLibrary::load(&cell.objects)?;
+        let scenes = options.eval_scenes.clone().unwrap_or_else(|| project_file("scenes/seen.yaml"));
+        self.eval = Some(EvalSetup {
+            cell,
+            library,
+            scenes,
+            limit: options.eval_limit,
+            cell_config: options.cell_config.clone(),
+        });
+        Ok(())
+    }
+
+    fn evaluate(&mut self, model: &GranetModel, epoch: usize) -> Result<Option<ApFigures>, TrainError> {
+        let Some(setup) = &self.eval else { return Ok(None) };
+        ap(setup, model, &self.out, epoch)
+    }
+
+    fn on_epoch(&mut self, history: &[EpochRecord]) -> Result<(), TrainError> {
+        curves_png(&self.out.join("curves.png"), history)
+    }
+}
+
+/// AP of the epoch's model on the first scenes of the held-out set, percent.
+fn ap(setup: &EvalSetup, model: &GranetModel, out: &Path, epoch: usize) -> Result<Option<ApFigures>, TrainError> {
+    let EvalSetup { cell, library, scenes, limit, cell_config } = setup;
+    let options = EvalOptions {
+        scenes: vec![scenes.clone()],
+        predictor: PredictorChoice::Granet,
+        model: None,
+        grasps: None,
+        config: cell_config.clone(),
+        out: out.join("eval").join(format!("epoch-{:03}", epoch + 1)),
+        limit: Some(*limit),
+        saved: None,
+        captures: 1,
+        model_voxel: 0.008,
+        no_collision_filter: false,
+    };
+    let predictor = GranetPredictor::new(model.clone(), 0).with_crop(Workspace::from_config(&cell.trials), cell.bin);
+    let report =
+        run_with_predictor(&options, cell, library, Box::new(predictor)).map_err(|e| TrainError::Eval(Box::new(e)))?;
+    let scenes: usize = report.rows.iter().map(|r| r.scenes).sum();
+    // The set's scenes share one split; a mixed set reports its splits' mean.
+    let summaries: Vec<_> = report.rows.iter().filter_map(|r| r.summary.as_ref()).collect();
+    if summaries.is_empty() {
+        return Ok(None);
+    }
+    let mean = |f: &dyn Fn(&crate::grasp::eval::metrics::ApSummary) -> Option<f64>| -> Option<f64> {
+        let v: Vec<f64> = summaries.iter().filter_map(|s| f(s)).collect();
+        (!v.is_empty()).then(|| 100.0 * v.iter().sum::<f64>() / v.len() as f64)
+    };
+    Ok(Some(ApFigures {
+        scenes,
+        ap: mean(&|s| Some(s.ap)).unwrap_or(0.0),
+        ap_08: mean(&|s| s.ap_08),
+        ap_04: mean(&|s| s.ap_04),
+    }))
+}
+
+/// Loss (train and validation) and AP per epoch.
+fn curves_png(path: &Path, history: &[EpochRecord]) -> Result<(), TrainError> {
+    let series = |label: &str, i: usize, f: &dyn Fn(&EpochRecord) -> Option<f64>| Series {
+        label: label.into(),
+        colour: palette(i),
+        points: history.iter().filter_map(|r| f(r).map(|y| [r.epoch as f64 + 1.0, y])).collect(),
+    };
+    let mut panels = vec![Panel {
+        title: "loss".into(),
+        series: vec![
+            series("train", 0, &|r| Some(f64::from(r.train.total))),
+            series("validation", 1, &|r| r.validation.map(|v| f64::from(v.total))),
+        ],
+    }];
+    if history.iter().any(|r| r.ap.is_some()) {
+        panels.push(Panel {
+            title: "AP (percent) on held-out scenes".into(),
+            series: vec![series("AP", 2, &|r| r.ap.map(|a| a.ap))],
+        });
+    }
+    let figure = Figure { panels, x_label: "epoch".into(), markers: Vec::new() };
+    write_figure_png(path, &figure, [900, 600]).map_err(|e| TrainError::Io { path: path.into(), reason: e.to_string() })
+}
