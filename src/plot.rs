@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::robot::timing::{Joints, TimedTrajectory};
 use crate::sim::trace::PickTrace;
 
 #[derive(Debug, thiserror::Error)]
@@ -333,6 +334,45 @@ pub fn write_trace_png(path: &Path, trace: &PickTrace) -> Result<(), PlotError> 
         markers,
     };
     write_figure_png(path, &figure, [1200, 800])
+}
+
+/// Picture size of a trajectory plot.
+const TRAJECTORY_PLOT_SIZE: [u32; 2] = [1000, 700];
+/// Curve points per joint in a trajectory plot: more than the plot has pixels across.
+const TRAJECTORY_PLOT_POINTS: usize = 1500;
+
+/// The plot of a timed trajectory (`binpick plan`'s `trajectory.png`).
+pub trait TrajectoryPlot {
+    /// Positions (top) and velocities (bottom) of the six joints over time, one colour per
+    /// joint, waypoint times dashed.
+    fn write_plot_png(&self, path: &Path) -> Result<(), PlotError>;
+}
+
+impl TrajectoryPlot for TimedTrajectory {
+    fn write_plot_png(&self, path: &Path) -> Result<(), PlotError> {
+        let duration = self.duration();
+        let mut times: Vec<f64> =
+            (0..=TRAJECTORY_PLOT_POINTS).map(|i| duration * i as f64 / TRAJECTORY_PLOT_POINTS as f64).collect();
+        times.extend(self.boundary_times());
+        times.sort_by(f64::total_cmp);
+        let states: Vec<_> = times.iter().map(|&t| self.state_at(t)).collect();
+        let panel = |title: &str, pick: fn(&(Joints, Joints, Joints)) -> &Joints| Panel {
+            title: title.into(),
+            series: (0..6)
+                .map(|j| Series {
+                    label: format!("J{}", j + 1),
+                    colour: palette(j),
+                    points: times.iter().zip(&states).map(|(&t, s)| [t, pick(s)[j]]).collect(),
+                })
+                .collect(),
+        };
+        let figure = Figure {
+            panels: vec![panel("Position [rad]", |s| &s.0), panel("Velocity [rad/s]", |s| &s.1)],
+            x_label: "Time [s]  (dashed: waypoints)".into(),
+            markers: self.boundary_times().to_vec(),
+        };
+        write_figure_png(path, &figure, TRAJECTORY_PLOT_SIZE)
+    }
 }
 
 #[cfg(test)]

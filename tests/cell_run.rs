@@ -14,6 +14,7 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use binpick::app::cell::run;
 use binpick::assets::ObjectLibrary;
 use binpick::cell::safety::{SafeArm, SafetyConfig, SafetyLimits, WorkspaceBox};
 use binpick::cell::trial_log::read_lines;
@@ -22,7 +23,7 @@ use binpick::cell::{Arm, ArmError};
 use binpick::config::{CellConfig, load_cell, project_file};
 use binpick::hw::arm::{ArmLimits, UrArm, UrArmConfig};
 use binpick::hw::dashboard::{DashboardClient, DashboardEmulator};
-use binpick::hw::real_cell::{CellOptions, RealCell, read_joints, run};
+use binpick::hw::real_cell::{CellOptions, RealCell, read_joints};
 use binpick::hw::robotiq::emulator::{RobotiqEmulator, RobotiqEmulatorConfig};
 use binpick::hw::rtde::{ClientConfig, Emulator, EmulatorConfig, RobotMode};
 use binpick::hw::urscript::ProgramParams;

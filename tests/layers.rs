@@ -141,7 +141,6 @@ fn upward_imports(src: &Path) -> Vec<String> {
 }
 
 #[test]
-#[ignore = "issue 17: 3 upward imports left"]
 fn no_import_runs_up_the_layers() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let up = upward_imports(&src);

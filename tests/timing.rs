@@ -7,6 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use rsruckig::prelude::*;
 
 use binpick::config::load_cell;
+use binpick::plot::TrajectoryPlot;
 use binpick::robot::timing::{JointLimits, Joints, TimedTrajectory, TimingError, time_path};
 
 /// Ruckig keeps velocity and acceleration within 1e-12 of their limits; evaluating the profile

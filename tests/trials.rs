@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use binpick::app::trials::run;
 use binpick::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, read_lines};
 use binpick::cell::trials::{SceneResult, TrialEnd};
 use binpick::grasp::{Grasp, write_npy};
-use binpick::sim::campaign::{PredictorKind, RunOptions, TrialsCommand, TrialsOptions, run};
+use binpick::sim::campaign::{PredictorKind, RunOptions, TrialsCommand, TrialsOptions};
 use nalgebra::Isometry3;
 
 fn options(out: &Path, scenes: Vec<PathBuf>) -> RunOptions {

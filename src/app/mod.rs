@@ -3,6 +3,7 @@
 //! [`run`] and prints the [`Error`].
 
 pub mod annotate;
+pub mod cell;
 pub mod dataset;
 mod error;
 pub mod eval;
@@ -11,6 +12,7 @@ pub mod plan;
 pub mod predict;
 pub mod scene;
 pub mod train;
+pub mod trials;
 
 use std::path::PathBuf;
 
@@ -183,10 +185,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 None => print!("{yaml}"),
             }
         }
-        Command::Trials(options) => print!("{}", crate::sim::campaign::run(&options)?),
+        Command::Trials(options) => print!("{}", trials::run(&options)?),
         Command::Cell(options) => {
             let (stdin, mut stdout) = (std::io::stdin(), std::io::stdout());
-            print!("{}", crate::hw::real_cell::run(&options, &mut stdin.lock(), &mut stdout)?);
+            print!("{}", cell::run(&options, &mut stdin.lock(), &mut stdout)?);
         }
         Command::Predict(options) => println!("{}", predict::run(&options)?),
         Command::Assets(AssetsCommand::Import(options)) => print!("{}", crate::assets::import::run(&options)?),

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use super::Error;
 use crate::assets::ObjectLibrary;
+use crate::plot::TrajectoryPlot;
 use crate::sim::Scene;
 
 /// Plans a pick from home for one grasp, writes its trajectory and prints the outcome.

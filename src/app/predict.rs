@@ -11,13 +11,13 @@ use nalgebra::Point3;
 
 use crate::geometry::ply::{Unit, read_cloud};
 use crate::granet::GranetPredictor;
-use crate::granet::picture::write_stage_pngs;
 use crate::grasp::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
 use crate::grasp::collision::CollisionFilter;
-use crate::grasp::picture::render_grasps_png;
 use crate::grasp::predictor::{Observation, PredictError};
 use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
+use crate::render::granet::write_stage_pngs;
+use crate::render::grasps::render_grasps_png;
 
 /// Which predictor `binpick predict` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -83,13 +83,13 @@ pub enum PredictCliError {
     #[error(transparent)]
     Model(#[from] crate::granet::ModelError),
     #[error(transparent)]
-    StagePicture(#[from] crate::granet::picture::StagePictureError),
+    StagePicture(#[from] crate::render::granet::StagePictureError),
     #[error("--top must be 1 or more")]
     ZeroTop,
     #[error(transparent)]
     Write(#[from] crate::grasp::GraspError),
     #[error(transparent)]
-    Picture(#[from] crate::grasp::picture::PictureError),
+    Picture(#[from] crate::render::grasps::PictureError),
     #[error("creating {path}: {error}")]
     CreateDir { path: PathBuf, error: std::io::Error },
 }

@@ -7,6 +7,7 @@ pub mod attempt;
 pub mod doubles;
 pub mod execute;
 pub mod operator;
+pub mod pictures;
 pub mod ports;
 pub mod predictors;
 pub mod run_cell;
@@ -16,4 +17,5 @@ pub mod trial_report;
 pub mod trials;
 
 pub use execute::{PickExecution, execute_pick};
+pub use pictures::{NoPictures, Pictures};
 pub use ports::{Arm, ArmError, Capture, Gripper, GripperError, GripperState, ObjectStatus, Scanner, ScannerError};

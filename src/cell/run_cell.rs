@@ -16,6 +16,7 @@ use serde::Serialize;
 
 use super::attempt::{AttemptEnd, AttemptPorts, AttemptSetup, GraspCounts, StageTimes, run_attempt};
 use super::doubles::{ArmCall, RecordingArm, RecordingGripper};
+use super::pictures::Pictures;
 use super::ports::{GripperState, ObjectStatus, Scanner};
 use super::safety::{SafetyError, SafetyLimits};
 use super::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
@@ -24,7 +25,6 @@ use super::trials::{RunKey, SceneResult, TrialEnd, TrialPorts, attempt_seed, run
 use crate::config::TrialsConfig;
 use crate::files::write_bytes;
 use crate::grasp::Grasp;
-use crate::grasp::picture::render_grasps_png;
 use crate::grasp::predictor::GraspPredictor;
 use crate::robot::model::RobotModel;
 use crate::robot::timing::{Joints, TimedTrajectory};
@@ -102,6 +102,7 @@ pub fn run_cell_scene(
     seed: u64,
     ports: TrialPorts,
     record: &impl Serialize,
+    pictures: &dyn Pictures,
 ) -> Result<CellOutcome, CellRunError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     keep_interrupted(dir)?;
@@ -115,12 +116,12 @@ pub fn run_cell_scene(
         .open(&runs)
         .and_then(|mut f| f.write_all(format!("{line}\n").as_bytes()))
         .map_err(io(&runs))?;
-    let pictures = dir.join("pictures");
+    let picture_dir = dir.join("pictures");
     let mut last_end = None;
     let result = run_scene(setup, protocol, &key, ports, &|label| format!("object-{label}"), |record| {
         log.attempt(record)?;
         last_end = Some(record.report.end.clone());
-        draw_attempt(&pictures, record);
+        draw_attempt(&picture_dir, record, pictures);
         Ok::<(), TrialLogError>(())
     })?;
     let fault = match (&result.ended_by, last_end) {
@@ -206,6 +207,7 @@ pub fn dry_run(
     start_from: &str,
     (scene, seed): (&str, u64),
     dir: &Path,
+    pictures: &dyn Pictures,
 ) -> Result<DryRun, CellRunError> {
     let finished = read_lines::<SceneResult>(&dir.join(SCENES_FILE))?;
     let seed = attempt_seed(&next_run_key(&finished, scene, seed), 0);
@@ -221,15 +223,19 @@ pub fn dry_run(
     let mut files = Vec::new();
     if let Some(trajectory) = &arm.last_trajectory {
         let (csv, png) = (dir.join("dry-run-trajectory.csv"), dir.join("dry-run-trajectory.png"));
-        for (path, written) in [(&csv, trajectory.write_csv(&csv, 125.0)), (&png, trajectory.write_plot_png(&png))] {
-            written.map_err(|e| CellRunError::Picture { path: path.clone(), message: e.to_string() })?;
-        }
+        trajectory
+            .write_csv(&csv, 125.0)
+            .map_err(|e| CellRunError::Picture { path: csv.clone(), message: e.to_string() })?;
+        pictures
+            .trajectory(&png, trajectory)
+            .map_err(|e| CellRunError::Picture { path: png.clone(), message: e.to_string() })?;
         files.extend([csv, png]);
     }
     if let Some(cloud) = &report.cloud {
         let path = dir.join("dry-run.png");
         let grasps: Vec<_> = report.chosen.or(report.best_candidate).into_iter().collect();
-        render_grasps_png(&path, cloud, &grasps, [1200, 600])
+        pictures
+            .grasps(&path, cloud, &grasps, [1200, 600])
             .map_err(|e| CellRunError::Picture { path: path.clone(), message: e.to_string() })?;
         files.push(path);
     }
@@ -326,7 +332,8 @@ mod tests {
                 gripper: &mut gripper,
             };
             let ports = TrialPorts { attempt, referee: &mut referee };
-            run_cell_scene(&setup, &cell.trials, dir.path(), scene, 5, ports, &"record").unwrap()
+            run_cell_scene(&setup, &cell.trials, dir.path(), scene, 5, ports, &"record", &super::super::NoPictures)
+                .unwrap()
         };
         let first = run("bin");
         assert_eq!(

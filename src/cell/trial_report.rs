@@ -5,9 +5,9 @@
 use std::fmt::Write;
 use std::path::Path;
 
+use super::pictures::Pictures;
 use super::trial_log::TrialLogError;
 use super::trials::{AttemptRecord, SceneResult};
-use crate::grasp::picture::render_grasps_png;
 
 /// Counts summed over scene runs, and their rates.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -143,14 +143,14 @@ pub fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, Trial
 /// `dir/<scene>-r<round>-a<attempt>-<outcome>.png`: the cloud the predictor saw with the chosen
 /// grasp (or the best one the planner rejected). A failure to draw is logged, not fatal: the
 /// run goes on.
-pub fn draw_attempt(dir: &Path, record: &AttemptRecord) {
+pub fn draw_attempt(dir: &Path, record: &AttemptRecord, pictures: &dyn Pictures) {
     let report = record.report;
     let Some(cloud) = &report.cloud else { return };
     let name = format!("{}-r{}-a{}-{}.png", record.run.scene, record.run.round, record.attempt, record.outcome.name());
     let grasps: Vec<_> = report.chosen.or(report.best_candidate).into_iter().collect();
     let drawn = std::fs::create_dir_all(dir)
         .map_err(|e| e.to_string())
-        .and_then(|()| render_grasps_png(&dir.join(&name), cloud, &grasps, [1200, 600]).map_err(|e| e.to_string()));
+        .and_then(|()| pictures.grasps(&dir.join(&name), cloud, &grasps, [1200, 600]).map_err(|e| e.to_string()));
     if let Err(e) = drawn {
         tracing::warn!(picture = %name, error = %e, "could not draw the attempt");
     }

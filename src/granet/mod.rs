@@ -14,7 +14,6 @@ pub mod loss;
 pub mod model;
 pub mod modules;
 pub mod network;
-pub mod picture;
 pub mod predictor;
 pub mod sampling;
 pub mod synthetic;

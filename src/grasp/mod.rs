@@ -10,7 +10,6 @@ pub mod contact;
 pub mod eval;
 pub mod gripper;
 pub mod nms;
-pub mod picture;
 pub mod predictor;
 pub mod types;
 pub mod views;

@@ -20,6 +20,7 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 
 use crate::cell::Gripper;
+use crate::cell::Pictures;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
 use crate::cell::operator::{OperatorReferee, WitnessGripper};
 use crate::cell::predictors::{PredictorKind, make_predictor};
@@ -357,7 +358,12 @@ fn what_will_run(
 
 /// `binpick cell`: returns the summary to print. Questions go to `output`, answers come from
 /// `input` (stdin and stdout for the binary).
-pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Write) -> Result<String, RealCellError> {
+pub fn run(
+    options: &CellOptions,
+    input: &mut dyn BufRead,
+    output: &mut dyn Write,
+    pictures: &dyn Pictures,
+) -> Result<String, RealCellError> {
     let path = options.config.clone().unwrap_or_else(|| project_file("config/ur5_cell.yaml"));
     let RealCell { mut config, cell, .. } = RealCell::load(&path)?;
     if let Some(host) = &options.host {
@@ -385,7 +391,8 @@ pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Writ
                 Err(e) => (home, format!("home: the controller at {} did not answer: {e}", controller.host)),
             };
         let scene = (options.scene.as_str(), seed);
-        let run = dry_run(&setup, &mut scanner, predictor.as_ref(), &limits, start, &from, scene, &options.out)?;
+        let run =
+            dry_run(&setup, &mut scanner, predictor.as_ref(), &limits, start, &from, scene, &options.out, pictures)?;
         let files: Vec<String> = run.files.iter().map(|p| p.display().to_string()).collect();
         let away = if away_from_home(&start, &home) {
             "the arm is not at home: a real run would refuse to start\n"
@@ -430,7 +437,8 @@ pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Writ
         AttemptPorts { scanner: &mut scanner, predictor: predictor.as_ref(), arm: &mut arm, gripper: &mut gripper };
     let record = RunRecord { options, config: &config, planned_cell: &planned_cell };
     let ports = TrialPorts { attempt, referee: &mut referee };
-    let outcome = run_cell_scene(&setup, &planned_cell.trials, &options.out, &options.scene, seed, ports, &record)?;
+    let outcome =
+        run_cell_scene(&setup, &planned_cell.trials, &options.out, &options.scene, seed, ports, &record, pictures)?;
     let r = &outcome.result;
     let mut text = format!(
         "{}\n\nscene `{}`: {} attempts, {} successes, {} of {} objects removed; ended by {:?}\n",

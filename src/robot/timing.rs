@@ -1,6 +1,6 @@
 //! Jerk-limited, time-synchronised timing of UR5 joint paths with Ruckig (`rsruckig`): a
 //! trajectory through every waypoint in order, from rest to rest, stopping where asked, plus its
-//! samples for the controller, a CSV dump and a PNG plot.
+//! samples for the controller and a CSV dump (its PNG plot is `plot::TrajectoryPlot`).
 //!
 //! # Units
 //! Joint angles in rad, velocities in rad/s, accelerations in rad/s^2, jerks in rad/s^3, times in
@@ -19,7 +19,6 @@ use std::path::{Path, PathBuf};
 use rsruckig::prelude::*;
 
 use crate::config::CellConfig;
-use crate::plot::{Figure, Panel, PlotError, Series, palette, write_figure_png};
 
 /// A joint vector of the UR5 (base to wrist 3).
 pub type Joints = [f64; 6];
@@ -43,9 +42,6 @@ const MIN_PASS_THROUGH: f64 = 1e-3;
 const PASS_THROUGH_GAIN: f64 = 2.0;
 /// Upper bound on [`TimedTrajectory::sample`]'s output (~1.5 GB): a guard against a rate typo.
 const MAX_SAMPLES: f64 = 1e7;
-const PLOT_SIZE: [u32; 2] = [1000, 700];
-/// Curve points per joint in the plot: more than the plot has pixels across.
-const PLOT_POINTS: usize = 1500;
 
 #[derive(Debug, thiserror::Error)]
 pub enum TimingError {
@@ -65,8 +61,6 @@ pub enum TimingError {
     BadSampleRate { rate_hz: f64, duration: f64 },
     #[error("{path}: {error}")]
     Io { path: PathBuf, error: std::io::Error },
-    #[error(transparent)]
-    Plot(#[from] PlotError),
 }
 
 /// Per-joint kinematic limits of a timed trajectory.
@@ -382,32 +376,6 @@ impl TimedTrajectory {
             Ok(())
         })
         .map_err(|e| TimingError::Io { path: e.path, error: e.error })
-    }
-
-    /// Positions (top) and velocities (bottom) of the six joints over time, one colour per joint,
-    /// waypoint times dashed.
-    pub fn write_plot_png(&self, path: &Path) -> Result<(), TimingError> {
-        let duration = self.duration();
-        let mut times: Vec<f64> = (0..=PLOT_POINTS).map(|i| duration * i as f64 / PLOT_POINTS as f64).collect();
-        times.extend(&self.times);
-        times.sort_by(f64::total_cmp);
-        let states: Vec<_> = times.iter().map(|&t| self.state_at(t)).collect();
-        let panel = |title: &str, pick: fn(&(Joints, Joints, Joints)) -> &Joints| Panel {
-            title: title.into(),
-            series: (0..6)
-                .map(|j| Series {
-                    label: format!("J{}", j + 1),
-                    colour: palette(j),
-                    points: times.iter().zip(&states).map(|(&t, s)| [t, pick(s)[j]]).collect(),
-                })
-                .collect(),
-        };
-        let figure = Figure {
-            panels: vec![panel("Position [rad]", |s| &s.0), panel("Velocity [rad/s]", |s| &s.1)],
-            x_label: "Time [s]  (dashed: waypoints)".into(),
-            markers: self.times.clone(),
-        };
-        Ok(write_figure_png(path, &figure, PLOT_SIZE)?)
     }
 }
 

@@ -17,7 +17,6 @@ use super::scanner_port::SimScannerPort;
 use super::settle::generate;
 use super::truth::{CapturedPoses, PoseRecordingScanner, TruthKind, TruthPredictor};
 use crate::assets::ObjectLibrary;
-use crate::cell::Scanner;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
 use crate::cell::predictors;
 pub use crate::cell::predictors::PredictorKind;
@@ -25,6 +24,7 @@ use crate::cell::safety::{SafeArm, SafetyConfig, SafetyLimits};
 use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
 use crate::cell::trial_report::{draw_attempt, write_tables};
 use crate::cell::trials::{RunKey, SceneResult, TrialPorts, run_scene};
+use crate::cell::{Pictures, Scanner};
 use crate::config::{CellConfig, ConfigError, project_file};
 use crate::grasp::eval::EvalConfig;
 use crate::grasp::eval::truth::SceneTruth;
@@ -126,10 +126,10 @@ struct Planned {
 }
 
 /// `binpick trials`: returns the summary to print.
-pub fn run(options: &TrialsOptions) -> Result<String, CampaignError> {
+pub fn run(options: &TrialsOptions, pictures: &dyn Pictures) -> Result<String, CampaignError> {
     match &options.merge {
         Some(TrialsCommand::Merge { dirs, out }) => merge(dirs, out),
-        None => run_campaign(&options.run),
+        None => run_campaign(&options.run, pictures),
     }
 }
 
@@ -233,7 +233,7 @@ fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignErr
     }
 }
 
-fn run_campaign(options: &RunOptions) -> Result<String, CampaignError> {
+fn run_campaign(options: &RunOptions, pictures: &dyn Pictures) -> Result<String, CampaignError> {
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let (shard, shards) = parse_shard(options.shard.as_deref())?;
     let library = ObjectLibrary::load(&cell.objects).map_err(|e| CampaignError::Setup(e.to_string()))?;
@@ -252,7 +252,7 @@ fn run_campaign(options: &RunOptions) -> Result<String, CampaignError> {
     let started = Instant::now();
     for p in todo {
         bar.set_message(format!("{} round {}", p.key.scene, p.key.round));
-        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options)?;
+        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options, pictures)?;
         tracing::info!(scene = %p.key.scene, round = p.key.round, sr = result.success_rate(), cr = result.completion_rate(), "scene done");
         log.scene(result)?;
         bar.inc(1);
@@ -277,6 +277,7 @@ fn run_one(
     p: &Planned,
     log: &mut TrialLog,
     options: &RunOptions,
+    pictures: &dyn Pictures,
 ) -> Result<SceneResult, CampaignError> {
     let setup_error = |e: &dyn std::fmt::Display| CampaignError::Setup(format!("scene `{}`: {e}", p.key.scene));
     let scene = generate(cell, library, &p.spec).map_err(|e| setup_error(&e))?;
@@ -308,12 +309,12 @@ fn run_one(
     let id_of = |label: u32| ids.get(&label).cloned().unwrap_or_else(|| format!("label {label}"));
     let attempt = AttemptPorts { scanner: scanner.as_mut(), predictor, arm: &mut arm, gripper: &mut gripper };
     let ports = TrialPorts { attempt, referee: &mut referee };
-    let pictures = options.pictures.then(|| log.dir().join("pictures"));
+    let picture_dir = options.pictures.then(|| log.dir().join("pictures"));
     let traces = log.dir().join("traces");
     Ok(run_scene(setup, &cell.trials, &p.key, ports, &id_of, |record| {
         log.attempt(record)?;
-        if let Some(dir) = &pictures {
-            draw_attempt(dir, record);
+        if let Some(dir) = &picture_dir {
+            draw_attempt(dir, record, pictures);
         }
         if let Some(trace) = traced.borrow_mut().take_trace() {
             let name =

@@ -6,12 +6,12 @@ use std::path::Path;
 
 use burn::tensor::activation::softmax;
 
-use super::GranetError;
-use super::network::expected_class;
-use super::predictor::GranetRun;
-use super::tensor::to_vec;
+use super::{RenderError, ramp_colour, render_coloured_png};
 use crate::geometry::PointCloud;
-use crate::render::{RenderError, ramp_colour, render_coloured_png};
+use crate::granet::GranetError;
+use crate::granet::network::expected_class;
+use crate::granet::predictor::GranetRun;
+use crate::granet::tensor::to_vec;
 
 const GREY: [u8; 3] = [200, 200, 200];
 

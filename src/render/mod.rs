@@ -1,4 +1,9 @@
-//! Pictures of point clouds: per-point colours (by object label or height) and PNG views.
+//! Pictures of point clouds: per-point colours (by object label or height) and PNG views;
+//! grasps drawn over clouds ([`grasps`]), GraNet's stages ([`granet`]), and the pick loop's
+//! pictures ([`CellPictures`]).
+
+pub mod granet;
+pub mod grasps;
 
 use std::path::{Path, PathBuf};
 
@@ -32,6 +37,30 @@ pub enum ColourBy {
     Auto,
     Label,
     Height,
+}
+
+/// The pick loop's pictures as `render` and `plot` draw them.
+pub struct CellPictures;
+
+impl crate::cell::Pictures for CellPictures {
+    fn grasps(
+        &self,
+        path: &Path,
+        cloud: &PointCloud,
+        grasps: &[crate::grasp::Grasp],
+        size: [u32; 2],
+    ) -> Result<(), crate::cell::pictures::PictureError> {
+        Ok(grasps::render_grasps_png(path, cloud, grasps, size)?)
+    }
+
+    fn trajectory(
+        &self,
+        path: &Path,
+        trajectory: &crate::robot::timing::TimedTrajectory,
+    ) -> Result<(), crate::cell::pictures::PictureError> {
+        use crate::plot::TrajectoryPlot;
+        Ok(trajectory.write_plot_png(path)?)
+    }
 }
 
 /// Writes a cloud as binary PLY (`geometry::ply::write_cloud`) with colours for viewers: by

@@ -1,4 +1,4 @@
-//! Pictures of grasps: the cloud in a top and an oblique view (as `render.rs` draws clouds)
+//! Pictures of grasps: the cloud in a top and an oblique view (as `render` draws clouds)
 //! with grasps drawn over it as grippers — two finger lines, the palm bar and a stem back
 //! along the approach — coloured by score from blue (lowest drawn) to red (best).
 
@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Point3, Rotation3, Vector3};
 
-use super::Grasp;
+use super::{ColourBy, point_colours, ramp_colour};
 use crate::geometry::PointCloud;
-use crate::render::{ColourBy, point_colours, ramp_colour};
+use crate::grasp::Grasp;
 
 #[derive(Debug, thiserror::Error)]
 pub enum PictureError {
