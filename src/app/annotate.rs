@@ -60,7 +60,7 @@ pub struct AnnotateOptions {
     pub objects: Vec<String>,
     /// Annotate only the objects of this split.
     #[arg(long, value_enum)]
-    pub split: Option<Split>,
+    pub split: Option<super::args::SplitArg>,
     /// Worker threads (default: one per core).
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -108,7 +108,7 @@ fn fill_cache(
 ) -> Result<String, AnnotateCliError> {
     let params = LabelParams::from_config(&cell.grasping.annotation)?;
     let ids: Vec<String> = match (&options.split, options.objects.is_empty()) {
-        (Some(split), _) => library.ids_in(*split).into_iter().map(String::from).collect(),
+        (Some(split), _) => library.ids_in(Split::from(*split)).into_iter().map(String::from).collect(),
         (None, false) => options.objects.clone(),
         (None, true) => library.objects.iter().map(|o| o.id.clone()).collect(),
     };

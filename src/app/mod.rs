@@ -3,11 +3,13 @@
 //! [`run`] and prints the [`Error`].
 
 pub mod annotate;
+pub mod args;
 pub mod cell;
 pub mod dataset;
 mod error;
 pub mod eval;
 pub mod ik;
+pub mod import;
 pub mod plan;
 pub mod predict;
 pub mod scene;
@@ -18,8 +20,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
-use crate::geometry::ply::Unit;
-use crate::render::{ColourBy, render_cloud_png};
+use crate::render::render_cloud_png;
 pub use error::Error;
 
 /// The `binpick` command line.
@@ -68,10 +69,10 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t)]
-        colour: ColourBy,
+        colour: args::ColourArg,
         /// Length unit of the PLY coordinates.
         #[arg(long, value_enum, default_value_t)]
-        unit: Unit,
+        unit: args::UnitArg,
         /// Picture width and height in pixels.
         #[arg(long, num_args = 2, default_values_t = [1600, 700])]
         size: Vec<u32>,
@@ -81,10 +82,10 @@ enum Command {
     Predict(predict::PredictOptions),
     /// Pick trials in simulation (the main job): attempts per scene until the bin is empty or
     /// the protocol ends it; SR and CR per scene; `trials merge` combines shards.
-    Trials(crate::sim::campaign::TrialsOptions),
+    Trials(trials::TrialsArgs),
     /// Run the real UR5 cell (config/ur5_cell.yaml): one scene of the trial protocol, logged as
     /// `trials` logs; --dry-run plans one attempt and moves nothing.
-    Cell(crate::hw::real_cell::CellOptions),
+    Cell(cell::CellArgs),
     /// Build or maintain the object library.
     #[command(subcommand)]
     Assets(AssetsCommand),
@@ -95,7 +96,7 @@ enum Command {
     Dataset(dataset::DatasetCommand),
     /// Train GraNet on a dataset: checkpoints every epoch (an interrupted run resumes), loss and
     /// AP curves, the model folder `--predictor granet --model` reads.
-    Train(crate::granet::train::TrainOptions),
+    Train(train::TrainArgs),
     /// AP of a grasp predictor on scene sets, as graspnetAPI computes it (Table I rows: seen / similar / novel).
     Eval(eval::EvalOptions),
     /// Inverse kinematics of the UR5: every joint solution for a tool pose, and the one chosen.
@@ -138,9 +139,9 @@ enum Command {
 #[derive(Subcommand)]
 enum AssetsCommand {
     /// Import YCB and pybullet meshes into an object library (see scripts/import-assets.sh).
-    Import(crate::assets::import::ImportOptions),
+    Import(import::ImportArgs),
     /// Convert a robot description package into robots/<robot>/ (see scripts/build-robot.sh).
-    Robot(crate::robot::description::RobotImportOptions),
+    Robot(import::RobotArgs),
 }
 
 #[derive(Subcommand)]
@@ -172,9 +173,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Scan { pick, scene, out } => scene::scan(&pick, scene.as_deref(), &out)?,
         Command::Render { cloud, out, colour, unit, size } => {
-            let points = crate::geometry::ply::read_cloud(&cloud, unit)?;
+            let points = crate::geometry::ply::read_cloud(&cloud, unit.into())?;
             let out = out.unwrap_or_else(|| cloud.with_extension("png"));
-            render_cloud_png(&out, &points, colour, [size[0], size[1]])?;
+            render_cloud_png(&out, &points, colour.into(), [size[0], size[1]])?;
             println!("{} points -> {}", points.len(), out.display());
         }
         Command::Scene { pick, out, .. } => {
@@ -185,17 +186,20 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 None => print!("{yaml}"),
             }
         }
-        Command::Trials(options) => print!("{}", trials::run(&options)?),
+        Command::Trials(options) => print!("{}", trials::run(&options.into())?),
         Command::Cell(options) => {
             let (stdin, mut stdout) = (std::io::stdin(), std::io::stdout());
-            print!("{}", cell::run(&options, &mut stdin.lock(), &mut stdout)?);
+            print!("{}", cell::run(&options.into(), &mut stdin.lock(), &mut stdout)?);
         }
         Command::Predict(options) => println!("{}", predict::run(&options)?),
-        Command::Assets(AssetsCommand::Import(options)) => print!("{}", crate::assets::import::run(&options)?),
-        Command::Assets(AssetsCommand::Robot(options)) => print!("{}", crate::robot::description::run(&options)?),
+        Command::Assets(AssetsCommand::Import(options)) => print!("{}", crate::assets::import::run(&options.into())?),
+        Command::Assets(AssetsCommand::Robot(options)) => {
+            print!("{}", crate::robot::description::run(&options.into())?)
+        }
         Command::Annotate(options) => print!("{}", annotate::run(&options)?),
         Command::Dataset(command) => print!("{}", dataset::run(&command)?),
         Command::Train(options) => {
+            let options = options.into();
             let history = train::run(&options)?;
             println!("trained {} epochs; model in {}", history.len(), options.out.display());
         }

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Point3;
 
-use crate::geometry::ply::{Unit, read_cloud};
+use crate::geometry::ply::read_cloud;
 use crate::granet::GranetPredictor;
 use crate::grasp::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
 use crate::grasp::collision::CollisionFilter;
@@ -50,7 +50,7 @@ pub struct PredictOptions {
     pub config: Option<PathBuf>,
     /// Length unit of the PLY coordinates.
     #[arg(long, value_enum, default_value_t)]
-    pub unit: Unit,
+    pub unit: super::args::UnitArg,
     /// Sensor origin in the cloud's frame: x y z, metres (default: the config's scanner).
     #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
     pub viewpoint: Option<Vec<f64>>,
@@ -170,7 +170,7 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         return Err(PredictCliError::ZeroTop);
     }
     let cell = crate::config::load_cell(options.config.as_deref())?;
-    let mut cloud = read_cloud(&options.cloud, options.unit)?;
+    let mut cloud = read_cloud(&options.cloud, options.unit.into())?;
     let points = cloud.len();
     if !options.no_crop {
         // The bin's cavity and 0.1 m above its rim, every point kept.

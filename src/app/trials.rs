@@ -1,7 +1,100 @@
 //! `binpick trials`: the simulated campaign (`sim::campaign`) with the pictures `render` draws.
 
+use std::path::PathBuf;
+
+use super::args::PredictorArg;
 use crate::render::CellPictures;
-use crate::sim::campaign::{CampaignError, TrialsOptions};
+use crate::sim::campaign::{CampaignError, RunOptions, TrialsCommand, TrialsOptions};
+
+/// Command-line options of `binpick trials`.
+#[derive(Debug, Clone, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct TrialsArgs {
+    #[command(subcommand)]
+    pub merge: Option<TrialsSubcommand>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// The subcommands of `binpick trials`.
+#[derive(Debug, Clone, clap::Subcommand)]
+pub enum TrialsSubcommand {
+    /// Combine the run directories of shards into one summary.
+    Merge {
+        /// Shard run directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long, default_value = "runs/trials")]
+        out: PathBuf,
+    },
+}
+
+impl From<TrialsArgs> for TrialsOptions {
+    fn from(a: TrialsArgs) -> Self {
+        let merge = a.merge.map(|TrialsSubcommand::Merge { dirs, out }| TrialsCommand::Merge { dirs, out });
+        Self { merge, run: a.run.into() }
+    }
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// Cell config (default: the embedded config/sim.yaml).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Scene set YAML; repeat for several (default: scenes/paper-novel.yaml).
+    #[arg(long)]
+    pub scenes: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value_t)]
+    pub predictor: PredictorArg,
+    /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
+    /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
+    #[arg(long)]
+    pub command: Option<String>,
+    /// With `--predictor granet`: the model folder (default: models/granet-cpu).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.
+    #[arg(long, default_value_t = 1)]
+    pub rounds: u32,
+    /// Seed of scenes whose spec gives none (default: the config's seeds.scenes).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Scenes per set at most.
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Also draw every attempt: `pictures/<scene>-r<round>-a<attempt>-<outcome>.png` in the run
+    /// directory, the cloud the predictor saw with the chosen (or best rejected) grasp.
+    #[arg(long)]
+    pub pictures: bool,
+    /// Also write every attempt's physics trace (`binpick plan --trace`'s CSV):
+    /// `traces/<scene>-r<round>-a<attempt>-<outcome>.csv` in the run directory.
+    #[arg(long)]
+    pub traces: bool,
+    /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    #[arg(long, default_value = "runs/trials")]
+    pub out: PathBuf,
+}
+
+impl From<RunArgs> for RunOptions {
+    fn from(a: RunArgs) -> Self {
+        Self {
+            config: a.config,
+            scenes: a.scenes,
+            predictor: a.predictor.into(),
+            command: a.command,
+            model: a.model,
+            rounds: a.rounds,
+            seed: a.seed,
+            limit: a.limit,
+            pictures: a.pictures,
+            traces: a.traces,
+            shard: a.shard,
+            out: a.out,
+        }
+    }
+}
 
 /// Runs `binpick trials` (or `trials merge`); returns the summary to print.
 pub fn run(options: &TrialsOptions) -> Result<String, CampaignError> {

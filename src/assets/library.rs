@@ -24,7 +24,7 @@ pub enum AssetError {
 }
 
 /// Which evaluation split an object belongs to (GraspNet-1Billion's seen / similar / novel).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Split {
     Seen,

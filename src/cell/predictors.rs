@@ -12,7 +12,8 @@ use crate::grasp::baseline::{BaselineConfig, BaselinePredictor};
 use crate::grasp::command::CommandPredictor;
 use crate::grasp::predictor::GraspPredictor;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, Serialize, Deserialize)]
+/// The predictors a pick loop can run; `--predictor` takes [`PredictorKind::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PredictorKind {
     /// The antipodal sampler (`grasp::baseline`): the best shipped predictor until GraNet's
@@ -110,10 +111,14 @@ mod tests {
     }
 
     #[test]
-    fn names_match_the_command_line_and_the_log() {
-        use clap::ValueEnum;
-        for kind in PredictorKind::value_variants() {
-            assert_eq!(kind.to_possible_value().unwrap().get_name(), kind.name());
+    fn names_match_the_log() {
+        for kind in [
+            PredictorKind::Baseline,
+            PredictorKind::Command,
+            PredictorKind::Granet,
+            PredictorKind::GroundTruth,
+            PredictorKind::Oracle,
+        ] {
             assert_eq!(serde_json::to_value(kind).unwrap(), kind.name());
         }
     }

@@ -37,57 +37,41 @@ use super::{GraNetConfig, GranetError, SceneInput};
 use crate::config::{self, ConfigError};
 use crate::files;
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, clap::Args)]
+/// A training run's options; `train.json` records them but `out`, `epochs` and `device`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrainOptions {
     /// GraNet sizes (default: the embedded CPU-sized config/granet.yaml).
-    #[arg(long)]
     pub config: Option<PathBuf>,
     /// Dataset folder (`binpick dataset generate`).
-    #[arg(long)]
     pub data: PathBuf,
     /// Output model folder.
-    #[arg(long)]
     #[serde(skip)]
     pub out: PathBuf,
     /// Epochs in all (a finished run resumes to train more when this grows).
-    #[arg(long, default_value_t = 10)]
     #[serde(skip)]
     pub epochs: usize,
     /// Scenes per optimiser step.
-    #[arg(long, default_value_t = 2)]
     pub batch: usize,
-    #[arg(long, default_value_t = 1e-3)]
     pub lr: f64,
     /// Learning rate from epoch `--late-from` on (counting from 0; the paper: after 8 of 10).
-    #[arg(long, default_value_t = 5e-4)]
     pub late_lr: f64,
-    #[arg(long, default_value_t = 8)]
     pub late_from: usize,
     /// Fraction of the dataset's scenes held out for the validation loss.
-    #[arg(long, default_value_t = 0.1)]
     pub validation: f64,
-    #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Jitter added to every point, metres (standard deviation).
-    #[arg(long, default_value_t = 0.001)]
     pub jitter: f32,
     /// No random rotation about the vertical axis.
-    #[arg(long)]
     pub no_rotate: bool,
     /// Train on the first N samples only.
-    #[arg(long)]
     pub limit: Option<usize>,
     /// Scene set for the AP on held-out scenes after every epoch (default: scenes/seen.yaml).
-    #[arg(long)]
     pub eval_scenes: Option<PathBuf>,
     /// Scenes of that set to evaluate per epoch (0: no AP).
-    #[arg(long, default_value_t = 3)]
     pub eval_limit: usize,
     /// Cell config for the AP evaluation (default: the embedded config/sim.yaml).
-    #[arg(long)]
     pub cell_config: Option<PathBuf>,
     /// Where the network runs: cpu, or cuda / cuda:N in a build with `--features cuda`.
-    #[arg(long, default_value = "cpu")]
     #[serde(skip)]
     pub device: String,
 }

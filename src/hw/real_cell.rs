@@ -197,40 +197,30 @@ pub enum RealCellError {
     Runtime(std::io::Error),
 }
 
-#[derive(Debug, Clone, clap::Args, Serialize)]
+/// The options of a real-cell run (`binpick cell`), recorded in `cell_runs.jsonl`.
+#[derive(Debug, Clone, Serialize)]
 pub struct CellOptions {
     /// Real-cell config (default: config/ur5_cell.yaml).
-    #[arg(long)]
     pub config: Option<PathBuf>,
     /// Controller host, instead of the config's `controller.host`.
-    #[arg(long)]
     pub host: Option<String>,
     /// Capture, predict, filter and plan one attempt; write dry-run.png and dry-run.json into
     /// --out; move nothing.
-    #[arg(long)]
     pub dry_run: bool,
     /// Start without asking, and take the gripper's account of every attempt as the referee's
     /// answer (needs --objects).
-    #[arg(long)]
     pub yes: bool,
-    #[arg(long, default_value = "runs/cell")]
     pub out: PathBuf,
-    #[arg(long, value_enum, default_value_t)]
     pub predictor: PredictorKind,
     /// With `--predictor command`: the command line (see `binpick trials --help`).
-    #[arg(long)]
     pub command: Option<String>,
     /// With `--predictor granet`: the model folder (default: models/granet-cpu).
-    #[arg(long)]
     pub model: Option<PathBuf>,
     /// The scene's name in the log.
-    #[arg(long, default_value = "bin")]
     pub scene: String,
     /// Objects in the bin at the start (default: asked).
-    #[arg(long)]
     pub objects: Option<usize>,
     /// Seed of the workspace samples (default: the cell config's seeds.scenes).
-    #[arg(long)]
     pub seed: Option<u64>,
 }
 

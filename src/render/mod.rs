@@ -30,7 +30,7 @@ const PAPER: [u8; 3] = [246, 246, 243];
 const RULE: [u8; 3] = [200, 200, 200];
 
 /// How points are coloured.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ColourBy {
     /// By label when the cloud has labels, else by height.
     #[default]

@@ -15,40 +15,26 @@ use crate::assets::{meshio, meshops};
 use crate::geometry::TriMesh;
 use crate::geometry::ply::{self, PlyError};
 
-#[derive(Debug, Clone, clap::Args)]
+/// Options of a robot description import (`binpick assets robot`).
+#[derive(Debug, Clone)]
 pub struct RobotImportOptions {
     /// The package's URDF (expanded from xacro: xacro is not run here).
-    #[arg(long)]
     pub urdf: PathBuf,
     /// `NAME=DIR`: the folder that `package://NAME/` stands for (repeatable).
-    #[arg(long = "package", value_parser = parse_package, required = true)]
     pub packages: Vec<(String, PathBuf)>,
     /// Output folder: `<out>/<name>` and `<out>/collision/<link>.ply`.
-    #[arg(long)]
     pub out: PathBuf,
     /// File name of the written URDF.
-    #[arg(long, default_value = "ur5.urdf")]
     pub name: String,
     /// Convex pieces per collision mesh at most.
-    #[arg(long, default_value_t = 8)]
     pub max_pieces: u32,
     /// VHACD voxels along a mesh's longest side.
-    #[arg(long, default_value_t = 64)]
     pub resolution: u32,
     /// Hulls with more vertices are simplified to about this many before the pieces are
     /// grown back over every mesh vertex.
-    #[arg(long, default_value_t = 64)]
     pub max_hull_vertices: usize,
     /// Source label for the URDF's header comment.
-    #[arg(long, default_value = "example-robot-data 6.0.0")]
     pub source: String,
-}
-
-fn parse_package(arg: &str) -> Result<(String, PathBuf), String> {
-    match arg.split_once('=') {
-        Some((name, dir)) if !name.is_empty() && !dir.is_empty() => Ok((name.into(), dir.into())),
-        _ => Err(format!("`{arg}` is not NAME=DIR")),
-    }
 }
 
 #[derive(Debug, thiserror::Error)]

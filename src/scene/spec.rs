@@ -9,7 +9,7 @@ use crate::assets::Split;
 use crate::config::{self, ConfigError, ConfigFile, Invalid};
 
 /// How objects are put into the bin.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Layout {
     /// Dropped from random poses above the bin, one over the other.

@@ -52,69 +52,58 @@ pub enum CampaignError {
     Merge(String),
 }
 
-#[derive(Debug, Clone, clap::Args)]
-#[command(args_conflicts_with_subcommands = true)]
+/// What `binpick trials` does: merge shards, or run the campaign.
+#[derive(Debug, Clone)]
 pub struct TrialsOptions {
-    #[command(subcommand)]
+    /// `trials merge`: combine shards instead of running.
     pub merge: Option<TrialsCommand>,
-    #[command(flatten)]
+    /// The campaign to run.
     pub run: RunOptions,
 }
 
-#[derive(Debug, Clone, clap::Subcommand)]
+/// The subcommands of `binpick trials`.
+#[derive(Debug, Clone)]
 pub enum TrialsCommand {
     /// Combine the run directories of shards into one summary.
     Merge {
         /// Shard run directories.
-        #[arg(required = true)]
         dirs: Vec<PathBuf>,
-        #[arg(long, default_value = "runs/trials")]
+        /// The merged run directory.
         out: PathBuf,
     },
 }
 
-#[derive(Debug, Clone, clap::Args, Serialize, Deserialize, PartialEq)]
+/// The campaign's options; `campaign.json` records those that decide the attempts.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct RunOptions {
     /// Cell config (default: the embedded config/sim.yaml).
-    #[arg(long)]
     pub config: Option<PathBuf>,
     /// Scene set YAML; repeat for several (default: scenes/paper-novel.yaml).
-    #[arg(long)]
     pub scenes: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value_t)]
     pub predictor: PredictorKind,
     /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
     /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
-    #[arg(long)]
     pub command: Option<String>,
     /// With `--predictor granet`: the model folder (default: models/granet-cpu).
-    #[arg(long)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<PathBuf>,
     /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.
-    #[arg(long, default_value_t = 1)]
     pub rounds: u32,
     /// Seed of scenes whose spec gives none (default: the config's seeds.scenes).
-    #[arg(long)]
     pub seed: Option<u64>,
     /// Scenes per set at most.
-    #[arg(long)]
     pub limit: Option<usize>,
     /// Also draw every attempt: `pictures/<scene>-r<round>-a<attempt>-<outcome>.png` in the run
     /// directory, the cloud the predictor saw with the chosen (or best rejected) grasp.
-    #[arg(long)]
     #[serde(skip)]
     pub pictures: bool,
     /// Also write every attempt's physics trace (`binpick plan --trace`'s CSV):
     /// `traces/<scene>-r<round>-a<attempt>-<outcome>.csv` in the run directory.
-    #[arg(long)]
     #[serde(skip)]
     pub traces: bool,
     /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
-    #[arg(long)]
     #[serde(skip)]
     pub shard: Option<String>,
-    #[arg(long, default_value = "runs/trials")]
     #[serde(skip)]
     pub out: PathBuf,
 }

@@ -1,0 +1,108 @@
+//! The command line's faces of domain enums: clap value enums, each converting into the
+//! domain's own (which knows nothing of clap).
+
+use crate::assets::Split;
+use crate::cell::predictors::PredictorKind;
+use crate::geometry::ply::Unit;
+use crate::render::ColourBy;
+
+/// `--unit`: the length unit of PLY coordinates ([`Unit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum UnitArg {
+    #[default]
+    Metres,
+    Millimetres,
+}
+
+impl From<UnitArg> for Unit {
+    fn from(unit: UnitArg) -> Self {
+        match unit {
+            UnitArg::Metres => Unit::Metres,
+            UnitArg::Millimetres => Unit::Millimetres,
+        }
+    }
+}
+
+/// `--colour`: how points are coloured ([`ColourBy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ColourArg {
+    /// By label when the cloud has labels, else by height.
+    #[default]
+    Auto,
+    Label,
+    Height,
+}
+
+impl From<ColourArg> for ColourBy {
+    fn from(colour: ColourArg) -> Self {
+        match colour {
+            ColourArg::Auto => ColourBy::Auto,
+            ColourArg::Label => ColourBy::Label,
+            ColourArg::Height => ColourBy::Height,
+        }
+    }
+}
+
+/// `--split`: an evaluation split of the object library ([`Split`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SplitArg {
+    Seen,
+    Similar,
+    Novel,
+}
+
+impl From<SplitArg> for Split {
+    fn from(split: SplitArg) -> Self {
+        match split {
+            SplitArg::Seen => Split::Seen,
+            SplitArg::Similar => Split::Similar,
+            SplitArg::Novel => Split::Novel,
+        }
+    }
+}
+
+/// `--predictor` of `binpick trials` and `binpick cell` ([`PredictorKind`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum PredictorArg {
+    /// The antipodal sampler (`grasp::baseline`): the best shipped predictor until GraNet's
+    /// weights ship.
+    #[default]
+    Baseline,
+    /// An external program per attempt (`--command`).
+    Command,
+    /// GraNet from a model folder (`--model`, default models/granet-cpu).
+    Granet,
+    /// The scene's ground-truth labels where the objects are at each capture (label cache,
+    /// best first, as `binpick eval --predictor ground-truth`): the ceiling of execution. Simulation only.
+    GroundTruth,
+    /// Grasps built from the true meshes and poses at each capture (as `binpick eval
+    /// --predictor oracle`). Simulation only.
+    Oracle,
+}
+
+impl From<PredictorArg> for PredictorKind {
+    fn from(kind: PredictorArg) -> Self {
+        match kind {
+            PredictorArg::Baseline => PredictorKind::Baseline,
+            PredictorArg::Command => PredictorKind::Command,
+            PredictorArg::Granet => PredictorKind::Granet,
+            PredictorArg::GroundTruth => PredictorKind::GroundTruth,
+            PredictorArg::Oracle => PredictorKind::Oracle,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::ValueEnum;
+
+    #[test]
+    fn predictor_names_match_the_command_line_and_the_log() {
+        for arg in PredictorArg::value_variants() {
+            let kind = PredictorKind::from(*arg);
+            assert_eq!(arg.to_possible_value().unwrap().get_name(), kind.name());
+            assert_eq!(serde_json::to_value(kind).unwrap(), kind.name());
+        }
+    }
+}
