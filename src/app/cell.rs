@@ -4,6 +4,7 @@ use std::io::{BufRead, Write};
 use std::path::PathBuf;
 
 use super::args::PredictorArg;
+use super::predictors::Predictors;
 
 use crate::hw::real_cell::{CellOptions, RealCellError};
 use crate::render::CellPictures;
@@ -66,5 +67,5 @@ impl From<CellArgs> for CellOptions {
 /// Runs `binpick cell`: questions go to `output`, answers come from `input`; returns the
 /// summary to print.
 pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Write) -> Result<String, RealCellError> {
-    crate::hw::real_cell::run(options, input, output, &CellPictures)
+    crate::hw::real_cell::run(options, input, output, &CellPictures, &Predictors)
 }

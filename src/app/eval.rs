@@ -15,9 +15,8 @@ use rayon::prelude::*;
 use crate::assets::ObjectLibrary;
 use crate::config::{self, CellConfig, ConfigError};
 use crate::files::{WriteError, write_atomically, write_bytes};
-use crate::granet::GranetPredictor;
 use crate::grasp::annotate::AnnotateError;
-use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
+use crate::grasp::baseline::BadBaselineConfig;
 use crate::grasp::collision::CollisionFilter;
 use crate::grasp::eval::report::{
     EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows,
@@ -150,12 +149,10 @@ pub fn run(options: &EvalOptions) -> Result<EvalReport, EvalRunError> {
             crate::grasp::annotate::LabelParams::from_config(&cell.grasping.annotation)?;
             Source::GroundTruth
         }
-        (None, PredictorChoice::Baseline) => {
-            Source::Predictor(Box::new(BaselinePredictor::new(BaselineConfig::default())?))
-        }
+        (None, PredictorChoice::Baseline) => Source::Predictor(Box::new(super::predictors::baseline(0)?)),
         (None, PredictorChoice::Granet) => {
-            let dir = options.model.clone().unwrap_or_else(crate::granet::predictor::default_model_dir);
-            let predictor = GranetPredictor::load(&dir, 0)?.with_crop(Workspace::from_config(&cell.trials), cell.bin);
+            let predictor = super::predictors::granet(options.model.as_deref(), 0)?
+                .with_crop(Workspace::from_config(&cell.trials), cell.bin);
             Source::Predictor(Box::new(predictor))
         }
     };

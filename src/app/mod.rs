@@ -12,6 +12,7 @@ pub mod ik;
 pub mod import;
 pub mod plan;
 pub mod predict;
+pub mod predictors;
 pub mod scene;
 pub mod train;
 pub mod trials;

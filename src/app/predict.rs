@@ -10,8 +10,7 @@ use std::time::{Duration, Instant};
 use nalgebra::Point3;
 
 use crate::geometry::ply::read_cloud;
-use crate::granet::GranetPredictor;
-use crate::grasp::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
+use crate::grasp::baseline::SamplingStats;
 use crate::grasp::collision::CollisionFilter;
 use crate::grasp::predictor::{Observation, PredictError};
 use crate::grasp::workspace::Workspace;
@@ -21,7 +20,7 @@ use crate::render::grasps::render_grasps_png;
 
 /// Which predictor `binpick predict` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum PredictorKind {
+pub enum PredictChoice {
     /// The antipodal sampler (`grasp::baseline`).
     #[default]
     Baseline,
@@ -34,7 +33,7 @@ pub struct PredictOptions {
     /// PLY point cloud in the cell's base frame (`binpick scan` writes one).
     pub cloud: PathBuf,
     #[arg(long, value_enum, default_value_t)]
-    pub predictor: PredictorKind,
+    pub predictor: PredictChoice,
     /// Grasps file: JSON, or graspnetAPI's (N, 17) array when it ends in `.npy`
     /// (default: the cloud's path with `.grasps.json`).
     #[arg(long)]
@@ -188,15 +187,15 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
     let t = Instant::now();
     let mut granet_run = None;
     let (name, grasps, sampling) = match options.predictor {
-        PredictorKind::Baseline => {
-            let config = BaselineConfig { seed: options.seed, ..Default::default() };
-            let predictor = BaselinePredictor::new(config).expect("the default baseline config is valid");
+        PredictChoice::Baseline => {
+            let predictor = super::predictors::baseline(options.seed).expect("the default baseline config is valid");
             let (candidates, stats) = predictor.sample(&observation).map_err(predict_error)?;
             ("baseline", candidates.into_iter().map(|c| c.grasp).collect::<Vec<_>>(), Some(stats))
         }
-        PredictorKind::Granet => {
-            let dir = options.model.clone().unwrap_or_else(crate::granet::predictor::default_model_dir);
-            let run = GranetPredictor::load(&dir, options.seed)?.run(&observation).map_err(predict_error)?;
+        PredictChoice::Granet => {
+            let run = super::predictors::granet(options.model.as_deref(), options.seed)?
+                .run(&observation)
+                .map_err(predict_error)?;
             granet_run = Some(run);
             ("granet", granet_run.as_ref().map(|r| r.grasps.clone()).unwrap_or_default(), None)
         }

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use super::args::PredictorArg;
+use super::predictors::Predictors;
 use crate::render::CellPictures;
 use crate::sim::campaign::{CampaignError, RunOptions, TrialsCommand, TrialsOptions};
 
@@ -98,5 +99,5 @@ impl From<RunArgs> for RunOptions {
 
 /// Runs `binpick trials` (or `trials merge`); returns the summary to print.
 pub fn run(options: &TrialsOptions) -> Result<String, CampaignError> {
-    crate::sim::campaign::run(options, &CellPictures)
+    crate::sim::campaign::run(options, &CellPictures, &Predictors)
 }

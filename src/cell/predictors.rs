@@ -1,15 +1,11 @@
 //! The grasp predictors a pick loop can run (`--predictor`), shared by `binpick trials` and
-//! `binpick cell`. `ground-truth` and `oracle` read the simulator's truth: the simulation
+//! `binpick cell`, and the port that builds them ([`PredictorFactory`]). `ground-truth` and `oracle` read the simulator's truth: the simulation
 //! builds them (`sim::truth`); a real cell has no truth and refuses them.
 
 use serde::{Deserialize, Serialize};
 
 use std::path::Path;
 
-use crate::granet::GranetPredictor;
-use crate::granet::predictor::default_model_dir;
-use crate::grasp::baseline::{BaselineConfig, BaselinePredictor};
-use crate::grasp::command::CommandPredictor;
 use crate::grasp::predictor::GraspPredictor;
 
 /// The predictors a pick loop can run; `--predictor` takes [`PredictorKind::name`].
@@ -63,32 +59,20 @@ pub fn check_options(kind: PredictorKind, command: Option<&str>, model: Option<&
     }
 }
 
-/// The predictor `kind` names (see [`check_options`]). The truth-reading kinds are refused
-/// here: only the simulation has a truth to read.
-pub fn make_predictor(
-    kind: PredictorKind,
-    command: Option<&str>,
-    model: Option<&Path>,
-) -> Result<Box<dyn GraspPredictor>, String> {
-    check_options(kind, command, model)?;
-    match (kind, command) {
-        (PredictorKind::Baseline, _) => BaselinePredictor::new(BaselineConfig::default())
-            .map(|p| Box::new(p) as Box<dyn GraspPredictor>)
-            .map_err(|e| e.to_string()),
-        (PredictorKind::Command, Some(command)) => Ok(Box::new(CommandPredictor::new(command))),
-        (PredictorKind::Command, None) => Err("--predictor command needs --command".into()),
-        (PredictorKind::Granet, _) => {
-            let dir = model.map_or_else(default_model_dir, Path::to_path_buf);
-            // The pick loop crops the cloud to the workspace before predicting.
-            GranetPredictor::load(&dir, 0).map(|p| Box::new(p) as Box<dyn GraspPredictor>).map_err(|e| e.to_string())
-        }
-        (PredictorKind::GroundTruth | PredictorKind::Oracle, _) => Err(format!(
-            "--predictor {} reads the simulator's ground truth (object poses and labels), which a real cell \
-             does not have: run it in simulation, `binpick trials --predictor {}`",
-            kind.name(),
-            kind.name()
-        )),
-    }
+/// Why a [`PredictorFactory`] could not build a predictor (the factory's own error).
+pub type PredictorBuildError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Builds the predictor `kind` names, with `command` (`--command`) and `model` (a GraNet
+/// model folder) as [`check_options`] pairs them: the command line's factory
+/// (`app::predictors`). The truth-reading kinds are the simulation's to build.
+pub trait PredictorFactory {
+    /// The predictor, or why not.
+    fn make(
+        &self,
+        kind: PredictorKind,
+        command: Option<&str>,
+        model: Option<&Path>,
+    ) -> Result<Box<dyn GraspPredictor>, PredictorBuildError>;
 }
 
 #[cfg(test)]
@@ -96,18 +80,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn options_go_with_their_predictor_and_truth_is_refused_here() {
+    fn options_go_with_their_predictor() {
         assert!(check_options(PredictorKind::Baseline, None, None).is_ok());
         assert!(check_options(PredictorKind::GroundTruth, None, None).is_ok());
         let wrong = check_options(PredictorKind::Oracle, Some("true"), None).unwrap_err();
         assert!(wrong.contains("--command goes with --predictor command"), "{wrong}");
         let model = check_options(PredictorKind::GroundTruth, None, Some(Path::new("m"))).unwrap_err();
         assert!(model.contains("--model goes with --predictor granet"), "{model}");
-        for kind in [PredictorKind::GroundTruth, PredictorKind::Oracle] {
-            let refused = make_predictor(kind, None, None).err().expect("refused");
-            assert!(refused.contains(kind.name()) && refused.contains("binpick trials"), "{refused}");
-        }
-        assert_eq!(make_predictor(PredictorKind::Baseline, None, None).unwrap().name(), "baseline");
     }
 
     #[test]

@@ -23,7 +23,7 @@ use crate::cell::Gripper;
 use crate::cell::Pictures;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
 use crate::cell::operator::{OperatorReferee, WitnessGripper};
-use crate::cell::predictors::{PredictorKind, make_predictor};
+use crate::cell::predictors::{PredictorFactory, PredictorKind};
 use crate::cell::run_cell::{CellRunError, dry_run, run_cell_scene};
 use crate::cell::safety::{SafeArm, SafetyConfig, SafetyError, SafetyLimits};
 use crate::cell::trials::TrialPorts;
@@ -353,6 +353,7 @@ pub fn run(
     input: &mut dyn BufRead,
     output: &mut dyn Write,
     pictures: &dyn Pictures,
+    predictors: &dyn PredictorFactory,
 ) -> Result<String, RealCellError> {
     let path = options.config.clone().unwrap_or_else(|| project_file("config/ur5_cell.yaml"));
     let RealCell { mut config, cell, .. } = RealCell::load(&path)?;
@@ -362,8 +363,9 @@ pub fn run(
     if options.yes && options.objects.is_none() && !options.dry_run {
         return Err(RealCellError::Options("--yes needs --objects: nobody is there to count them".into()));
     }
-    let predictor = make_predictor(options.predictor, options.command.as_deref(), options.model.as_deref())
-        .map_err(RealCellError::Options)?;
+    let predictor = predictors
+        .make(options.predictor, options.command.as_deref(), options.model.as_deref())
+        .map_err(|e| RealCellError::Options(e.to_string()))?;
     let planned_cell = config.safety.plan_at_cap(&cell);
     let planner = PickPlanner::new(&planned_cell).map_err(|e| RealCellError::Setup(e.to_string()))?;
     let setup = AttemptSetup::from_cell(&planned_cell, &planner)?;

@@ -18,8 +18,8 @@ use super::settle::generate;
 use super::truth::{CapturedPoses, PoseRecordingScanner, TruthKind, TruthPredictor};
 use crate::assets::ObjectLibrary;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
-use crate::cell::predictors;
 pub use crate::cell::predictors::PredictorKind;
+use crate::cell::predictors::{PredictorFactory, check_options};
 use crate::cell::safety::{SafeArm, SafetyConfig, SafetyLimits};
 use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
 use crate::cell::trial_report::{draw_attempt, write_tables};
@@ -115,10 +115,14 @@ struct Planned {
 }
 
 /// `binpick trials`: returns the summary to print.
-pub fn run(options: &TrialsOptions, pictures: &dyn Pictures) -> Result<String, CampaignError> {
+pub fn run(
+    options: &TrialsOptions,
+    pictures: &dyn Pictures,
+    predictors: &dyn PredictorFactory,
+) -> Result<String, CampaignError> {
     match &options.merge {
         Some(TrialsCommand::Merge { dirs, out }) => merge(dirs, out),
-        None => run_campaign(&options.run, pictures),
+        None => run_campaign(&options.run, pictures, predictors),
     }
 }
 
@@ -168,14 +172,19 @@ impl LoopPredictor {
     }
 }
 
-fn make_predictor(options: &RunOptions, cell: &CellConfig) -> Result<LoopPredictor, CampaignError> {
+fn make_predictor(
+    options: &RunOptions,
+    cell: &CellConfig,
+    predictors: &dyn PredictorFactory,
+) -> Result<LoopPredictor, CampaignError> {
     let (kind, command, model) = (options.predictor, options.command.as_deref(), options.model.as_deref());
     let Some(truth_kind) = TruthKind::of(kind) else {
-        return predictors::make_predictor(kind, command, model)
+        return predictors
+            .make(kind, command, model)
             .map(LoopPredictor::Shared)
-            .map_err(CampaignError::Setup);
+            .map_err(|e| CampaignError::Setup(e.to_string()));
     };
-    predictors::check_options(kind, command, model).map_err(CampaignError::Setup)?;
+    check_options(kind, command, model).map_err(CampaignError::Setup)?;
     let config = EvalConfig::from_cell(cell);
     config
         .validate()
@@ -222,11 +231,15 @@ fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignErr
     }
 }
 
-fn run_campaign(options: &RunOptions, pictures: &dyn Pictures) -> Result<String, CampaignError> {
+fn run_campaign(
+    options: &RunOptions,
+    pictures: &dyn Pictures,
+    predictors: &dyn PredictorFactory,
+) -> Result<String, CampaignError> {
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let (shard, shards) = parse_shard(options.shard.as_deref())?;
     let library = ObjectLibrary::load(&cell.objects).map_err(|e| CampaignError::Setup(e.to_string()))?;
-    let predictor = make_predictor(options, &cell)?;
+    let predictor = make_predictor(options, &cell, predictors)?;
     check_campaign(&options.out, &CampaignRecord { options: options.clone(), config: cell.clone() })?;
     let planned: Vec<Planned> =
         plan_campaign(options, &cell)?.into_iter().filter(|p| p.key.index % shards == shard).collect();
