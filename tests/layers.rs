@@ -18,7 +18,7 @@
 //! | 10    | `main`, `lib`      | the binary and the crate root                           |
 //!
 //! What is read, as `issue 17`'s counting script reads it: every `.rs` file under `src/`,
-//! named by its top-level module (`src/grasp/eval/run.rs` is `grasp`); each file is cut at
+//! named by its top-level module (`src/grasp/eval/protocol.rs` is `grasp`); each file is cut at
 //! its first `#[cfg(test)] mod tests` (tests may reach anywhere), files named `tests.rs` are
 //! left out for the same reason, and every `crate::<name>` on a remaining line counts.
 //! Grouped imports (`use crate::{a, b::c}`) count each top-level name in the group.
