@@ -5,7 +5,6 @@
 pub mod config;
 pub mod crop;
 pub mod dataset;
-pub mod dataset_cli;
 pub mod decode;
 pub mod error;
 pub mod flops;
@@ -15,7 +14,6 @@ pub mod loss;
 pub mod model;
 pub mod modules;
 pub mod network;
-pub mod picture;
 pub mod predictor;
 pub mod sampling;
 pub mod synthetic;

@@ -20,9 +20,10 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 
 use crate::cell::Gripper;
+use crate::cell::Pictures;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
 use crate::cell::operator::{OperatorReferee, WitnessGripper};
-use crate::cell::predictors::{PredictorKind, make_predictor};
+use crate::cell::predictors::{PredictorFactory, PredictorKind};
 use crate::cell::run_cell::{CellRunError, dry_run, run_cell_scene};
 use crate::cell::safety::{SafeArm, SafetyConfig, SafetyError, SafetyLimits};
 use crate::cell::trials::TrialPorts;
@@ -196,40 +197,30 @@ pub enum RealCellError {
     Runtime(std::io::Error),
 }
 
-#[derive(Debug, Clone, clap::Args, Serialize)]
+/// The options of a real-cell run (`binpick cell`), recorded in `cell_runs.jsonl`.
+#[derive(Debug, Clone, Serialize)]
 pub struct CellOptions {
     /// Real-cell config (default: config/ur5_cell.yaml).
-    #[arg(long)]
     pub config: Option<PathBuf>,
     /// Controller host, instead of the config's `controller.host`.
-    #[arg(long)]
     pub host: Option<String>,
     /// Capture, predict, filter and plan one attempt; write dry-run.png and dry-run.json into
     /// --out; move nothing.
-    #[arg(long)]
     pub dry_run: bool,
     /// Start without asking, and take the gripper's account of every attempt as the referee's
     /// answer (needs --objects).
-    #[arg(long)]
     pub yes: bool,
-    #[arg(long, default_value = "runs/cell")]
     pub out: PathBuf,
-    #[arg(long, value_enum, default_value_t)]
     pub predictor: PredictorKind,
     /// With `--predictor command`: the command line (see `binpick trials --help`).
-    #[arg(long)]
     pub command: Option<String>,
     /// With `--predictor granet`: the model folder (default: models/granet-cpu).
-    #[arg(long)]
     pub model: Option<PathBuf>,
     /// The scene's name in the log.
-    #[arg(long, default_value = "bin")]
     pub scene: String,
     /// Objects in the bin at the start (default: asked).
-    #[arg(long)]
     pub objects: Option<usize>,
     /// Seed of the workspace samples (default: the cell config's seeds.scenes).
-    #[arg(long)]
     pub seed: Option<u64>,
 }
 
@@ -357,7 +348,13 @@ fn what_will_run(
 
 /// `binpick cell`: returns the summary to print. Questions go to `output`, answers come from
 /// `input` (stdin and stdout for the binary).
-pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Write) -> Result<String, RealCellError> {
+pub fn run(
+    options: &CellOptions,
+    input: &mut dyn BufRead,
+    output: &mut dyn Write,
+    pictures: &dyn Pictures,
+    predictors: &dyn PredictorFactory,
+) -> Result<String, RealCellError> {
     let path = options.config.clone().unwrap_or_else(|| project_file("config/ur5_cell.yaml"));
     let RealCell { mut config, cell, .. } = RealCell::load(&path)?;
     if let Some(host) = &options.host {
@@ -366,8 +363,9 @@ pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Writ
     if options.yes && options.objects.is_none() && !options.dry_run {
         return Err(RealCellError::Options("--yes needs --objects: nobody is there to count them".into()));
     }
-    let predictor = make_predictor(options.predictor, options.command.as_deref(), options.model.as_deref())
-        .map_err(RealCellError::Options)?;
+    let predictor = predictors
+        .make(options.predictor, options.command.as_deref(), options.model.as_deref())
+        .map_err(|e| RealCellError::Options(e.to_string()))?;
     let planned_cell = config.safety.plan_at_cap(&cell);
     let planner = PickPlanner::new(&planned_cell).map_err(|e| RealCellError::Setup(e.to_string()))?;
     let setup = AttemptSetup::from_cell(&planned_cell, &planner)?;
@@ -385,7 +383,8 @@ pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Writ
                 Err(e) => (home, format!("home: the controller at {} did not answer: {e}", controller.host)),
             };
         let scene = (options.scene.as_str(), seed);
-        let run = dry_run(&setup, &mut scanner, predictor.as_ref(), &limits, start, &from, scene, &options.out)?;
+        let run =
+            dry_run(&setup, &mut scanner, predictor.as_ref(), &limits, start, &from, scene, &options.out, pictures)?;
         let files: Vec<String> = run.files.iter().map(|p| p.display().to_string()).collect();
         let away = if away_from_home(&start, &home) {
             "the arm is not at home: a real run would refuse to start\n"
@@ -430,7 +429,8 @@ pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Writ
         AttemptPorts { scanner: &mut scanner, predictor: predictor.as_ref(), arm: &mut arm, gripper: &mut gripper };
     let record = RunRecord { options, config: &config, planned_cell: &planned_cell };
     let ports = TrialPorts { attempt, referee: &mut referee };
-    let outcome = run_cell_scene(&setup, &planned_cell.trials, &options.out, &options.scene, seed, ports, &record)?;
+    let outcome =
+        run_cell_scene(&setup, &planned_cell.trials, &options.out, &options.scene, seed, ports, &record, pictures)?;
     let r = &outcome.result;
     let mut text = format!(
         "{}\n\nscene `{}`: {} attempts, {} successes, {} of {} objects removed; ended by {:?}\n",

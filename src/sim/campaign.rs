@@ -14,23 +14,24 @@ use super::gripper::GripperSpec;
 use super::referee::SimReferee;
 use super::rig::SimRig;
 use super::scanner_port::SimScannerPort;
+use super::settle::generate;
 use super::truth::{CapturedPoses, PoseRecordingScanner, TruthKind, TruthPredictor};
 use crate::assets::ObjectLibrary;
-use crate::cell::Scanner;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
-use crate::cell::predictors;
 pub use crate::cell::predictors::PredictorKind;
+use crate::cell::predictors::{PredictorFactory, check_options};
 use crate::cell::safety::{SafeArm, SafetyConfig, SafetyLimits};
 use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
 use crate::cell::trial_report::{draw_attempt, write_tables};
 use crate::cell::trials::{RunKey, SceneResult, TrialPorts, run_scene};
+use crate::cell::{Pictures, Scanner};
 use crate::config::{CellConfig, ConfigError, project_file};
 use crate::grasp::eval::EvalConfig;
 use crate::grasp::eval::truth::SceneTruth;
 use crate::grasp::predictor::GraspPredictor;
 use crate::robot::model::RobotModel;
 use crate::robot::plan::PickPlanner;
-use crate::scene::{SceneSet, SceneSpec, generate};
+use crate::scene::{SceneSet, SceneSpec};
 
 /// Campaign description written to (and checked against on resume) `campaign.json`.
 const CAMPAIGN_FILE: &str = "campaign.json";
@@ -51,69 +52,58 @@ pub enum CampaignError {
     Merge(String),
 }
 
-#[derive(Debug, Clone, clap::Args)]
-#[command(args_conflicts_with_subcommands = true)]
+/// What `binpick trials` does: merge shards, or run the campaign.
+#[derive(Debug, Clone)]
 pub struct TrialsOptions {
-    #[command(subcommand)]
+    /// `trials merge`: combine shards instead of running.
     pub merge: Option<TrialsCommand>,
-    #[command(flatten)]
+    /// The campaign to run.
     pub run: RunOptions,
 }
 
-#[derive(Debug, Clone, clap::Subcommand)]
+/// The subcommands of `binpick trials`.
+#[derive(Debug, Clone)]
 pub enum TrialsCommand {
     /// Combine the run directories of shards into one summary.
     Merge {
         /// Shard run directories.
-        #[arg(required = true)]
         dirs: Vec<PathBuf>,
-        #[arg(long, default_value = "runs/trials")]
+        /// The merged run directory.
         out: PathBuf,
     },
 }
 
-#[derive(Debug, Clone, clap::Args, Serialize, Deserialize, PartialEq)]
+/// The campaign's options; `campaign.json` records those that decide the attempts.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct RunOptions {
     /// Cell config (default: the embedded config/sim.yaml).
-    #[arg(long)]
     pub config: Option<PathBuf>,
     /// Scene set YAML; repeat for several (default: scenes/paper-novel.yaml).
-    #[arg(long)]
     pub scenes: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value_t)]
     pub predictor: PredictorKind,
     /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
     /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
-    #[arg(long)]
     pub command: Option<String>,
     /// With `--predictor granet`: the model folder (default: models/granet-cpu).
-    #[arg(long)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<PathBuf>,
     /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.
-    #[arg(long, default_value_t = 1)]
     pub rounds: u32,
     /// Seed of scenes whose spec gives none (default: the config's seeds.scenes).
-    #[arg(long)]
     pub seed: Option<u64>,
     /// Scenes per set at most.
-    #[arg(long)]
     pub limit: Option<usize>,
     /// Also draw every attempt: `pictures/<scene>-r<round>-a<attempt>-<outcome>.png` in the run
     /// directory, the cloud the predictor saw with the chosen (or best rejected) grasp.
-    #[arg(long)]
     #[serde(skip)]
     pub pictures: bool,
     /// Also write every attempt's physics trace (`binpick plan --trace`'s CSV):
     /// `traces/<scene>-r<round>-a<attempt>-<outcome>.csv` in the run directory.
-    #[arg(long)]
     #[serde(skip)]
     pub traces: bool,
     /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
-    #[arg(long)]
     #[serde(skip)]
     pub shard: Option<String>,
-    #[arg(long, default_value = "runs/trials")]
     #[serde(skip)]
     pub out: PathBuf,
 }
@@ -125,10 +115,14 @@ struct Planned {
 }
 
 /// `binpick trials`: returns the summary to print.
-pub fn run(options: &TrialsOptions) -> Result<String, CampaignError> {
+pub fn run(
+    options: &TrialsOptions,
+    pictures: &dyn Pictures,
+    predictors: &dyn PredictorFactory,
+) -> Result<String, CampaignError> {
     match &options.merge {
         Some(TrialsCommand::Merge { dirs, out }) => merge(dirs, out),
-        None => run_campaign(&options.run),
+        None => run_campaign(&options.run, pictures, predictors),
     }
 }
 
@@ -178,14 +172,19 @@ impl LoopPredictor {
     }
 }
 
-fn make_predictor(options: &RunOptions, cell: &CellConfig) -> Result<LoopPredictor, CampaignError> {
+fn make_predictor(
+    options: &RunOptions,
+    cell: &CellConfig,
+    predictors: &dyn PredictorFactory,
+) -> Result<LoopPredictor, CampaignError> {
     let (kind, command, model) = (options.predictor, options.command.as_deref(), options.model.as_deref());
     let Some(truth_kind) = TruthKind::of(kind) else {
-        return predictors::make_predictor(kind, command, model)
+        return predictors
+            .make(kind, command, model)
             .map(LoopPredictor::Shared)
-            .map_err(CampaignError::Setup);
+            .map_err(|e| CampaignError::Setup(e.to_string()));
     };
-    predictors::check_options(kind, command, model).map_err(CampaignError::Setup)?;
+    check_options(kind, command, model).map_err(CampaignError::Setup)?;
     let config = EvalConfig::from_cell(cell);
     config
         .validate()
@@ -232,11 +231,15 @@ fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignErr
     }
 }
 
-fn run_campaign(options: &RunOptions) -> Result<String, CampaignError> {
+fn run_campaign(
+    options: &RunOptions,
+    pictures: &dyn Pictures,
+    predictors: &dyn PredictorFactory,
+) -> Result<String, CampaignError> {
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let (shard, shards) = parse_shard(options.shard.as_deref())?;
     let library = ObjectLibrary::load(&cell.objects).map_err(|e| CampaignError::Setup(e.to_string()))?;
-    let predictor = make_predictor(options, &cell)?;
+    let predictor = make_predictor(options, &cell, predictors)?;
     check_campaign(&options.out, &CampaignRecord { options: options.clone(), config: cell.clone() })?;
     let planned: Vec<Planned> =
         plan_campaign(options, &cell)?.into_iter().filter(|p| p.key.index % shards == shard).collect();
@@ -251,7 +254,7 @@ fn run_campaign(options: &RunOptions) -> Result<String, CampaignError> {
     let started = Instant::now();
     for p in todo {
         bar.set_message(format!("{} round {}", p.key.scene, p.key.round));
-        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options)?;
+        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options, pictures)?;
         tracing::info!(scene = %p.key.scene, round = p.key.round, sr = result.success_rate(), cr = result.completion_rate(), "scene done");
         log.scene(result)?;
         bar.inc(1);
@@ -276,6 +279,7 @@ fn run_one(
     p: &Planned,
     log: &mut TrialLog,
     options: &RunOptions,
+    pictures: &dyn Pictures,
 ) -> Result<SceneResult, CampaignError> {
     let setup_error = |e: &dyn std::fmt::Display| CampaignError::Setup(format!("scene `{}`: {e}", p.key.scene));
     let scene = generate(cell, library, &p.spec).map_err(|e| setup_error(&e))?;
@@ -307,12 +311,12 @@ fn run_one(
     let id_of = |label: u32| ids.get(&label).cloned().unwrap_or_else(|| format!("label {label}"));
     let attempt = AttemptPorts { scanner: scanner.as_mut(), predictor, arm: &mut arm, gripper: &mut gripper };
     let ports = TrialPorts { attempt, referee: &mut referee };
-    let pictures = options.pictures.then(|| log.dir().join("pictures"));
+    let picture_dir = options.pictures.then(|| log.dir().join("pictures"));
     let traces = log.dir().join("traces");
     Ok(run_scene(setup, &cell.trials, &p.key, ports, &id_of, |record| {
         log.attempt(record)?;
-        if let Some(dir) = &pictures {
-            draw_attempt(dir, record);
+        if let Some(dir) = &picture_dir {
+            draw_attempt(dir, record, pictures);
         }
         if let Some(trace) = traced.borrow_mut().take_trace() {
             let name =

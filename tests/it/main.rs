@@ -9,6 +9,7 @@ mod cli;
 mod granet;
 mod grasp;
 mod hw;
+mod layers;
 mod robot;
 mod scene;
 mod shipped_files;

@@ -239,7 +239,7 @@ fn top_grasps_on_scanned_scenes_are_antipodal_on_one_object() {
     {
         let set = SceneSet::load(&project_file(set)).unwrap();
         let spec = set.find((!name.is_empty()).then_some(name), cell.seeds.scenes).unwrap();
-        let scene = binpick::scene::generate(&cell, &library, &spec).unwrap();
+        let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
         let mut cloud = scanner.capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
         // The workspace crop of the pick loop: the bin and what sticks out of it.
         let points = cloud.points.clone();
@@ -283,7 +283,7 @@ fn predict_writes_grasps_and_a_picture_and_names_bad_input() {
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
     let mut cloud = box_cloud();
     cloud.normals = None;
-    binpick::geometry::ply::write_cloud(dir.path().join("box.ply").as_path(), &cloud).unwrap();
+    binpick::render::write_cloud(dir.path().join("box.ply").as_path(), &cloud).unwrap();
     let (ok, out, err) = binpick(&["predict", &path("box.ply"), "--out", &path("out/g.json"), "--top", "5"]);
     assert!(ok, "{out}{err}");
     assert!(out.contains("kept") && out.contains("g.png"), "{out}");
@@ -301,7 +301,7 @@ fn predict_writes_grasps_and_a_picture_and_names_bad_input() {
     let (ok, _, err) = binpick(&["predict", &path("missing.ply")]);
     assert!(!ok && err.contains("missing.ply") && !err.contains("panicked"), "{err}");
     let far = PointCloud::from_points(vec![Point3::new(5.0, 5.0, 5.0); 10]);
-    binpick::geometry::ply::write_cloud(dir.path().join("far.ply").as_path(), &far).unwrap();
+    binpick::render::write_cloud(dir.path().join("far.ply").as_path(), &far).unwrap();
     let (ok, _, err) = binpick(&["predict", &path("far.ply")]);
     assert!(!ok && err.contains("far.ply") && err.contains("--no-crop"), "{err}");
     let (ok, _, err) = binpick(&["predict", &path("far.ply"), "--no-crop", "--no-filter"]);
@@ -318,7 +318,7 @@ fn baseline_grasps_carry_objects_in_the_simulated_cell() {
     use binpick::robot::gripper_model::GripperGeometry;
     use binpick::robot::model::RobotModel;
     use binpick::robot::plan::PickPlanner;
-    use binpick::scene::Scene;
+    use binpick::sim::Scene;
     use binpick::sim::gripper::GripperSpec;
     use binpick::sim::rig::SimRig;
 
@@ -334,7 +334,7 @@ fn baseline_grasps_carry_objects_in_the_simulated_cell() {
     for (set, name) in scenes {
         let set = SceneSet::load(&project_file(&format!("scenes/{set}.yaml"))).unwrap();
         let spec = set.find(Some(name), cell.seeds.scenes).unwrap();
-        let scene = binpick::scene::generate(&cell, &library, &spec).unwrap();
+        let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
         let mut cloud =
             SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
         let points = cloud.points.clone();

@@ -12,6 +12,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use crate::support::{OnRuntimeThread, Recorder};
+use binpick::app::cell::run;
 use binpick::assets::ObjectLibrary;
 use binpick::cell::safety::{SafeArm, SafetyConfig, SafetyLimits, WorkspaceBox};
 use binpick::cell::trial_log::read_lines;
@@ -20,7 +21,7 @@ use binpick::cell::{Arm, ArmError};
 use binpick::config::{CellConfig, load_cell, project_file};
 use binpick::hw::arm::{ArmLimits, UrArm, UrArmConfig};
 use binpick::hw::dashboard::{DashboardClient, DashboardEmulator};
-use binpick::hw::real_cell::{CellOptions, RealCell, read_joints, run};
+use binpick::hw::real_cell::{CellOptions, RealCell, read_joints};
 use binpick::hw::robotiq::emulator::{RobotiqEmulator, RobotiqEmulatorConfig};
 use binpick::hw::rtde::{ClientConfig, Emulator, EmulatorConfig, RobotMode};
 use binpick::hw::urscript::ProgramParams;
@@ -78,7 +79,7 @@ fn write_scan(dir: &Path) -> PathBuf {
     let library = ObjectLibrary::load(&cell.objects).unwrap();
     let set = SceneSet::load(&project_file("scenes/paper-novel.yaml")).unwrap();
     let spec = set.find(Some("novel-a"), cell.seeds.scenes).unwrap();
-    let scene = binpick::scene::generate(&cell, &library, &spec).unwrap();
+    let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
     let mut cloud =
         SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
     let to_scanner = cell.scanner.isometry().inverse().cast::<f32>();
@@ -87,7 +88,7 @@ fn write_scan(dir: &Path) -> PathBuf {
         normals.iter_mut().for_each(|n| *n = to_scanner.rotation * *n);
     }
     let path = dir.join("scan.ply");
-    binpick::geometry::ply::write_cloud(&path, &cloud).unwrap();
+    binpick::render::write_cloud(&path, &cloud).unwrap();
     path
 }
 

@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use binpick::app::trials::run;
 use binpick::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, read_lines};
 use binpick::cell::trials::{SceneResult, TrialEnd};
 use binpick::grasp::{Grasp, write_npy};
-use binpick::sim::campaign::{PredictorKind, RunOptions, TrialsCommand, TrialsOptions, run};
+use binpick::sim::campaign::{PredictorKind, RunOptions, TrialsCommand, TrialsOptions};
 use nalgebra::Isometry3;
 
 fn options(out: &Path, scenes: Vec<PathBuf>) -> RunOptions {
@@ -136,7 +137,8 @@ fn one_attempt_config(dir: &Path) -> PathBuf {
 #[test]
 fn ground_truth_and_the_oracle_run_in_the_loop_on_the_objects_in_the_bin() {
     use binpick::assets::ObjectLibrary;
-    use binpick::scene::{SceneSet, generate};
+    use binpick::scene::SceneSet;
+    use binpick::sim::settle::generate;
     let dir = tempfile::tempdir().unwrap();
     let set = scene_set(
         dir.path(),

@@ -9,19 +9,18 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Point3;
 
-use super::baseline::{BaselineConfig, BaselinePredictor, SamplingStats};
-use super::collision::CollisionFilter;
-use super::picture::render_grasps_png;
-use super::predictor::{Observation, PredictError};
-use super::workspace::Workspace;
-use super::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
-use crate::geometry::ply::{Unit, read_cloud};
-use crate::granet::GranetPredictor;
-use crate::granet::picture::write_stage_pngs;
+use crate::geometry::ply::read_cloud;
+use crate::grasp::baseline::SamplingStats;
+use crate::grasp::collision::CollisionFilter;
+use crate::grasp::predictor::{Observation, PredictError};
+use crate::grasp::workspace::Workspace;
+use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
+use crate::render::granet::write_stage_pngs;
+use crate::render::grasps::render_grasps_png;
 
 /// Which predictor `binpick predict` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum PredictorKind {
+pub enum PredictChoice {
     /// The antipodal sampler (`grasp::baseline`).
     #[default]
     Baseline,
@@ -34,7 +33,7 @@ pub struct PredictOptions {
     /// PLY point cloud in the cell's base frame (`binpick scan` writes one).
     pub cloud: PathBuf,
     #[arg(long, value_enum, default_value_t)]
-    pub predictor: PredictorKind,
+    pub predictor: PredictChoice,
     /// Grasps file: JSON, or graspnetAPI's (N, 17) array when it ends in `.npy`
     /// (default: the cloud's path with `.grasps.json`).
     #[arg(long)]
@@ -50,7 +49,7 @@ pub struct PredictOptions {
     pub config: Option<PathBuf>,
     /// Length unit of the PLY coordinates.
     #[arg(long, value_enum, default_value_t)]
-    pub unit: Unit,
+    pub unit: super::args::UnitArg,
     /// Sensor origin in the cloud's frame: x y z, metres (default: the config's scanner).
     #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
     pub viewpoint: Option<Vec<f64>>,
@@ -83,13 +82,13 @@ pub enum PredictCliError {
     #[error(transparent)]
     Model(#[from] crate::granet::ModelError),
     #[error(transparent)]
-    StagePicture(#[from] crate::granet::picture::StagePictureError),
+    StagePicture(#[from] crate::render::granet::StagePictureError),
     #[error("--top must be 1 or more")]
     ZeroTop,
     #[error(transparent)]
-    Write(#[from] super::GraspError),
+    Write(#[from] crate::grasp::GraspError),
     #[error(transparent)]
-    Picture(#[from] super::picture::PictureError),
+    Picture(#[from] crate::render::grasps::PictureError),
     #[error("creating {path}: {error}")]
     CreateDir { path: PathBuf, error: std::io::Error },
 }
@@ -156,8 +155,8 @@ impl fmt::Display for PredictSummary {
 }
 
 /// Rejection reasons without their counts, so equal causes group ("the palm hits the bin").
-fn reason_key(why: &super::collision::Rejection) -> String {
-    use super::collision::Rejection;
+fn reason_key(why: &crate::grasp::collision::Rejection) -> String {
+    use crate::grasp::collision::Rejection;
     match why {
         Rejection::Cloud { part, .. } => format!("cloud points in the {}", part.name()),
         other => other.to_string(),
@@ -170,7 +169,7 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         return Err(PredictCliError::ZeroTop);
     }
     let cell = crate::config::load_cell(options.config.as_deref())?;
-    let mut cloud = read_cloud(&options.cloud, options.unit)?;
+    let mut cloud = read_cloud(&options.cloud, options.unit.into())?;
     let points = cloud.len();
     if !options.no_crop {
         // The bin's cavity and 0.1 m above its rim, every point kept.
@@ -188,15 +187,15 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
     let t = Instant::now();
     let mut granet_run = None;
     let (name, grasps, sampling) = match options.predictor {
-        PredictorKind::Baseline => {
-            let config = BaselineConfig { seed: options.seed, ..Default::default() };
-            let predictor = BaselinePredictor::new(config).expect("the default baseline config is valid");
+        PredictChoice::Baseline => {
+            let predictor = super::predictors::baseline(options.seed).expect("the default baseline config is valid");
             let (candidates, stats) = predictor.sample(&observation).map_err(predict_error)?;
             ("baseline", candidates.into_iter().map(|c| c.grasp).collect::<Vec<_>>(), Some(stats))
         }
-        PredictorKind::Granet => {
-            let dir = options.model.clone().unwrap_or_else(crate::granet::predictor::default_model_dir);
-            let run = GranetPredictor::load(&dir, options.seed)?.run(&observation).map_err(predict_error)?;
+        PredictChoice::Granet => {
+            let run = super::predictors::granet(options.model.as_deref(), options.seed)?
+                .run(&observation)
+                .map_err(predict_error)?;
             granet_run = Some(run);
             ("granet", granet_run.as_ref().map(|r| r.grasps.clone()).unwrap_or_default(), None)
         }
@@ -242,9 +241,9 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         }
     }
     if out.extension().is_some_and(|e| e == "npy") {
-        super::write_npy(&out, &kept)?;
+        crate::grasp::write_npy(&out, &kept)?;
     } else {
-        super::write_json(&out, &kept)?;
+        crate::grasp::write_json(&out, &kept)?;
     }
     render_grasps_png(&picture, &cloud, &kept, [1600, 700])?;
     let mut written = vec![out, picture.clone()];

@@ -1,4 +1,9 @@
-//! Pictures of point clouds: per-point colours (by object label or height) and PNG views.
+//! Pictures of point clouds: per-point colours (by object label or height) and PNG views;
+//! grasps drawn over clouds ([`grasps`]), GraNet's stages ([`granet`]), and the pick loop's
+//! pictures ([`CellPictures`]).
+
+pub mod granet;
+pub mod grasps;
 
 use std::path::{Path, PathBuf};
 
@@ -25,13 +30,43 @@ const PAPER: [u8; 3] = [246, 246, 243];
 const RULE: [u8; 3] = [200, 200, 200];
 
 /// How points are coloured.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ColourBy {
     /// By label when the cloud has labels, else by height.
     #[default]
     Auto,
     Label,
     Height,
+}
+
+/// The pick loop's pictures as `render` and `plot` draw them.
+pub struct CellPictures;
+
+impl crate::cell::Pictures for CellPictures {
+    fn grasps(
+        &self,
+        path: &Path,
+        cloud: &PointCloud,
+        grasps: &[crate::grasp::Grasp],
+        size: [u32; 2],
+    ) -> Result<(), crate::cell::pictures::PictureError> {
+        Ok(grasps::render_grasps_png(path, cloud, grasps, size)?)
+    }
+
+    fn trajectory(
+        &self,
+        path: &Path,
+        trajectory: &crate::robot::timing::TimedTrajectory,
+    ) -> Result<(), crate::cell::pictures::PictureError> {
+        use crate::plot::TrajectoryPlot;
+        Ok(trajectory.write_plot_png(path)?)
+    }
+}
+
+/// Writes a cloud as binary PLY (`geometry::ply::write_cloud`) with colours for viewers: by
+/// label, or by height without labels.
+pub fn write_cloud(path: &Path, cloud: &PointCloud) -> Result<(), crate::geometry::ply::PlyError> {
+    crate::geometry::ply::write_cloud(path, cloud, &point_colours(cloud, ColourBy::Auto))
 }
 
 /// Background grey, then one well-separated hue per object label.

@@ -12,21 +12,23 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
 use rayon::prelude::*;
 
-use super::report::{EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows};
-use super::truth::{SceneTruth, TruthObject};
-use super::{EvalConfig, EvalError, SceneModel, evaluate_scene};
 use crate::assets::ObjectLibrary;
 use crate::config::{self, CellConfig, ConfigError};
 use crate::files::{WriteError, write_atomically, write_bytes};
-use crate::granet::GranetPredictor;
 use crate::grasp::annotate::AnnotateError;
-use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
+use crate::grasp::baseline::BadBaselineConfig;
 use crate::grasp::collision::CollisionFilter;
+use crate::grasp::eval::report::{
+    EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows,
+};
+use crate::grasp::eval::truth::{SceneTruth, TruthObject};
+use crate::grasp::eval::{EvalConfig, EvalError, SceneModel, evaluate_scene};
 use crate::grasp::gripper::JawGripper;
 use crate::grasp::predictor::{GraspPredictor, Observation};
 use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, read_npy, write_npy};
-use crate::scene::{Scene, SceneSet, SceneSpec, SceneState};
+use crate::scene::{SceneSet, SceneSpec, SceneState};
+use crate::sim::Scene;
 use crate::sim::SimScanner;
 
 /// Which grasps are evaluated.
@@ -147,12 +149,10 @@ pub fn run(options: &EvalOptions) -> Result<EvalReport, EvalRunError> {
             crate::grasp::annotate::LabelParams::from_config(&cell.grasping.annotation)?;
             Source::GroundTruth
         }
-        (None, PredictorChoice::Baseline) => {
-            Source::Predictor(Box::new(BaselinePredictor::new(BaselineConfig::default())?))
-        }
+        (None, PredictorChoice::Baseline) => Source::Predictor(Box::new(super::predictors::baseline(0)?)),
         (None, PredictorChoice::Granet) => {
-            let dir = options.model.clone().unwrap_or_else(crate::granet::predictor::default_model_dir);
-            let predictor = GranetPredictor::load(&dir, 0)?.with_crop(Workspace::from_config(&cell.trials), cell.bin);
+            let predictor = super::predictors::granet(options.model.as_deref(), 0)?
+                .with_crop(Workspace::from_config(&cell.trials), cell.bin);
             Source::Predictor(Box::new(predictor))
         }
     };
@@ -277,7 +277,7 @@ fn load_scene(ctx: &Context, spec: &SceneSpec) -> Result<Scene, String> {
             let state: SceneState = config::load(&path).map_err(|e| e.to_string())?;
             Scene::restore(ctx.cell, ctx.library, state).map_err(|e| e.to_string())
         }
-        None => crate::scene::generate(ctx.cell, ctx.library, spec).map_err(|e| e.to_string()),
+        None => crate::sim::settle::generate(ctx.cell, ctx.library, spec).map_err(|e| e.to_string()),
     }
 }
 
