@@ -140,7 +140,7 @@ enum Command {
 #[derive(Subcommand)]
 enum AssetsCommand {
     /// Import YCB and pybullet meshes into an object library (see scripts/import-assets.sh).
-    Import(crate::assets::import::ImportOptions),
+    Import(import::ImportArgs),
     /// Convert a robot description package into robots/<robot>/ (see scripts/build-robot.sh).
     Robot(import::RobotArgs),
 }
@@ -193,7 +193,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             print!("{}", cell::run(&options.into(), &mut stdin.lock(), &mut stdout)?);
         }
         Command::Predict(options) => println!("{}", predict::run(&options)?),
-        Command::Assets(AssetsCommand::Import(options)) => print!("{}", crate::assets::import::run(&options)?),
+        Command::Assets(AssetsCommand::Import(args)) => print!("{}", crate::assets::import::run(&args.into())?),
         Command::Assets(AssetsCommand::Robot(options)) => {
             print!("{}", crate::robot::description::run(&options.into())?)
         }
