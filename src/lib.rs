@@ -1,6 +1,7 @@
 //! binpick: closed-loop robot bin picking — simulated cell, grasp prediction, UR5 planning.
 
 pub mod assets;
+pub mod calib;
 pub mod cell;
 pub mod config;
 pub mod files;
