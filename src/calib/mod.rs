@@ -14,6 +14,7 @@
 //! YAML snippet to paste ([`hand_eye::HandEyeResult::scanner_to_base_yaml`]).
 
 pub mod config;
+pub mod hand_eye;
 pub mod sphere;
 
 pub use config::CalibrationConfig;
