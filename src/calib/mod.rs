@@ -15,6 +15,7 @@
 
 pub mod config;
 pub mod hand_eye;
+pub mod poses;
 pub mod sphere;
 
 pub use config::CalibrationConfig;
