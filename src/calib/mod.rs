@@ -16,6 +16,7 @@
 pub mod config;
 pub mod hand_eye;
 pub mod poses;
+pub mod run;
 pub mod sphere;
 
 pub use config::CalibrationConfig;

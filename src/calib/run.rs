@@ -1,0 +1,110 @@
+//! The scanner calibration over the cell's ports: for each planned pose, move, read the joints,
+//! capture, find the sphere, collect; then back to the start and solve. A pose whose capture
+//! shows no sphere is reported and skipped; an empty or broken capture, an arm or scanner
+//! fault ends the run with its error. Nothing is written: a passing result gives the YAML
+//! snippet ([`ScannerCalibration::config_snippet`]), a failing one refuses to.
+
+use nalgebra::{Isometry3, Point3};
+
+use super::hand_eye::{self, HandEyeResult, Observation};
+use super::poses::CalibrationPlan;
+use super::sphere::{SphereFit, SphereSearch, find_sphere};
+use super::{CalibError, CalibrationConfig};
+use crate::cell::{Arm, Scanner};
+use crate::robot::model::RobotModel;
+
+/// What the procedure is doing, for a progress display.
+#[derive(Debug)]
+pub enum Progress<'a> {
+    /// Moving to pose `index` of `total`.
+    Moving { index: usize, total: usize },
+    /// Pose `index` captured with `points` points.
+    Captured { index: usize, points: usize },
+    /// The sphere found at pose `index`.
+    Found { index: usize, fit: &'a SphereFit },
+    /// No sphere at pose `index`: the pose is skipped.
+    Missed { index: usize, error: &'a CalibError },
+    /// Back at the start; solving.
+    Solving { usable: usize },
+}
+
+/// One visited pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseRecord {
+    /// Joints read from the arm after the move, rad.
+    pub q: [f64; 6],
+    /// TCP pose by forward kinematics of `q`.
+    pub tcp: Isometry3<f64>,
+    /// The sphere in the scanner frame, or why it was not found.
+    pub sphere: Result<SphereFit, String>,
+}
+
+/// A finished calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScannerCalibration {
+    /// Every pose in plan order.
+    pub records: Vec<PoseRecord>,
+    /// The solve over the poses with a sphere (their order kept).
+    pub result: HandEyeResult,
+}
+
+impl ScannerCalibration {
+    /// The `scanner_to_base` line to put in the real-cell config, only when the verdict passes.
+    pub fn config_snippet(&self) -> Result<String, CalibError> {
+        self.result.scanner_to_base_yaml()
+    }
+}
+
+/// Runs `plan` on `arm` and `scanner`. `told_scanner_to_base` is the pose the scanner's
+/// captures are reported through (the adapter's configured `scanner_to_base`): captures are
+/// moved back into the scanner's frame with it, so the result does not depend on it.
+pub fn calibrate_scanner(
+    arm: &mut dyn Arm,
+    scanner: &mut dyn Scanner,
+    model: &RobotModel,
+    plan: &CalibrationPlan,
+    told_scanner_to_base: &Isometry3<f64>,
+    config: &CalibrationConfig,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<ScannerCalibration, CalibError> {
+    let total = plan.poses.len();
+    let actual = arm.configuration().map_err(|error| CalibError::Arm { index: 0, error })?;
+    if actual.iter().zip(&plan.start).any(|(a, b)| (a - b).abs() > 1e-3) {
+        return Err(CalibError::NotAtStart { actual, start: plan.start });
+    }
+    let offset = Point3::from(nalgebra::Vector3::from(config.sphere_offset_guess));
+    let to_scanner = told_scanner_to_base.inverse();
+    let mut records = Vec::with_capacity(total);
+    let mut observations = Vec::with_capacity(total);
+    for (index, trajectory) in plan.moves.iter().enumerate() {
+        progress(Progress::Moving { index, total });
+        arm.execute(trajectory, [0.0, trajectory.duration()]).map_err(|error| CalibError::Arm { index, error })?;
+        let q = arm.configuration().map_err(|error| CalibError::Arm { index, error })?;
+        let tcp = model.tcp(&q);
+        let capture = scanner.capture().map_err(|error| CalibError::Scanner { index, error })?;
+        progress(Progress::Captured { index, points: capture.cloud.len() });
+        let mut cloud = capture.cloud;
+        for p in &mut cloud.points {
+            *p = (to_scanner * p.cast::<f64>()).cast::<f32>();
+        }
+        let expected = to_scanner * (tcp * offset);
+        let search = SphereSearch { seed: config.seed.wrapping_add(index as u64), ..SphereSearch::from_config(config, expected) };
+        let sphere = match find_sphere(&cloud, &search) {
+            Ok(fit) => {
+                progress(Progress::Found { index, fit: &fit });
+                observations.push(Observation { base_to_tcp: tcp, centre_in_scanner: fit.centre });
+                Ok(fit)
+            }
+            Err(error @ (CalibError::NoSphere { .. } | CalibError::TooFewInliers { .. })) => {
+                progress(Progress::Missed { index, error: &error });
+                Err(error.to_string())
+            }
+            Err(error) => return Err(error),
+        };
+        records.push(PoseRecord { q, tcp, sphere });
+    }
+    arm.execute(&plan.back, [0.0, plan.back.duration()]).map_err(|error| CalibError::Arm { index: total, error })?;
+    progress(Progress::Solving { usable: observations.len() });
+    let result = hand_eye::solve(&observations)?;
+    Ok(ScannerCalibration { records, result })
+}
