@@ -88,7 +88,11 @@ pub fn calibrate_scanner(
             *p = (to_scanner * p.cast::<f64>()).cast::<f32>();
         }
         let expected = to_scanner * (tcp * offset);
-        let search = SphereSearch { seed: config.seed.wrapping_add(index as u64), ..SphereSearch::from_config(config, expected) };
+        let search = SphereSearch {
+            seed: config.seed.wrapping_add(index as u64),
+            viewpoint: Some(Point3::origin()),
+            ..SphereSearch::from_config(config, expected)
+        };
         let sphere = match find_sphere(&cloud, &search) {
             Ok(fit) => {
                 progress(Progress::Found { index, fit: &fit });

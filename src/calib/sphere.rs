@@ -15,9 +15,19 @@ const REFINE_ROUNDS: usize = 10;
 const REFINE_TOLERANCE: f64 = 1e-9;
 /// The inliers' own best-fitting sphere may differ in radius by this fraction of the known
 /// one: a 40 mm target seen over a 70-degree cap with 0.5 mm noise fits its radius to a few
-/// tenths of a millimetre, while a plane, a 25 or a 70 mm sphere touching the model over enough
-/// points are off by half the radius or more.
-const RADIUS_TOLERANCE: f64 = 0.15;
+/// tenths of a millimetre (5% is 1 mm on it), while a plane or a sphere of another size that
+/// touches the model over enough points gives a radius off by far more.
+const RADIUS_TOLERANCE: f64 = 0.05;
+/// Largest inlier RMS as a fraction of the inlier threshold. The threshold is three sigma of
+/// the depth noise, so a real sphere's residuals have an RMS of at most a third of it; the
+/// points of a wrong shape that only pass through the band around the model spread evenly
+/// over it, an RMS of 1/sqrt(3) = 0.58 of it. (In simulation: 0.36 mm on the sphere, 0.8 mm for
+/// a 40 mm model laid over a 25 mm sphere between the fingers, at a 1.5 mm threshold.)
+const MAX_RMS_FRACTION: f64 = 0.45;
+/// Largest angle (deg) between the found cap's middle and the direction to the viewpoint. A
+/// scanner sees a cap about its line of sight, turned by at most the projector's shadowing
+/// (its baseline is a quarter of the distance: about 15 degrees).
+const MAX_CAP_TURN_DEG: f64 = 30.0;
 
 /// What to look for and where.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,6 +46,8 @@ pub struct SphereSearch {
     pub min_inliers: usize,
     /// Seed of the sampling.
     pub seed: u64,
+    /// Where the scanner is, in the cloud's frame, when known: the found cap must face it.
+    pub viewpoint: Option<Point3<f64>>,
 }
 
 impl SphereSearch {
@@ -49,6 +61,7 @@ impl SphereSearch {
             iterations: config.ransac_iterations,
             min_inliers: config.min_inliers,
             seed: config.seed,
+            viewpoint: None,
         }
     }
 }
@@ -62,6 +75,8 @@ pub struct SphereFit {
     pub inliers: usize,
     /// RMS distance of the inliers from the fitted surface, m.
     pub rms: f64,
+    /// Radius of the inliers' own best sphere (any radius), m: a check on the known one.
+    pub free_radius: f64,
 }
 
 /// Finds the sphere `search` describes in `cloud`. Refuses an empty cloud and one with any
@@ -120,12 +135,23 @@ pub fn find_sphere(cloud: &PointCloud, search: &SphereSearch) -> Result<SphereFi
     // smaller sphere): the inliers' own best sphere must have about the same radius.
     let inliers: Vec<Vector3<f64>> =
         near.iter().filter(|p| ((*p - centre).norm() - r).abs() <= search.inlier_threshold).copied().collect();
-    match free_radius(&inliers) {
-        Some(free) if (free - r).abs() <= RADIUS_TOLERANCE * r => {}
+    let free = match free_radius(&inliers) {
+        Some(free) if (free - r).abs() <= RADIUS_TOLERANCE * r => free,
         _ => return Err(no_sphere(on.len())),
+    };
+    // A scanner sees the cap of a sphere that faces it: the inliers' mean direction from the
+    // centre points at the viewpoint.
+    if let Some(viewpoint) = search.viewpoint {
+        let mean = inliers.iter().map(|p| (p - centre).normalize()).sum::<Vector3<f64>>();
+        if mean.angle(&(viewpoint.coords - centre)).to_degrees() > MAX_CAP_TURN_DEG {
+            return Err(no_sphere(on.len()));
+        }
     }
     let rms = (on.iter().map(|d| d * d).sum::<f64>() / on.len() as f64).sqrt();
-    Ok(SphereFit { centre: centre.into(), inliers: on.len(), rms })
+    if rms > MAX_RMS_FRACTION * search.inlier_threshold {
+        return Err(no_sphere(on.len()));
+    }
+    Ok(SphereFit { centre: centre.into(), inliers: on.len(), rms, free_radius: free })
 }
 
 /// The radius of the sphere (any size) that fits `points` best, algebraically:
@@ -249,6 +275,17 @@ mod tests {
         let cloud = PointCloud::from_points(cap(centre, 0.02, 1500, 0.0003, 4));
         let err = find_sphere(&cloud, &search(centre + Vector3::new(0.3, 0.0, 0.0))).unwrap_err();
         assert!(matches!(err, CalibError::NoSphere { points_near: 0, .. }), "{err}");
+    }
+
+    #[test]
+    fn a_cap_that_does_not_face_the_scanner_is_refused() {
+        let centre = Vector3::new(0.0, 0.0, 0.8);
+        let cloud = PointCloud::from_points(cap(centre, 0.02, 1500, 0.0003, 7));
+        let facing = SphereSearch { viewpoint: Some(Point3::origin()), ..search(centre) };
+        let fit = find_sphere(&cloud, &facing).unwrap();
+        assert!((fit.free_radius - 0.02).abs() < 5e-4, "{fit:?}");
+        let behind = SphereSearch { viewpoint: Some(Point3::new(0.0, 0.0, 2.0)), ..search(centre) };
+        assert!(matches!(find_sphere(&cloud, &behind), Err(CalibError::NoSphere { .. })));
     }
 
     #[test]
