@@ -13,6 +13,7 @@
 //! Every failure is a [`CalibError`]. Nothing here writes a file: a passing result gives the
 //! YAML snippet to paste ([`hand_eye::HandEyeResult::scanner_to_base_yaml`]).
 
+pub mod bin;
 pub mod config;
 pub mod hand_eye;
 pub mod poses;
