@@ -2,6 +2,7 @@
 //! and the simulated arm and gripper.
 
 pub mod arm;
+pub mod calibration;
 pub mod campaign;
 mod convert;
 mod frustum_grid;

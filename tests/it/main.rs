@@ -5,6 +5,7 @@
 mod support;
 
 mod assets;
+mod calib;
 mod cli;
 mod granet;
 mod grasp;
