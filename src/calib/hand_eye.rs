@@ -24,10 +24,10 @@ pub const MIN_POSES: usize = 6;
 
 /// Largest condition number of the refinement's Jacobian (parameters in rad and m) accepted.
 /// Poses spread over the scanner's view with tilts of 15-35 degrees give tens to a few
-/// hundred (measured 20-70 in simulation); a set that leaves a direction free — one tool
+/// hundred (28 for the 12 generated poses in simulation); a set that leaves a direction free — one tool
 /// orientation (the offset cannot be told from the scanner's position), sphere centres on one
-/// line (the rotation about it is free) — gives 1e7 and more, noise alone keeping it finite.
-/// 1e4 lies between by orders of magnitude in both directions.
+/// line (the rotation about it is free) — is singular: 1.1e13 for the 11 one-orientation poses
+/// of the simulated test, infinite on exact data. 1e4 lies orders of magnitude from both.
 pub const MAX_CONDITION: f64 = 1e4;
 
 /// Largest residual RMS (mm) of a passing calibration. A UR5's absolute positioning error
@@ -427,6 +427,7 @@ mod tests {
     #[test]
     fn one_tool_orientation_is_refused() {
         let err = solve(&observations(12, 5e-5, 5, false)).unwrap_err();
+        println!("{err}");
         let CalibError::Degenerate { reason, condition, .. } = &err else { panic!("{err}") };
         assert!(reason.contains("same tool orientation") && *condition > MAX_CONDITION, "{err}");
     }
@@ -441,6 +442,7 @@ mod tests {
             o.centre_in_scanner = scanner.inverse_transform_point(&Point3::from(centre));
         }
         let err = solve(&obs).unwrap_err();
+        println!("{err}");
         let CalibError::Degenerate { reason, .. } = &err else { panic!("{err}") };
         assert!(reason.contains("one line"), "{err}");
     }

@@ -156,6 +156,7 @@ fn poses_of_one_tool_orientation_are_refused() {
     let (outcome, missed) = run_plan(&cell, &cell.scanner.isometry(), SPHERE, &config, &plan, |s| s);
     assert_eq!(missed, 0);
     let err = outcome.unwrap_err();
+    println!("{} poses of one orientation: {err}", targets.len());
     let CalibError::Degenerate { reason, .. } = &err else { panic!("{err}") };
     assert!(reason.contains("same tool orientation"), "{err}");
 }
