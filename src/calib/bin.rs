@@ -117,7 +117,11 @@ impl std::fmt::Display for BinFit {
         for (i, name) in ["length", "width", "depth"].iter().enumerate() {
             writeln!(f, "{name:8} {:10.4} m   {:10.4} m   {:+8.2} mm", m.inner_size[i], c.inner_size[i], mm(ds[i]))?;
         }
-        write!(f, "floor tilt {:.3} deg; {} floor and {} rim points", self.floor_tilt_deg, self.floor_points, self.rim_points)
+        write!(
+            f,
+            "floor tilt {:.3} deg; {} floor and {} rim points",
+            self.floor_tilt_deg, self.floor_points, self.rim_points
+        )
     }
 }
 
@@ -293,7 +297,12 @@ fn fit_rectangle(
                     .map(|q| if axis == 0 { (q.x, q.y) } else { (q.y, q.x) })
                     .collect();
                 if strip.len() < 20 {
-                    return Err(CalibError::Bin(format!("wall {} {} has {} rim points", ["x", "y"][axis], ["+", "-"][k], strip.len())));
+                    return Err(CalibError::Bin(format!(
+                        "wall {} {} has {} rim points",
+                        ["x", "y"][axis],
+                        ["+", "-"][k],
+                        strip.len()
+                    )));
                 }
                 // across = a0 + a1 * along
                 let m = strip.len() as f64;
@@ -377,8 +386,9 @@ mod tests {
     #[test]
     fn no_bin_no_fit() {
         let cell = load_cell(None).unwrap();
-        let flat: Vec<Point3<f32>> =
-            (0..100).flat_map(|i| (0..100).map(move |j| Point3::new(0.3 + i as f32 * 0.004, -0.2 + j as f32 * 0.004, 0.0))).collect();
+        let flat: Vec<Point3<f32>> = (0..100)
+            .flat_map(|i| (0..100).map(move |j| Point3::new(0.3 + i as f32 * 0.004, -0.2 + j as f32 * 0.004, 0.0)))
+            .collect();
         let err = fit_bin(&PointCloud::from_points(flat), &cell.bin).unwrap_err();
         assert!(matches!(err, CalibError::Bin(_)), "{err}");
         assert!(matches!(fit_bin(&PointCloud::default(), &cell.bin), Err(CalibError::EmptyCloud)));

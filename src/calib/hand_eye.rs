@@ -51,7 +51,7 @@ const LM_ITERATIONS: usize = 100;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observation {
     /// TCP pose in the base frame (forward kinematics of the arm's joints).
-    pub base_to_tcp: Isometry3<f64>,
+    pub tcp_pose: Isometry3<f64>,
     /// The sphere's centre in the scanner's frame, m.
     pub centre_in_scanner: Point3<f64>,
 }
@@ -73,7 +73,7 @@ pub struct Verdict {
 #[derive(Debug, Clone, PartialEq)]
 pub struct HandEyeResult {
     /// The scanner's pose in the base frame: `scanner_to_base` of the real-cell config.
-    pub base_to_scanner: Isometry3<f64>,
+    pub scanner_to_base: Isometry3<f64>,
     /// The sphere centre's offset in the TCP frame, m.
     pub sphere_in_tcp: Vector3<f64>,
     /// Residual of every observation given (used or not) at the solution, mm.
@@ -85,10 +85,10 @@ pub struct HandEyeResult {
 }
 
 impl HandEyeResult {
-    /// `base_to_scanner` as `(xyz m, rpy deg)` in the cell config's convention.
+    /// `scanner_to_base` as `(xyz m, rpy deg)` in the cell config's convention.
     pub fn xyz_rpy_deg(&self) -> ([f64; 3], [f64; 3]) {
-        let t = self.base_to_scanner.translation.vector;
-        let (r, p, y) = self.base_to_scanner.rotation.euler_angles();
+        let t = self.scanner_to_base.translation.vector;
+        let (r, p, y) = self.scanner_to_base.rotation.euler_angles();
         ([t.x, t.y, t.z], [r, p, y].map(f64::to_degrees))
     }
 
@@ -135,7 +135,7 @@ impl std::fmt::Display for HandEyeResult {
 /// Solves `base_T_scanner` and the sphere offset from the observations (see the module).
 pub fn solve(observations: &[Observation]) -> Result<HandEyeResult, CalibError> {
     for (index, o) in observations.iter().enumerate() {
-        let (t, q) = (&o.base_to_tcp.translation.vector, &o.base_to_tcp.rotation.coords);
+        let (t, q) = (&o.tcp_pose.translation.vector, &o.tcp_pose.rotation.coords);
         if !t.iter().chain(q.iter()).all(|v| v.is_finite()) {
             return Err(CalibError::NonFiniteInput { index, what: "the TCP pose" });
         }
@@ -171,14 +171,15 @@ pub fn solve(observations: &[Observation]) -> Result<HandEyeResult, CalibError> 
     }
     let residuals = residuals_mm(observations, &state);
     let n_used = used.iter().filter(|u| **u).count();
-    let rms_mm = (residuals.iter().zip(&used).filter(|(_, u)| **u).map(|(e, _)| e * e).sum::<f64>() / n_used as f64).sqrt();
+    let rms_mm =
+        (residuals.iter().zip(&used).filter(|(_, u)| **u).map(|(e, _)| e * e).sum::<f64>() / n_used as f64).sqrt();
     let mut reasons = Vec::new();
     if !(rms_mm <= PASS_RMS_MM) {
         reasons.push(format!("residual RMS {rms_mm:.3} mm above {PASS_RMS_MM} mm"));
     }
     let (rotation, t, p) = state;
     Ok(HandEyeResult {
-        base_to_scanner: Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_rotation_matrix(&rotation)),
+        scanner_to_base: Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_rotation_matrix(&rotation)),
         sphere_in_tcp: p,
         residuals_mm: residuals,
         used,
@@ -190,7 +191,7 @@ pub fn solve(observations: &[Observation]) -> Result<HandEyeResult, CalibError> 
 type State = (Rotation3<f64>, Vector3<f64>, Vector3<f64>);
 
 fn residual(o: &Observation, (r, t, p): &State) -> Vector3<f64> {
-    let tcp = &o.base_to_tcp;
+    let tcp = &o.tcp_pose;
     r * o.centre_in_scanner.coords + t - (tcp.rotation * p + tcp.translation.vector)
 }
 
@@ -205,7 +206,7 @@ fn linear_start(observations: &[Observation]) -> State {
     let mut b = DVector::<f64>::zeros(3 * n);
     for (i, o) in observations.iter().enumerate() {
         let c = o.centre_in_scanner;
-        let ri = o.base_to_tcp.rotation.to_rotation_matrix();
+        let ri = o.tcp_pose.rotation.to_rotation_matrix();
         for k in 0..3 {
             let row = 3 * i + k;
             for j in 0..3 {
@@ -213,7 +214,7 @@ fn linear_start(observations: &[Observation]) -> State {
                 a[(row, 12 + j)] = -ri[(k, j)];
             }
             a[(row, 9 + k)] = 1.0;
-            b[row] = o.base_to_tcp.translation.vector[k];
+            b[row] = o.tcp_pose.translation.vector[k];
         }
     }
     let x = a.svd(true, true).solve(&b, 1e-12).unwrap_or_else(|_| DVector::zeros(15));
@@ -223,8 +224,8 @@ fn linear_start(observations: &[Observation]) -> State {
     let mut a2 = DMatrix::<f64>::zeros(3 * n, 6);
     let mut b2 = DVector::<f64>::zeros(3 * n);
     for (i, o) in observations.iter().enumerate() {
-        let ri = o.base_to_tcp.rotation.to_rotation_matrix();
-        let rhs = o.base_to_tcp.translation.vector - rotation * o.centre_in_scanner.coords;
+        let ri = o.tcp_pose.rotation.to_rotation_matrix();
+        let rhs = o.tcp_pose.translation.vector - rotation * o.centre_in_scanner.coords;
         for k in 0..3 {
             a2[(3 * i + k, k)] = 1.0;
             for j in 0..3 {
@@ -253,7 +254,7 @@ fn jacobian(observations: &[Observation], (r, _, _): &State) -> DMatrix<f64> {
     let mut j = DMatrix::<f64>::zeros(3 * observations.len(), 9);
     for (i, o) in observations.iter().enumerate() {
         let rc = r * o.centre_in_scanner.coords;
-        let ri = o.base_to_tcp.rotation.to_rotation_matrix();
+        let ri = o.tcp_pose.rotation.to_rotation_matrix();
         let skew = -rc.cross_matrix();
         for k in 0..3 {
             for m in 0..3 {
@@ -276,8 +277,8 @@ fn check_condition(observations: &[Observation], used: &[bool], state: &State) -
     if condition <= MAX_CONDITION {
         return Ok(condition);
     }
-    let first = subset[0].base_to_tcp.rotation;
-    let spread = subset.iter().map(|o| o.base_to_tcp.rotation.angle_to(&first)).fold(0.0, f64::max);
+    let first = subset[0].tcp_pose.rotation;
+    let spread = subset.iter().map(|o| o.tcp_pose.rotation.angle_to(&first)).fold(0.0, f64::max);
     let centroid = subset.iter().map(|o| o.centre_in_scanner.coords).sum::<Vector3<f64>>() / subset.len() as f64;
     let scatter = subset.iter().fold(Matrix3::zeros(), |m, o| {
         let d = o.centre_in_scanner.coords - centroid;
@@ -376,11 +377,12 @@ mod tests {
                 let axis = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), 0.0).normalize();
                 let angle = if tilt { rng.random_range(15f64..35.0).to_radians() } else { 0.0 };
                 let spin = if tilt { rng.random_range(-1.5..1.5) } else { 0.0 };
-                let rotation = UnitQuaternion::from_scaled_axis(axis * angle) * UnitQuaternion::from_scaled_axis(Vector3::z() * spin);
+                let rotation = UnitQuaternion::from_scaled_axis(axis * angle)
+                    * UnitQuaternion::from_scaled_axis(Vector3::z() * spin);
                 let tcp = Isometry3::from_parts(Translation3::from(centre - rotation * p), rotation);
                 let seen = scanner.inverse_transform_point(&Point3::from(centre));
                 let n3 = Vector3::from_fn(|_, _| noise.sample(&mut rng));
-                Observation { base_to_tcp: tcp, centre_in_scanner: seen + n3 }
+                Observation { tcp_pose: tcp, centre_in_scanner: seen + n3 }
             })
             .collect()
     }
@@ -389,7 +391,7 @@ mod tests {
     fn recovers_the_scanner_and_the_offset_from_noisy_poses() {
         let (scanner, p) = truth();
         let result = solve(&observations(12, 5e-5, 1, true)).unwrap();
-        let (dt, dr) = crate::robot::ik::pose_error(&result.base_to_scanner, &scanner);
+        let (dt, dr) = crate::robot::ik::pose_error(&result.scanner_to_base, &scanner);
         println!("{result}\nerror {:.4} mm, {:.5} deg", dt * 1e3, dr.to_degrees());
         // Centres good to 0.05 mm a axis over +-0.15 m: a few tenths of a mm and of a mrad.
         assert!(dt < 5e-4 && dr.to_degrees() < 0.05, "{dt} m, {dr} rad");
@@ -438,7 +440,7 @@ mod tests {
         let (scanner, p) = truth();
         for (i, o) in obs.iter_mut().enumerate() {
             let centre = Vector3::new(0.35 + 0.03 * i as f64, 0.05, 0.3);
-            o.base_to_tcp.translation.vector = centre - o.base_to_tcp.rotation * p;
+            o.tcp_pose.translation.vector = centre - o.tcp_pose.rotation * p;
             o.centre_in_scanner = scanner.inverse_transform_point(&Point3::from(centre));
         }
         let err = solve(&obs).unwrap_err();

@@ -64,7 +64,9 @@ pub enum CalibError {
     #[error("pose {index}: the move there collides: {contact}")]
     Collision { index: usize, contact: String },
     /// Pose generation found fewer poses than asked for.
-    #[error("only {found} of {wanted} poses found in the scanner's view that the arm reaches without collision after {tries} tries")]
+    #[error(
+        "only {found} of {wanted} poses found in the scanner's view that the arm reaches without collision after {tries} tries"
+    )]
     NotEnoughPoses { found: usize, wanted: usize, tries: usize },
     /// A move could not be timed with the cell's limits.
     #[error("timing: {0}")]

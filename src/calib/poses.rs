@@ -172,9 +172,8 @@ pub fn generate(
             continue;
         }
         let to_scanner = Unit::new_normalize(scanner_origin - centre);
-        let align = UnitQuaternion::rotation_between(&Vector3::z(), &to_scanner).unwrap_or_else(|| {
-            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
-        });
+        let align = UnitQuaternion::rotation_between(&Vector3::z(), &to_scanner)
+            .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
         let azimuth = rng.random_range(0.0..std::f64::consts::TAU);
         let tilt_axis = to_scanner.cross(&Vector3::new(azimuth.cos(), azimuth.sin(), 0.0));
         let Some(tilt_axis) = Unit::try_new(tilt_axis, 1e-6) else { continue };
@@ -264,7 +263,11 @@ fn parse_yaml(text: &str) -> Result<Vec<PoseTarget>, String> {
             .iter()
             .enumerate()
             .map(|(i, p)| {
-                if p.is_finite() { Ok(PoseTarget::Tcp(p.isometry())) } else { Err(format!("pose {i}: not finite: {p:?}")) }
+                if p.is_finite() {
+                    Ok(PoseTarget::Tcp(p.isometry()))
+                } else {
+                    Err(format!("pose {i}: not finite: {p:?}"))
+                }
             })
             .collect(),
         (Some(_), Some(_)) => Err("give either `joints_deg` or `tcp`, not both".into()),
@@ -305,7 +308,8 @@ mod tests {
 
     #[test]
     fn pose_files_parse_and_bad_ones_say_why() {
-        let (_d, yaml) = write("p.yaml", "joints_deg:\n  - [0, -90, 90, -90, -90, 0]\n  - [10, -80, 80, -90, -90, 0]\n");
+        let (_d, yaml) =
+            write("p.yaml", "joints_deg:\n  - [0, -90, 90, -90, -90, 0]\n  - [10, -80, 80, -90, -90, 0]\n");
         assert_eq!(load_pose_file(&yaml).unwrap().len(), 2);
         let (_d, tcp) = write("t.yaml", "tcp:\n  - { xyz: [0.5, 0, 0.4], rpy_deg: [0, 0, 0] }\n");
         assert!(matches!(load_pose_file(&tcp).unwrap()[0], PoseTarget::Tcp(_)));
@@ -353,7 +357,8 @@ mod tests {
             assert!(mover.collision(&previous, &pose.q).is_none());
             previous = pose.q;
         }
-        let spread = plan.poses.iter().map(|p| p.tcp.rotation.angle_to(&plan.poses[0].tcp.rotation)).fold(0.0, f64::max);
+        let spread =
+            plan.poses.iter().map(|p| p.tcp.rotation.angle_to(&plan.poses[0].tcp.rotation)).fold(0.0, f64::max);
         assert!(spread.to_degrees() > 30.0, "orientations vary: {}", spread.to_degrees());
         println!("{} poses, {:.1} s of moves", plan.poses.len(), plan.duration());
     }
@@ -363,7 +368,8 @@ mod tests {
         let cell = load_cell(None).unwrap();
         let home = cell.robot.home_deg.map(f64::to_radians);
         let far = PoseTarget::Tcp(Isometry3::translation(3.0, 0.0, 0.5));
-        let err = plan_poses(&cell, &CalibrationConfig::default(), &[PoseTarget::Joints(home), far], &home).unwrap_err();
+        let err =
+            plan_poses(&cell, &CalibrationConfig::default(), &[PoseTarget::Joints(home), far], &home).unwrap_err();
         assert!(matches!(err, CalibError::Unreachable { index: 1, .. }), "{err}");
         let out_of_limits = PoseTarget::Joints([0.0, -1.57, 1.57, -1.57, -1.57, 9.0]);
         let err = plan_poses(&cell, &CalibrationConfig::default(), &[out_of_limits], &home).unwrap_err();

@@ -96,7 +96,7 @@ pub fn calibrate_scanner(
         let sphere = match find_sphere(&cloud, &search) {
             Ok(fit) => {
                 progress(Progress::Found { index, fit: &fit });
-                observations.push(Observation { base_to_tcp: tcp, centre_in_scanner: fit.centre });
+                observations.push(Observation { tcp_pose: tcp, centre_in_scanner: fit.centre });
                 Ok(fit)
             }
             Err(error @ (CalibError::NoSphere { .. } | CalibError::TooFewInliers { .. })) => {

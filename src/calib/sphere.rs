@@ -103,7 +103,8 @@ pub fn find_sphere(cloud: &PointCloud, search: &SphereSearch) -> Result<SphereFi
     if near.len() < search.min_inliers.max(3) {
         return Err(no_sphere(0));
     }
-    let count = |c: &Vector3<f64>| near.iter().filter(|p| ((*p - c).norm() - r).abs() <= search.inlier_threshold).count();
+    let count =
+        |c: &Vector3<f64>| near.iter().filter(|p| ((*p - c).norm() - r).abs() <= search.inlier_threshold).count();
     let mut rng = ChaCha8Rng::seed_from_u64(search.seed);
     let mut best: Option<(usize, Vector3<f64>)> = None;
     for _ in 0..search.iterations {
@@ -248,9 +249,14 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         for _ in 0..3000 {
             points.push(Point3::new(rng.random_range(0.0..0.2), rng.random_range(-0.15..0.05), 0.85));
-            points.push(Point3::new(rng.random_range(0.12..0.16), rng.random_range(-0.1..0.0), rng.random_range(0.7..0.85)));
+            points.push(Point3::new(
+                rng.random_range(0.12..0.16),
+                rng.random_range(-0.1..0.0),
+                rng.random_range(0.7..0.85),
+            ));
         }
-        let fit = find_sphere(&PointCloud::from_points(points), &search(centre + Vector3::new(0.03, 0.02, -0.02))).unwrap();
+        let fit =
+            find_sphere(&PointCloud::from_points(points), &search(centre + Vector3::new(0.03, 0.02, -0.02))).unwrap();
         let error = (fit.centre.coords - centre).norm();
         assert!(error < 1e-4, "centre off by {:.3} mm", error * 1e3);
         assert!(fit.inliers >= 1400 && fit.rms < 0.0007, "{fit:?}");

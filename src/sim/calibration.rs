@@ -89,10 +89,8 @@ impl CalibrationSim {
         let opening = sphere.diameter.min(real.gripper.stroke);
         let mut boxes = vec![geometry.palm()];
         boxes.extend([true, false].into_iter().filter_map(|plus| geometry.finger(tcp_z, opening, plus)));
-        let gripper = boxes
-            .iter()
-            .map(|b| cuboid(b.half.cast::<f32>().into(), b.centre.cast::<f32>().into()))
-            .collect();
+        let gripper =
+            boxes.iter().map(|b| cuboid(b.half.cast::<f32>().into(), b.centre.cast::<f32>().into())).collect();
         let r = (sphere.diameter / 2.0) as f32;
         Ok(Self {
             state: Rc::new(RefCell::new(State { q, fault_after: None })),
@@ -198,7 +196,11 @@ mod tests {
                 capture.cloud.points.iter().zip(labels).filter(|(_, l)| **l == SPHERE_LABEL).map(|(p, _)| *p).collect();
             let gripper = labels.iter().filter(|l| **l == GRIPPER_LABEL).count();
             let far = on.iter().map(|p| ((p.cast::<f64>() - truth).norm() - diameter / 2.0).abs()).fold(0.0, f64::max);
-            println!("diameter {diameter}: {} sphere points (worst {:.2} mm off), {gripper} gripper points", on.len(), far * 1e3);
+            println!(
+                "diameter {diameter}: {} sphere points (worst {:.2} mm off), {gripper} gripper points",
+                on.len(),
+                far * 1e3
+            );
             assert!(on.len() > 300 && far < 3e-3);
             let search = SphereSearch::from_config(&config, truth);
             let fit = find_sphere(&PointCloud::from_points(on.clone()), &search);

@@ -28,8 +28,9 @@ fn home(cell: &CellConfig) -> [f64; 6] {
 /// `cell` with its scanner moved by `dxyz` (m) and turned by `drpy_deg` from where it is.
 fn with_scanner_moved(cell: &CellConfig, dxyz: [f64; 3], drpy_deg: [f64; 3]) -> CellConfig {
     let [r, p, y] = drpy_deg.map(f64::to_radians);
-    let pose = Isometry3::from_parts(Translation3::from(Vector3::from(dxyz)), UnitQuaternion::from_euler_angles(r, p, y))
-        * cell.scanner.isometry();
+    let pose =
+        Isometry3::from_parts(Translation3::from(Vector3::from(dxyz)), UnitQuaternion::from_euler_angles(r, p, y))
+            * cell.scanner.isometry();
     let (r, p, y) = pose.rotation.euler_angles();
     let t = pose.translation.vector;
     let mut moved = cell.clone();
@@ -62,17 +63,16 @@ fn run_plan(
     let (mut arm, mut scanner) = sim.into_ports();
     let model = RobotModel::from_cell(real).unwrap();
     let mut missed = 0;
-    let outcome =
-        calibrate_scanner(&mut arm, &mut scanner, &model, plan, told_pose, config, &mut |p| {
-            if let Progress::Missed { .. } = p {
-                missed += 1;
-            }
-        });
+    let outcome = calibrate_scanner(&mut arm, &mut scanner, &model, plan, told_pose, config, &mut |p| {
+        if let Progress::Missed { .. } = p {
+            missed += 1;
+        }
+    });
     (outcome, missed)
 }
 
 fn report(name: &str, calibration: &ScannerCalibration, real: &CellConfig) -> (f64, f64) {
-    let (dt, dr) = pose_error(&calibration.result.base_to_scanner, &real.scanner.isometry());
+    let (dt, dr) = pose_error(&calibration.result.scanner_to_base, &real.scanner.isometry());
     let offset = (calibration.result.sphere_in_tcp - SPHERE.centre_in_tcp).norm();
     println!("{name}:\n{}", calibration.result);
     println!(
@@ -141,7 +141,8 @@ fn poses_of_one_tool_orientation_are_refused() {
             let rotation = pose.tcp.rotation;
             let mut targets: Vec<PoseTarget> = Vec::new();
             for p in &generated.poses {
-                let tcp = Isometry3::from_parts(Translation3::from(p.expected_centre.coords - rotation * offset), rotation);
+                let tcp =
+                    Isometry3::from_parts(Translation3::from(p.expected_centre.coords - rotation * offset), rotation);
                 targets.push(PoseTarget::Tcp(tcp));
                 if poses::plan_poses(&cell, &config, &targets, &home(&cell)).is_err() {
                     targets.pop();
@@ -205,8 +206,9 @@ fn captures_with_nan_or_no_points_end_the_calibration() {
         let (mut arm, scanner) =
             CalibrationSim::new(&cell, &cell.scanner.isometry(), SPHERE, plan.start).unwrap().into_ports();
         let mut scanner = Broken(scanner, breakage);
-        let err = calibrate_scanner(&mut arm, &mut scanner, &model, &plan, &cell.scanner.isometry(), &config, &mut |_| {})
-            .unwrap_err();
+        let err =
+            calibrate_scanner(&mut arm, &mut scanner, &model, &plan, &cell.scanner.isometry(), &config, &mut |_| {})
+                .unwrap_err();
         assert!(err.to_string().contains(expected), "{err}");
         assert!(matches!(err, CalibError::NonFinitePoints { .. } | CalibError::EmptyCloud), "{err}");
     }
@@ -226,7 +228,8 @@ fn bad_pose_files_are_refused_with_the_reason() {
     let err = poses::load_pose_file(&short).unwrap_err();
     assert!(err.to_string().contains("line 2") && err.to_string().contains("3 values"), "{err}");
     let far = dir.path().join("far.yaml");
-    std::fs::write(&far, "tcp:\n  - { xyz: [0.5, 0.0, 0.4], rpy_deg: [180, 0, 0] }\n  - { xyz: [2.5, 0.0, 0.4] }\n").unwrap();
+    std::fs::write(&far, "tcp:\n  - { xyz: [0.5, 0.0, 0.4], rpy_deg: [180, 0, 0] }\n  - { xyz: [2.5, 0.0, 0.4] }\n")
+        .unwrap();
     let targets = poses::load_pose_file(&far).unwrap();
     let err = poses::plan_poses(&cell, &config, &targets, &home(&cell)).unwrap_err();
     assert!(matches!(err, CalibError::Unreachable { index: 1, .. }), "{err}");
