@@ -174,7 +174,7 @@ pub fn solve(observations: &[Observation]) -> Result<HandEyeResult, CalibError> 
     let rms_mm =
         (residuals.iter().zip(&used).filter(|(_, u)| **u).map(|(e, _)| e * e).sum::<f64>() / n_used as f64).sqrt();
     let mut reasons = Vec::new();
-    if !(rms_mm <= PASS_RMS_MM) {
+    if rms_mm.is_nan() || rms_mm > PASS_RMS_MM {
         reasons.push(format!("residual RMS {rms_mm:.3} mm above {PASS_RMS_MM} mm"));
     }
     let (rotation, t, p) = state;

@@ -36,7 +36,16 @@ pub struct PoseRecord {
     /// TCP pose by forward kinematics of `q`.
     pub tcp: Isometry3<f64>,
     /// The sphere in the scanner frame, or why it was not found.
-    pub sphere: Result<SphereFit, String>,
+    pub sphere: SphereOutcome,
+}
+
+/// What a pose's capture showed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SphereOutcome {
+    /// The sphere, in the scanner frame.
+    Found(SphereFit),
+    /// No sphere: the error's message; the pose was left out of the solve.
+    Missed(String),
 }
 
 /// A finished calibration.
@@ -97,11 +106,11 @@ pub fn calibrate_scanner(
             Ok(fit) => {
                 progress(Progress::Found { index, fit: &fit });
                 observations.push(Observation { tcp_pose: tcp, centre_in_scanner: fit.centre });
-                Ok(fit)
+                SphereOutcome::Found(fit)
             }
             Err(error @ (CalibError::NoSphere { .. } | CalibError::TooFewInliers { .. })) => {
                 progress(Progress::Missed { index, error: &error });
-                Err(error.to_string())
+                SphereOutcome::Missed(error.to_string())
             }
             Err(error) => return Err(error),
         };
