@@ -2,6 +2,7 @@
 
 pub mod app;
 pub mod assets;
+pub mod calib;
 pub mod cell;
 pub mod config;
 pub mod files;
