@@ -28,6 +28,11 @@ pub use error::Error;
 #[derive(Parser)]
 #[command(name = "binpick", version, about = "Closed-loop robot bin picking: simulated cell, grasps, UR5")]
 pub struct Cli {
+    /// binpick's shipped data (config/, robots/, scenes/, models/). Default: $BINPICK_DATA,
+    /// else the checkout the binary was built from, else <prefix>/share/binpick beside an
+    /// installed binary, else the working directory.
+    #[arg(long, global = true, value_name = "DIR")]
+    data: Option<PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -158,6 +163,10 @@ enum ConfigCommand {
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), Error> {
+    if let Some(dir) = cli.data {
+        crate::config::set_data_root(dir);
+    }
+    crate::config::check_data_root()?;
     match cli.command {
         Command::Config(ConfigCommand::Check { file }) => {
             crate::config::load_cell(Some(&file))?;
@@ -211,4 +220,15 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        // clap's own checks: conflicting names, bad defaults, requires/conflicts on missing args.
+        super::Cli::command().debug_assert();
+    }
 }

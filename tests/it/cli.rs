@@ -121,3 +121,39 @@ fn trials_runs_the_papers_protocol_by_default_and_names_its_predictor() {
     let (ok, _, stderr) = binpick(&["trials", "--shard", "2/2", "--out", out.to_str().unwrap()]);
     assert!(!ok && stderr.contains("--shard 2/2"), "{stderr}");
 }
+
+#[test]
+fn the_shipped_data_is_found_from_any_directory_and_a_wrong_data_root_is_named() {
+    let elsewhere = tempfile::tempdir().unwrap();
+    let repo = env!("CARGO_MANIFEST_DIR");
+    let run = |args: &[&str], env: Option<&std::path::Path>| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_binpick"));
+        command.args(args).current_dir(elsewhere.path()).env("RUST_LOG", "warn").env_remove("BINPICK_DATA");
+        if let Some(dir) = env {
+            command.env("BINPICK_DATA", dir);
+        }
+        let out = command.output().unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    // Another working directory: the checkout the binary was built from.
+    let (ok, yaml, err) = run(&["config", "show"], None);
+    assert!(ok, "{err}");
+    assert!(yaml.contains(&format!("{repo}/robots/ur5/ur5.urdf")), "{yaml}");
+    // A folder without the data, by either way of naming it: the error names it and the way.
+    let wrong = elsewhere.path().to_str().unwrap();
+    for (args, env, origin) in [
+        (vec!["--data", wrong, "config", "show"], None, "--data"),
+        (vec!["config", "show"], Some(elsewhere.path()), "BINPICK_DATA"),
+    ] {
+        let (ok, _, err) = run(&args, env);
+        assert!(!ok, "{args:?} ran without its data");
+        assert!(err.contains(wrong) && err.contains(origin), "{err}");
+    }
+    // The flag wins over the environment.
+    let (ok, _, err) = run(&["--data", repo, "config", "show"], Some(elsewhere.path()));
+    assert!(ok, "{err}");
+}

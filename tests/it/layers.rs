@@ -11,7 +11,7 @@
 //! | 3     | `robot`            | the UR5: model, kinematics, planning, timing            |
 //! | 4     | `grasp`            | grasps, predictors, labels, AP evaluation               |
 //! | 5     | `granet`           | the GraNet network, its samples and training loop       |
-//! | 6     | `cell`             | the pick loop against ports (arm, gripper, scanner)     |
+//! | 6     | `cell`, `calib`    | the pick loop against ports (arm, gripper, scanner); calibrating the cell through them |
 //! | 7     | `sim`, `hw`        | the adapters: the rapier simulation and the real cell   |
 //! | 8     | `viz`, `render`, `plot` | pictures and plots                                 |
 //! | 9     | `app`              | the command line: clap, wiring adapters                 |
@@ -33,7 +33,7 @@ const LAYERS: &[&[&str]] = &[
     &["robot"],
     &["grasp"],
     &["granet"],
-    &["cell"],
+    &["cell", "calib"],
     &["sim", "hw"],
     &["viz", "render", "plot"],
     &["app"],
@@ -144,7 +144,7 @@ fn upward_imports(src: &Path) -> Vec<String> {
 fn no_import_runs_up_the_layers() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let up = upward_imports(&src);
-    assert!(up.is_empty(), "{} imports run up the layers (see tests/layers.rs):\n{}", up.len(), up.join("\n"));
+    assert!(up.is_empty(), "{} imports run up the layers (see tests/it/layers.rs):\n{}", up.len(), up.join("\n"));
 }
 
 #[test]
@@ -154,7 +154,7 @@ fn every_top_level_module_has_a_layer() {
         let path = entry.unwrap().path();
         let name = path.file_stem().unwrap().to_str().unwrap().to_string();
         if path.is_dir() || path.extension().is_some_and(|e| e == "rs") {
-            assert!(rank(&name).is_some(), "src/{name}: add it to a layer in tests/layers.rs");
+            assert!(rank(&name).is_some(), "src/{name}: add it to a layer in tests/it/layers.rs");
         }
     }
 }
