@@ -24,31 +24,6 @@ use crate::render::{ColourBy, label_colour, ramp_colour, render_cloud_png};
 use crate::scene::SceneState;
 use crate::sim::{Scene, SimScanner};
 
-/// Why `binpick annotate` stopped: labelling's own errors and the simulation's.
-#[derive(Debug, thiserror::Error)]
-pub enum AnnotateCliError {
-    #[error(transparent)]
-    Annotate(#[from] AnnotateError),
-    #[error(transparent)]
-    Config(#[from] crate::config::ConfigError),
-    #[error(transparent)]
-    Asset(#[from] crate::assets::AssetError),
-    #[error(transparent)]
-    Scene(#[from] crate::sim::SceneError),
-    #[error(transparent)]
-    Sim(#[from] crate::sim::SimError),
-    #[error(transparent)]
-    Scan(#[from] crate::sim::ScanError),
-    #[error(transparent)]
-    Render(#[from] crate::render::RenderError),
-    #[error(transparent)]
-    Ply(#[from] crate::geometry::ply::PlyError),
-    #[error(transparent)]
-    Grasp(#[from] crate::grasp::GraspError),
-    #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
-}
-
 /// Command-line options of `binpick annotate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct AnnotateOptions {
@@ -76,7 +51,7 @@ pub struct AnnotateOptions {
 }
 
 /// Runs `binpick annotate`; returns the report to print.
-pub fn run(options: &AnnotateOptions) -> Result<String, AnnotateCliError> {
+pub fn run(options: &AnnotateOptions) -> Result<String, super::Error> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(jobs) = options.jobs {
         if jobs == 0 {
@@ -101,11 +76,7 @@ fn bar(len: u64, what: &str) -> ProgressBar {
 }
 
 /// Annotates the chosen objects into the cache and reports the time, extrapolated to the library.
-fn fill_cache(
-    cell: &CellConfig,
-    library: &ObjectLibrary,
-    options: &AnnotateOptions,
-) -> Result<String, AnnotateCliError> {
+fn fill_cache(cell: &CellConfig, library: &ObjectLibrary, options: &AnnotateOptions) -> Result<String, super::Error> {
     let params = LabelParams::from_config(&cell.grasping.annotation)?;
     let ids: Vec<String> = match (&options.split, options.objects.is_empty()) {
         (Some(split), _) => library.ids_in(Split::from(*split)).into_iter().map(String::from).collect(),
@@ -172,7 +143,7 @@ fn label_scene(
     library: &ObjectLibrary,
     path: &Path,
     options: &AnnotateOptions,
-) -> Result<String, AnnotateCliError> {
+) -> Result<String, super::Error> {
     let params = LabelParams::from_config(&cell.grasping.annotation)?;
     let state: SceneState = crate::config::load(path)?;
     let scene = Scene::restore(cell, library, state)?;
@@ -265,7 +236,7 @@ pub fn scene_objects<'a>(
 }
 
 /// x, y, z, label, objectness, dov, value and the row of `view_scores.npy` (-1: none) per cloud point.
-fn write_point_labels(path: &Path, cloud: &PointCloud, labels: &CloudLabels) -> Result<(), AnnotateCliError> {
+fn write_point_labels(path: &Path, cloud: &PointCloud, labels: &CloudLabels) -> Result<(), super::Error> {
     let object = cloud.labels.as_deref().unwrap_or_default();
     write_atomically(path, |out| {
         writeln!(out, "x,y,z,label,objectness,dov,value,view_row")?;
@@ -281,7 +252,7 @@ fn write_point_labels(path: &Path, cloud: &PointCloud, labels: &CloudLabels) -> 
 }
 
 /// A little-endian f32 `.npy` of `shape` (NumPy format 1.0).
-fn write_npy_f32(path: &Path, data: &[f32], shape: [usize; 2]) -> Result<(), AnnotateCliError> {
+fn write_npy_f32(path: &Path, data: &[f32], shape: [usize; 2]) -> Result<(), super::Error> {
     let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}", shape[0], shape[1]);
     // Magic (6) + version (2) + length (2) + header + newline, padded to 64 bytes.
     while (10 + header.len() + 1) % 64 != 0 {

@@ -36,31 +36,6 @@ pub const MAX_TILT_DEG: f64 = 12.0;
 /// Draws of a view pose before giving up on one that sees the whole cavity.
 const POSE_TRIES: usize = 50;
 
-/// Why `binpick dataset generate` stopped: the sample files' own errors and the simulation's.
-#[derive(Debug, thiserror::Error)]
-pub enum GenerateError {
-    #[error(transparent)]
-    Dataset(#[from] DatasetError),
-    #[error(transparent)]
-    Shard(Box<crate::sim::campaign::CampaignError>),
-    #[error("option {option}: {reason}")]
-    Option { option: &'static str, reason: String },
-    #[error(transparent)]
-    Config(#[from] crate::config::ConfigError),
-    #[error(transparent)]
-    Asset(#[from] crate::assets::AssetError),
-    #[error(transparent)]
-    Scene(#[from] crate::sim::SceneError),
-    #[error(transparent)]
-    Sim(#[from] crate::sim::SimError),
-    #[error(transparent)]
-    Scan(#[from] crate::sim::ScanError),
-    #[error(transparent)]
-    Annotate(#[from] crate::grasp::annotate::AnnotateError),
-    #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
-}
-
 #[derive(Debug, Clone, clap::Subcommand)]
 pub enum DatasetCommand {
     /// Build training samples: per scene its labels once, then V captures from perturbed
@@ -110,7 +85,7 @@ pub struct GenerateOptions {
 }
 
 /// Runs `binpick dataset`; returns the report to print.
-pub fn run(command: &DatasetCommand) -> Result<String, GenerateError> {
+pub fn run(command: &DatasetCommand) -> Result<String, super::Error> {
     match command {
         DatasetCommand::Generate(options) => generate_dataset(options),
     }
@@ -138,15 +113,15 @@ struct Written {
     object_points: usize,
 }
 
-fn parse_shard(text: Option<&str>) -> Result<(usize, usize), GenerateError> {
-    crate::sim::campaign::parse_shard(text).map_err(|e| GenerateError::Shard(Box::new(e)))
+fn parse_shard(text: Option<&str>) -> Result<(usize, usize), super::Error> {
+    crate::sim::campaign::parse_shard(text).map_err(|e| super::Error::Shard(Box::new(e)))
 }
 
-fn generate_dataset(options: &GenerateOptions) -> Result<String, GenerateError> {
+fn generate_dataset(options: &GenerateOptions) -> Result<String, super::Error> {
     let started = Instant::now();
     let (shard, shards) = parse_shard(options.shard.as_deref())?;
     if options.views == 0 {
-        return Err(GenerateError::Option { option: "--views", reason: "must be 1 or more".into() });
+        return Err(super::Error::Option { option: "--views", reason: "must be 1 or more".into() });
     }
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let set_path = match (&options.scenes_file, options.split) {
@@ -156,13 +131,13 @@ fn generate_dataset(options: &GenerateOptions) -> Result<String, GenerateError> 
             project_file(&format!("scenes/{name}.yaml"))
         }
         (None, None) => {
-            return Err(GenerateError::Option { option: "--split", reason: "give --split or --scenes-file".into() });
+            return Err(super::Error::Option { option: "--split", reason: "give --split or --scenes-file".into() });
         }
     };
     let set = SceneSet::load(&set_path)?;
     let specs = set.expand(cell.seeds.scenes);
     if options.scenes == 0 || options.scenes > specs.len() {
-        return Err(GenerateError::Option {
+        return Err(super::Error::Option {
             option: "--scenes",
             reason: format!("{}: {} has {} scenes", options.scenes, set_path.display(), specs.len()),
         });
@@ -220,7 +195,7 @@ fn generate_dataset(options: &GenerateOptions) -> Result<String, GenerateError> 
         for scene in &scenes {
             fill_cache(&cell, &params, scene)?;
         }
-        let results: Vec<Result<Vec<Written>, GenerateError>> =
+        let results: Vec<Result<Vec<Written>, super::Error>> =
             chunk.par_iter().zip(&scenes).map(|(job, scene)| context.scene_samples(scene, &job.views)).collect();
         for (job, result) in chunk.iter().zip(results) {
             let samples = result?;
@@ -307,7 +282,7 @@ impl RunSummary<'_> {
 }
 
 /// Annotates (and caches) the objects of `scene` that the label cache lacks.
-fn fill_cache(cell: &CellConfig, params: &LabelParams, scene: &Scene) -> Result<(), GenerateError> {
+fn fill_cache(cell: &CellConfig, params: &LabelParams, scene: &Scene) -> Result<(), super::Error> {
     let dir = &cell.grasping.annotation.cache;
     for o in &scene.state.objects {
         let mesh = &scene.models[&o.label].mesh;
@@ -329,7 +304,7 @@ struct Context<'a> {
 
 impl Context<'_> {
     /// Labels `scene` and writes its samples of `views` (none when no object stayed in the bin).
-    fn scene_samples(&self, scene: &Scene, views: &[usize]) -> Result<Vec<Written>, GenerateError> {
+    fn scene_samples(&self, scene: &Scene, views: &[usize]) -> Result<Vec<Written>, super::Error> {
         let cell = self.cell;
         if scene.state.objects.is_empty() {
             tracing::warn!(scene = %scene.state.name, "no object stayed in the bin: no samples");
@@ -371,7 +346,7 @@ impl Context<'_> {
 /// through the bin's cavity centre and shifted by up to [`MAX_SHIFT`] per axis, drawn again
 /// until the cell validates (the whole cavity in view and in range). Deterministic in
 /// `(seed, scene_seed, view)`.
-pub fn view_cell(cell: &CellConfig, seed: u64, scene_seed: u64, view: usize) -> Result<CellConfig, GenerateError> {
+pub fn view_cell(cell: &CellConfig, seed: u64, scene_seed: u64, view: usize) -> Result<CellConfig, super::Error> {
     if view == 0 {
         return Ok(cell.clone());
     }
@@ -397,7 +372,7 @@ pub fn view_cell(cell: &CellConfig, seed: u64, scene_seed: u64, view: usize) -> 
             Err(e) => last = e.to_string(),
         }
     }
-    Err(GenerateError::Option {
+    Err(super::Error::Option {
         option: "--views",
         reason: format!(
             "no scanner pose for view {view} of scene seed {scene_seed} in {POSE_TRIES} draws sees the bin ({last})"
@@ -418,11 +393,11 @@ fn info(recorded: &RecordedOptions, cell: &CellConfig, samples: usize) -> Datase
 
 /// Creates `dir` with its `dataset.json`, or checks that the one there has the same options
 /// and config.
-fn check_folder(dir: &Path, recorded: &RecordedOptions, cell: &CellConfig) -> Result<(), GenerateError> {
+fn check_folder(dir: &Path, recorded: &RecordedOptions, cell: &CellConfig) -> Result<(), super::Error> {
     let now = info(recorded, cell, 0);
     match read_info(dir)? {
         Some(earlier) => {
-            let mismatch = |what: String| Err(GenerateError::Dataset(DatasetError::Mismatch { dir: dir.into(), what }));
+            let mismatch = |what: String| Err(super::Error::Dataset(DatasetError::Mismatch { dir: dir.into(), what }));
             if earlier.format_version != FORMAT_VERSION {
                 return mismatch(format!("format version {}", earlier.format_version));
             }
@@ -436,22 +411,22 @@ fn check_folder(dir: &Path, recorded: &RecordedOptions, cell: &CellConfig) -> Re
         }
         None => {
             std::fs::create_dir_all(dir)
-                .map_err(|error| GenerateError::Dataset(DatasetError::Io { path: dir.into(), error }))?;
+                .map_err(|error| super::Error::Dataset(DatasetError::Io { path: dir.into(), error }))?;
             write_info(dir, recorded, cell, count_samples(dir)?)
         }
     }
 }
 
-fn write_info(dir: &Path, recorded: &RecordedOptions, cell: &CellConfig, samples: usize) -> Result<(), GenerateError> {
+fn write_info(dir: &Path, recorded: &RecordedOptions, cell: &CellConfig, samples: usize) -> Result<(), super::Error> {
     let text = serde_json::to_string_pretty(&info(recorded, cell, samples)).unwrap_or_default();
     crate::files::write_bytes(&dir.join(DATASET_FILE), text.as_bytes())?;
     Ok(())
 }
 
 /// Sample files in `dir` (of every shard that writes there).
-fn count_samples(dir: &Path) -> Result<usize, GenerateError> {
+fn count_samples(dir: &Path) -> Result<usize, super::Error> {
     let entries =
-        std::fs::read_dir(dir).map_err(|error| GenerateError::Dataset(DatasetError::Io { path: dir.into(), error }))?;
+        std::fs::read_dir(dir).map_err(|error| super::Error::Dataset(DatasetError::Io { path: dir.into(), error }))?;
     Ok(entries.flatten().filter(|e| e.path().extension().is_some_and(|x| x == SAMPLE_EXTENSION)).count())
 }
 

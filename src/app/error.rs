@@ -34,13 +34,21 @@ pub enum Error {
     #[error(transparent)]
     Execute(#[from] crate::cell::execute::ExecuteError),
     #[error(transparent)]
-    Predict(#[from] super::predict::PredictCliError),
+    Eval(#[from] crate::grasp::eval::EvalError),
     #[error(transparent)]
-    Eval(#[from] super::eval::EvalRunError),
+    Baseline(#[from] crate::grasp::baseline::BadBaselineConfig),
     #[error(transparent)]
-    Annotate(#[from] super::annotate::AnnotateCliError),
+    Grasp(#[from] crate::grasp::GraspError),
     #[error(transparent)]
-    Dataset(#[from] super::dataset::GenerateError),
+    GranetModel(#[from] crate::granet::ModelError),
+    #[error(transparent)]
+    StagePicture(#[from] crate::render::granet::StagePictureError),
+    #[error(transparent)]
+    Picture(#[from] crate::render::grasps::PictureError),
+    #[error(transparent)]
+    Annotate(#[from] crate::grasp::annotate::AnnotateError),
+    #[error(transparent)]
+    Dataset(#[from] crate::granet::dataset::DatasetError),
     #[error(transparent)]
     Train(#[from] crate::granet::train::TrainError),
     #[error(transparent)]
@@ -67,6 +75,29 @@ pub enum Error {
     /// `binpick ik`: no joint solution reaches the pose.
     #[error("no joint solution within the limits reaches that pose (tool0 at {x:.3}, {y:.3}, {z:.3} m)")]
     Unreachable { x: f64, y: f64, z: f64 },
+    /// `--shard` is not `I/N`.
+    #[error(transparent)]
+    Shard(Box<crate::sim::campaign::CampaignError>),
+    /// An option's value that the command refuses.
+    #[error("option {option}: {reason}")]
+    Option { option: &'static str, reason: String },
+    /// `binpick predict`: the predictor failed on this cloud.
+    #[error("{path}: {error}")]
+    Predict { path: PathBuf, error: crate::grasp::predictor::PredictError },
+    /// `binpick predict`: the crop to the bin left nothing.
+    #[error(
+        "{path}: no points left after cropping to the bin (of {points}); pass --no-crop for clouds of other scenes"
+    )]
+    EmptyCrop { path: PathBuf, points: usize },
+    /// `binpick predict --top 0`.
+    #[error("--top must be 1 or more")]
+    ZeroTop,
+    /// `binpick eval`: an option's value is out of range.
+    #[error("--{option} {value}: {reason}")]
+    BadOption { option: &'static str, value: String, reason: &'static str },
+    /// `binpick eval`: the scene sets hold no scene.
+    #[error("no scenes to evaluate in {0}")]
+    NoScenes(String),
     /// `binpick plan`: the planner rejected the grasp.
     #[error("grasp rejected: {0}")]
     Rejected(crate::robot::plan::Rejection),

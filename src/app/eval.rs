@@ -13,10 +13,8 @@ use nalgebra::Point3;
 use rayon::prelude::*;
 
 use crate::assets::ObjectLibrary;
-use crate::config::{self, CellConfig, ConfigError};
+use crate::config::{self, CellConfig};
 use crate::files::{WriteError, write_atomically, write_bytes};
-use crate::grasp::annotate::AnnotateError;
-use crate::grasp::baseline::BadBaselineConfig;
 use crate::grasp::collision::CollisionFilter;
 use crate::grasp::eval::report::{
     EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows,
@@ -85,28 +83,6 @@ pub struct EvalOptions {
     pub no_collision_filter: bool,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum EvalRunError {
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    #[error(transparent)]
-    Asset(#[from] crate::assets::AssetError),
-    #[error(transparent)]
-    Eval(#[from] EvalError),
-    #[error(transparent)]
-    Baseline(#[from] BadBaselineConfig),
-    #[error(transparent)]
-    Write(#[from] WriteError),
-    #[error(transparent)]
-    Annotate(#[from] AnnotateError),
-    #[error("--{option} {value}: {reason}")]
-    BadOption { option: &'static str, value: String, reason: &'static str },
-    #[error(transparent)]
-    Model(#[from] crate::granet::ModelError),
-    #[error("no scenes to evaluate in {0}")]
-    NoScenes(String),
-}
-
 enum Source {
     Predictor(Box<dyn GraspPredictor>),
     Oracle,
@@ -138,7 +114,7 @@ struct Context<'a> {
 }
 
 /// Runs the whole evaluation and writes its files; the report is also returned.
-pub fn run(options: &EvalOptions) -> Result<EvalReport, EvalRunError> {
+pub fn run(options: &EvalOptions) -> Result<EvalReport, super::Error> {
     let cell = config::load_cell(options.config.as_deref())?;
     let library = ObjectLibrary::load(&cell.objects)?;
     let source = match (&options.grasps, options.predictor) {
@@ -165,7 +141,7 @@ pub fn run_with_predictor(
     cell: &CellConfig,
     library: &ObjectLibrary,
     predictor: Box<dyn GraspPredictor>,
-) -> Result<EvalReport, EvalRunError> {
+) -> Result<EvalReport, super::Error> {
     run_with(options, cell, library, Source::Predictor(predictor))
 }
 
@@ -174,9 +150,9 @@ fn run_with(
     cell: &CellConfig,
     library: &ObjectLibrary,
     source: Source,
-) -> Result<EvalReport, EvalRunError> {
+) -> Result<EvalReport, super::Error> {
     if options.captures == 0 || options.captures > 256 {
-        return Err(EvalRunError::BadOption {
+        return Err(super::Error::BadOption {
             option: "captures",
             value: options.captures.to_string(),
             reason: "must be 1..=256",
@@ -195,7 +171,7 @@ fn run_with(
     }
     if jobs.is_empty() {
         let sets = options.scenes.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ");
-        return Err(EvalRunError::NoScenes(sets));
+        return Err(super::Error::NoScenes(sets));
     }
     std::fs::create_dir_all(&options.out).map_err(|error| WriteError { path: options.out.clone(), error })?;
     let ctx = Context {

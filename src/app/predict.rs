@@ -12,7 +12,7 @@ use nalgebra::Point3;
 use crate::geometry::ply::read_cloud;
 use crate::grasp::baseline::SamplingStats;
 use crate::grasp::collision::CollisionFilter;
-use crate::grasp::predictor::{Observation, PredictError};
+use crate::grasp::predictor::Observation;
 use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 use crate::render::granet::write_stage_pngs;
@@ -65,32 +65,6 @@ pub struct PredictOptions {
     /// Skip the collision filter.
     #[arg(long)]
     pub no_filter: bool,
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum PredictCliError {
-    #[error(transparent)]
-    Cloud(#[from] crate::geometry::ply::PlyError),
-    #[error(transparent)]
-    Config(#[from] crate::config::ConfigError),
-    #[error("{path}: {error}")]
-    Predict { path: PathBuf, error: PredictError },
-    #[error(
-        "{path}: no points left after cropping to the bin (of {points}); pass --no-crop for clouds of other scenes"
-    )]
-    EmptyCrop { path: PathBuf, points: usize },
-    #[error(transparent)]
-    Model(#[from] crate::granet::ModelError),
-    #[error(transparent)]
-    StagePicture(#[from] crate::render::granet::StagePictureError),
-    #[error("--top must be 1 or more")]
-    ZeroTop,
-    #[error(transparent)]
-    Write(#[from] crate::grasp::GraspError),
-    #[error(transparent)]
-    Picture(#[from] crate::render::grasps::PictureError),
-    #[error("creating {path}: {error}")]
-    CreateDir { path: PathBuf, error: std::io::Error },
 }
 
 /// What `binpick predict` did, for the terminal.
@@ -163,10 +137,10 @@ fn reason_key(why: &crate::grasp::collision::Rejection) -> String {
     }
 }
 
-pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> {
+pub fn run(options: &PredictOptions) -> Result<PredictSummary, super::Error> {
     let started = Instant::now();
     if options.top == 0 {
-        return Err(PredictCliError::ZeroTop);
+        return Err(super::Error::ZeroTop);
     }
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let mut cloud = read_cloud(&options.cloud, options.unit.into())?;
@@ -175,7 +149,7 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         // The bin's cavity and 0.1 m above its rim, every point kept.
         cloud = Workspace { margin: 0.0, above_rim: 0.1, points: usize::MAX }.crop(&cloud, &cell.bin, 0);
         if cloud.is_empty() && points > 0 {
-            return Err(PredictCliError::EmptyCrop { path: options.cloud.clone(), points });
+            return Err(super::Error::EmptyCrop { path: options.cloud.clone(), points });
         }
     }
     let viewpoint = match &options.viewpoint {
@@ -183,7 +157,7 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
         None => Point3::from(cell.scanner.isometry().translation.vector),
     };
     let observation = Observation::new(&cloud, viewpoint);
-    let predict_error = |error| PredictCliError::Predict { path: options.cloud.clone(), error };
+    let predict_error = |error| super::Error::Predict { path: options.cloud.clone(), error };
     let t = Instant::now();
     let mut granet_run = None;
     let (name, grasps, sampling) = match options.predictor {
@@ -237,7 +211,7 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, PredictCliError> 
     let picture = options.picture.clone().unwrap_or_else(|| out.with_extension("png"));
     for path in [&out, &picture] {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|error| PredictCliError::CreateDir { path: dir.into(), error })?;
+            std::fs::create_dir_all(dir).map_err(|error| super::Error::Create { path: dir.into(), source: error })?;
         }
     }
     if out.extension().is_some_and(|e| e == "npy") {
