@@ -10,7 +10,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 use binpick::granet::flops::stage_flops;
-use binpick::granet::model::GranetModel;
+use binpick::granet::model_folder::GranetModel;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, device_named};
 use binpick::granet::{GraNetConfig, Guide, SceneInput};

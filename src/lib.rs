@@ -2,10 +2,10 @@
 
 pub mod app;
 pub mod assets;
+pub mod atomic_file;
 pub mod calib;
 pub mod cell;
 pub mod config;
-pub mod files;
 pub mod geometry;
 pub mod granet;
 pub mod grasp;

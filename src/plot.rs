@@ -11,7 +11,7 @@ pub enum PlotError {
     #[error("{path}: plot size {width} x {height} is outside {MIN_SIDE}..={MAX_SIDE} per side")]
     BadSize { path: PathBuf, width: u32, height: u32 },
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Write(#[from] crate::atomic_file::WriteError),
 }
 
 const MIN_SIDE: u32 = 200;
@@ -209,7 +209,7 @@ pub fn write_figure_png(path: &Path, figure: &Figure, size: [u32; 2]) -> Result<
             canvas.text((x0 + x1 - text_width(&figure.x_label)) / 2, y1 + 14 + CHAR_H, &figure.x_label, INK);
         }
     }
-    Ok(crate::files::write_rgb_png(path, width, height, &canvas.rgb)?)
+    Ok(crate::atomic_file::write_rgb_png(path, width, height, &canvas.rgb)?)
 }
 
 /// Data range with 5 % headroom; a flat or empty range is widened so it can be drawn.

@@ -11,8 +11,8 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::assets::{ObjectLibrary, Split};
+use crate::atomic_file::write_atomically;
 use crate::config::CellConfig;
-use crate::files::write_atomically;
 use crate::geometry::{BACKGROUND, PointCloud};
 use crate::grasp::annotate::AnnotateError;
 use crate::grasp::annotate::cache::{LoadedFrom, load_or_annotate};

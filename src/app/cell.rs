@@ -1,4 +1,4 @@
-//! `binpick cell`: the real UR5 cell (`hw::real_cell`) with the pictures `render` draws.
+//! `binpick cell`: the real UR5 cell (`hw::ur_cell`) with the pictures `render` draws.
 
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use super::args::PredictorArg;
 use super::predictors::Predictors;
 
-use crate::hw::real_cell::{CellOptions, RealCellError};
+use crate::hw::ur_cell::{CellOptions, RealCellError};
 use crate::render::CellPictures;
 
 #[derive(Debug, Clone, clap::Args)]
@@ -67,5 +67,5 @@ impl From<CellArgs> for CellOptions {
 /// Runs `binpick cell`: questions go to `output`, answers come from `input`; returns the
 /// summary to print.
 pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Write) -> Result<String, RealCellError> {
-    crate::hw::real_cell::run(options, input, output, &CellPictures, &Predictors)
+    crate::hw::ur_cell::run(options, input, output, &CellPictures, &Predictors)
 }

@@ -419,7 +419,7 @@ fn check_folder(dir: &Path, recorded: &RecordedOptions, cell: &CellConfig) -> Re
 
 fn write_info(dir: &Path, recorded: &RecordedOptions, cell: &CellConfig, samples: usize) -> Result<(), super::Error> {
     let text = serde_json::to_string_pretty(&info(recorded, cell, samples)).unwrap_or_default();
-    crate::files::write_bytes(&dir.join(DATASET_FILE), text.as_bytes())?;
+    crate::atomic_file::write_bytes(&dir.join(DATASET_FILE), text.as_bytes())?;
     Ok(())
 }
 

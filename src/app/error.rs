@@ -24,7 +24,7 @@ pub enum Error {
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Write(#[from] crate::atomic_file::WriteError),
     #[error(transparent)]
     Model(#[from] crate::robot::model::ModelError),
     #[error(transparent)]
@@ -54,7 +54,7 @@ pub enum Error {
     #[error(transparent)]
     Trials(#[from] crate::sim::campaign::CampaignError),
     #[error(transparent)]
-    Cell(#[from] crate::hw::real_cell::RealCellError),
+    Cell(#[from] crate::hw::ur_cell::RealCellError),
     #[error(transparent)]
     Import(#[from] crate::assets::import::ImportError),
     #[error(transparent)]

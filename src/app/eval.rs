@@ -13,8 +13,8 @@ use nalgebra::Point3;
 use rayon::prelude::*;
 
 use crate::assets::ObjectLibrary;
+use crate::atomic_file::{WriteError, write_atomically, write_bytes};
 use crate::config::{self, CellConfig};
-use crate::files::{WriteError, write_atomically, write_bytes};
 use crate::grasp::collision::CollisionFilter;
 use crate::grasp::eval::report::{
     EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows,

@@ -56,7 +56,7 @@ impl ScenePick {
                 let scene = crate::sim::settle::generate(&cell, &library, spec)?;
                 // Written whole: a killed run leaves no half file to skip later.
                 let yaml = yaml_serde::to_string(&scene.state)?;
-                crate::files::write_bytes(&path, yaml.as_bytes())?;
+                crate::atomic_file::write_bytes(&path, yaml.as_bytes())?;
             }
             bar.inc(1);
         }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::eval::{EvalOptions, PredictorChoice, run_with_predictor};
 use crate::assets::ObjectLibrary;
 use crate::config::{self, CellConfig, project_file};
-use crate::granet::model::GranetModel;
+use crate::granet::model_folder::GranetModel;
 use crate::granet::predictor::GranetPredictor;
 use crate::granet::train::{ApFigures, EpochHooks, EpochRecord, TrainError, TrainOptions, train};
 use crate::grasp::workspace::Workspace;

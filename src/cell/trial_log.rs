@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::trials::{RunKey, SceneResult};
-use crate::files::{WriteError, write_bytes};
+use crate::atomic_file::{WriteError, write_bytes};
 
 pub const ATTEMPTS_FILE: &str = "attempts.jsonl";
 pub const SCENES_FILE: &str = "scenes.jsonl";

@@ -134,7 +134,8 @@ pub fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, Trial
     let summary = markdown(results);
     for (name, text) in [("scenes.csv", csv(results)), ("summary.md", summary.clone())] {
         let path = dir.join(name);
-        crate::files::write_bytes(&path, text.as_bytes()).map_err(|e| TrialLogError::Io { path, error: e.error })?;
+        crate::atomic_file::write_bytes(&path, text.as_bytes())
+            .map_err(|e| TrialLogError::Io { path, error: e.error })?;
     }
     let t = Totals::of(results);
     Ok(format!("{summary}\nmean SR {:.1} %, mean CR {:.1} %", t.mean_sr * 100.0, t.mean_cr * 100.0))

@@ -474,7 +474,7 @@ fn write_f32s(w: &mut impl Write, values: &[f32]) -> std::io::Result<()> {
 }
 
 fn write_with(path: &Path, body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> Result<(), PlyError> {
-    crate::files::write_atomically(path, body).map_err(|e| PlyError::Io { path: e.path, error: e.error })
+    crate::atomic_file::write_atomically(path, body).map_err(|e| PlyError::Io { path: e.path, error: e.error })
 }
 
 #[cfg(test)]

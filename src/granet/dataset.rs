@@ -50,7 +50,7 @@ pub enum DatasetError {
     #[error("{path}: {error}")]
     Io { path: PathBuf, error: std::io::Error },
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Write(#[from] crate::atomic_file::WriteError),
     #[error("{path}: not a binpick dataset sample (bad magic)")]
     Magic { path: PathBuf },
     #[error("{path}: dataset format version {found}, this build reads {FORMAT_VERSION}")]
@@ -145,7 +145,7 @@ pub fn write_sample(path: &Path, sample: &Sample) -> Result<(), DatasetError> {
     bytes.extend_from_slice(&(compressed.len() as u64).to_le_bytes());
     bytes.extend_from_slice(&Sha256::digest(&raw)[..16]);
     bytes.extend_from_slice(&compressed);
-    crate::files::write_bytes(path, &bytes)?;
+    crate::atomic_file::write_bytes(path, &bytes)?;
     Ok(())
 }
 

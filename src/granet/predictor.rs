@@ -14,7 +14,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::decode::decode_grasps;
 use super::input::SceneInput;
-use super::model::{GranetModel, ModelError};
+use super::model_folder::{GranetModel, ModelError};
 use super::network::{GraNetOutput, Guide};
 use super::tensor::cpu_device;
 use crate::config::{BinConfig, project_file};
@@ -54,7 +54,7 @@ impl GranetPredictor {
         Self { crop: Some((workspace, bin)), ..self }
     }
 
-    /// Loads the model folder `dir` (see `granet::model`) for inference.
+    /// Loads the model folder `dir` (see `granet::model_folder`) for inference.
     pub fn load(dir: &Path, seed: u64) -> Result<Self, ModelError> {
         Ok(Self::new(GranetModel::load(dir, &cpu_device())?, seed))
     }

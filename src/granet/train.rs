@@ -29,13 +29,13 @@ use serde::{Deserialize, Serialize};
 use super::dataset::{Augmentation, Dataset, DatasetError, augment};
 use super::input::mix64;
 use super::loss::{LossValues, granet_loss};
-use super::model::{GranetModel, ModelError};
+use super::model_folder::{GranetModel, ModelError};
 use super::network::Guide;
 use super::predictor::sample_indices;
 use super::tensor::device_named;
 use super::{GraNetConfig, GranetError, SceneInput};
+use crate::atomic_file;
 use crate::config::{self, ConfigError};
-use crate::files;
 
 /// A training run's options; `train.json` records them but `out`, `epochs` and `device`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -424,7 +424,7 @@ fn save_checkpoint(
 fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), TrainError> {
     let io = |reason: String| TrainError::Io { path: path.into(), reason };
     let bytes = serde_json::to_vec_pretty(value).map_err(|e| io(e.to_string()))?;
-    files::write_bytes(path, &bytes).map_err(|e| io(e.to_string()))
+    atomic_file::write_bytes(path, &bytes).map_err(|e| io(e.to_string()))
 }
 
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, TrainError> {

@@ -8,12 +8,12 @@ pub mod collision;
 pub mod command;
 pub mod contact;
 pub mod eval;
+pub mod graspnet;
 pub mod gripper;
 pub mod nms;
 pub mod predictor;
-pub mod types;
 pub mod views;
 pub mod workspace;
 
+pub use graspnet::{GRASPNET_FLOATS, Grasp, GraspError, read_json, read_npy, write_json, write_npy};
 pub use nms::{NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
-pub use types::{GRASPNET_FLOATS, Grasp, GraspError, read_json, read_npy, write_json, write_npy};

@@ -17,7 +17,7 @@ pub enum PictureError {
     #[error("{path}: picture size {width} x {height} is outside 64..=8192 per side")]
     BadSize { path: PathBuf, width: u32, height: u32 },
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Write(#[from] crate::atomic_file::WriteError),
 }
 
 const PAPER: [u8; 3] = [246, 246, 243];
@@ -180,7 +180,7 @@ pub fn render_grasps_png(
     for y in 0..height {
         canvas.rgb[(y * width + left) as usize] = RULE;
     }
-    Ok(crate::files::write_rgb_png(path, width, height, &canvas.rgb.concat())?)
+    Ok(crate::atomic_file::write_rgb_png(path, width, height, &canvas.rgb.concat())?)
 }
 
 #[cfg(test)]

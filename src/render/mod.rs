@@ -20,7 +20,7 @@ pub enum RenderError {
     #[error("{path}: image size {width} x {height} is outside {MIN_WIDTH}..={MAX_SIDE} x {MIN_HEIGHT}..={MAX_SIDE}")]
     BadSize { path: PathBuf, width: u32, height: u32 },
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Write(#[from] crate::atomic_file::WriteError),
 }
 
 const MIN_WIDTH: u32 = 32;
@@ -148,7 +148,7 @@ pub fn render_coloured_png(
     for y in 0..height {
         image[(y * width + left) as usize] = RULE;
     }
-    Ok(crate::files::write_rgb_png(path, width, height, &image.concat())?)
+    Ok(crate::atomic_file::write_rgb_png(path, width, height, &image.concat())?)
 }
 
 /// Splats the cloud, rotated into view (screen x right, y up, z towards the viewer), into

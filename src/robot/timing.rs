@@ -366,7 +366,7 @@ impl TimedTrajectory {
     /// through a temporary file so the file appears complete or not at all.
     pub fn write_csv(&self, path: &Path, rate_hz: f64) -> Result<(), TimingError> {
         let samples = self.sample(rate_hz)?;
-        crate::files::write_atomically(path, |out| {
+        crate::atomic_file::write_atomically(path, |out| {
             let names = |p: &str| (1..=6).map(|j| format!("{p}{j}")).collect::<Vec<_>>().join(",");
             writeln!(out, "t,{},{}", names("q"), names("qd"))?;
             for s in &samples {

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::gripper::GripperSpec;
 use super::referee::SimReferee;
 use super::rig::SimRig;
-use super::scanner_port::SimScannerPort;
+use super::rig_scanner::SimScannerPort;
 use super::settle::generate;
 use super::truth::{CapturedPoses, PoseRecordingScanner, TruthKind, TruthPredictor};
 use crate::assets::ObjectLibrary;
@@ -225,7 +225,7 @@ fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignErr
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             std::fs::create_dir_all(dir).map_err(io)?;
             let text = serde_json::to_string_pretty(record).unwrap_or_default();
-            crate::files::write_bytes(&path, text.as_bytes()).map_err(|e| io(e.error))
+            crate::atomic_file::write_bytes(&path, text.as_bytes()).map_err(|e| io(e.error))
         }
         Err(e) => Err(io(e)),
     }
@@ -362,7 +362,7 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<String, CampaignError> {
     attempts.sort_by_key(|(index, _)| *index);
     let write = |name: &str, text: String| {
         let path = out.join(name);
-        crate::files::write_bytes(&path, text.as_bytes())
+        crate::atomic_file::write_bytes(&path, text.as_bytes())
             .map_err(|e| CampaignError::Log(TrialLogError::Io { path, error: e.error }))
     };
     write(CAMPAIGN_FILE, campaigns.first().cloned().unwrap_or_default())?;

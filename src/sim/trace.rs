@@ -10,7 +10,7 @@ use nalgebra::Isometry3;
 
 use super::gripper::SimGripper;
 use super::world::CellWorld;
-use crate::files::{WriteError, write_bytes};
+use crate::atomic_file::{WriteError, write_bytes};
 
 /// Which part of a pick a step belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

@@ -5,7 +5,7 @@
 //!
 //! | layer | modules            | what it is                                              |
 //! |-------|--------------------|---------------------------------------------------------|
-//! | 0     | `files`, `geometry` | file writing, points, meshes, poses, PLY                |
+//! | 0     | `atomic_file`, `geometry` | file writing, points, meshes, poses, PLY                |
 //! | 1     | `config`           | the cell configuration                                  |
 //! | 2     | `assets`, `scene`  | the object library; scene specs and states as data      |
 //! | 3     | `robot`            | the UR5: model, kinematics, planning, timing            |
@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 /// The layers, lowest first; a module may name its own layer's modules and lower ones.
 const LAYERS: &[&[&str]] = &[
-    &["files", "geometry"],
+    &["atomic_file", "geometry"],
     &["config"],
     &["assets", "scene"],
     &["robot"],

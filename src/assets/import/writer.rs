@@ -64,7 +64,7 @@ pub(super) fn write_library(
     let yaml = yaml_serde::to_string(&index)
         .map_err(|e| ImportError::Index { path: index_path.clone(), message: e.to_string() })?;
     let text = format!("# Written by `binpick assets import`; sources and licences in ATTRIBUTION.md.\n{yaml}");
-    crate::files::write_bytes(&index_path, text.as_bytes())
+    crate::atomic_file::write_bytes(&index_path, text.as_bytes())
         .map_err(|e| ImportError::Io { path: e.path, error: e.error })?;
     remove_orphans(out, &index.objects)?;
     Ok(index.objects)

@@ -21,7 +21,7 @@ use sha2::{Digest, Sha256};
 use super::AnnotateError;
 use super::grid::{LabelParams, ObjectLabels};
 use super::object::annotate_object;
-use crate::files::write_bytes;
+use crate::atomic_file::write_bytes;
 use crate::geometry::TriMesh;
 
 pub const MAGIC: &[u8; 8] = b"BPGLABEL";

@@ -16,8 +16,8 @@ use nalgebra::Point3;
 use rayon::prelude::*;
 
 use super::AnnotateError;
-use super::model::PointGrid;
 use super::scene::SceneLabels;
+use super::scene_model::PointGrid;
 use crate::geometry::{BACKGROUND, PointCloud};
 use crate::grasp::views::view_sources;
 

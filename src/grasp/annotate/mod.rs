@@ -19,9 +19,9 @@ pub mod cache;
 pub mod cloud;
 pub mod grasps;
 pub mod grid;
-pub mod model;
 pub mod object;
 pub mod scene;
+pub mod scene_model;
 
 pub use cache::{CacheError, LoadedFrom, cache_path, load_or_annotate, read_labels, write_labels};
 pub use cloud::{CloudLabels, DOV_CLASSES};
@@ -42,7 +42,7 @@ pub enum AnnotateError {
     #[error(transparent)]
     Cache(#[from] CacheError),
     #[error(transparent)]
-    Write(#[from] crate::files::WriteError),
+    Write(#[from] crate::atomic_file::WriteError),
     #[error("{path}: {error}")]
     Io { path: PathBuf, error: std::io::Error },
     #[error(transparent)]

@@ -24,8 +24,8 @@ use rayon::prelude::*;
 
 use super::AnnotateError;
 use super::grid::{ObjectLabels, WIDTH_STEP};
-use super::model::{PointGrid, SceneModel, offsets};
 use super::object::GridFrames;
+use super::scene_model::{PointGrid, SceneModel, offsets};
 use crate::config::{BinConfig, EvaluationGripper};
 use crate::geometry::TriMesh;
 use crate::grasp::Grasp;

@@ -5,7 +5,7 @@
 use std::sync::Mutex;
 
 use binpick::geometry::PointCloud;
-use binpick::granet::model::{GranetModel, ModelError};
+use binpick::granet::model_folder::{GranetModel, ModelError};
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
 use binpick::granet::{

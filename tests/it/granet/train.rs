@@ -7,7 +7,7 @@ use std::sync::Mutex;
 
 use binpick::app::train::run;
 use binpick::granet::dataset::{Sample, write_sample};
-use binpick::granet::model::GranetModel;
+use binpick::granet::model_folder::GranetModel;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
 use binpick::granet::train::{EpochRecord, TrainError, TrainOptions};

@@ -1,10 +1,10 @@
 //! The real cell's adapters against the protocol emulators (and ignored real-hardware tests).
 
-mod arm;
 mod dashboard;
-mod gripper;
-mod real_cell;
+mod ply_scanner;
 mod robotiq;
+mod robotiq_gripper;
 mod rtde;
-mod scanner;
+mod ur_arm;
+mod ur_cell;
 mod ur_rtde_interop;

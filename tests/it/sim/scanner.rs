@@ -343,7 +343,7 @@ fn the_scanner_port_sees_the_rigs_world_with_each_capture_seeded_like_the_scene(
     use binpick::scene::SceneSet;
     use binpick::sim::gripper::GripperSpec;
     use binpick::sim::rig::SimRig;
-    use binpick::sim::scanner_port::SimScannerPort;
+    use binpick::sim::rig_scanner::SimScannerPort;
     use binpick::sim::settle::generate;
 
     let cell = cell();

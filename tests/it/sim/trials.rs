@@ -269,7 +269,7 @@ fn a_killed_run_resumes_to_the_same_result_and_shards_merge_to_it() {
 
 #[test]
 fn granet_runs_in_the_loop_from_a_model_folder_and_a_missing_one_is_named() {
-    use binpick::granet::model::GranetModel;
+    use binpick::granet::model_folder::GranetModel;
     use binpick::granet::tensor::cpu_device;
     let dir = tempfile::tempdir().unwrap();
     let set = scene_set(

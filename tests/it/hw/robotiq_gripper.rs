@@ -6,8 +6,8 @@ use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 
 use binpick::cell::ports::{Gripper, GripperError, ObjectStatus};
-use binpick::hw::gripper::{RobotiqGripper, RobotiqGripperConfig};
 use binpick::hw::robotiq::{RobotiqEmulator, RobotiqEmulatorConfig};
+use binpick::hw::robotiq_gripper::{RobotiqGripper, RobotiqGripperConfig};
 
 use crate::support::OnRuntimeThread;
 

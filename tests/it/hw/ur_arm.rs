@@ -11,8 +11,8 @@ use crate::support::{OnRuntimeThread, Recorder};
 use binpick::cell::doubles::RecordingGripper;
 use binpick::cell::{Arm, ArmError, GripperState, ObjectStatus, execute_pick};
 use binpick::config::{CellConfig, load_cell};
-use binpick::hw::arm::{ArmLimits, UrArm, UrArmConfig};
 use binpick::hw::rtde::{ClientConfig, Emulator, EmulatorConfig, RtdeClient, SafetyMode, Value};
+use binpick::hw::ur_arm::{ArmLimits, UrArm, UrArmConfig};
 use binpick::hw::urscript::{PROGRAM_MARKER, ProgramParams, Status};
 use binpick::robot::plan::{PickPlan, PickPlanner};
 use binpick::robot::timing::{JointLimits, TimedTrajectory, time_path};
@@ -281,7 +281,7 @@ async fn the_watchdog_stops_the_arm_when_the_client_stops_bumping() {
         .await
         .unwrap();
     rtde.setup_outputs(&["actual_q", "output_int_register_24", "output_int_register_25"], 125.0).await.unwrap();
-    let inputs = rtde.setup_inputs(&binpick::hw::arm::INPUTS).await.unwrap();
+    let inputs = rtde.setup_inputs(&binpick::hw::ur_arm::INPUTS).await.unwrap();
     rtde.start().await.unwrap();
     let mut target = home;
     target[0] += 3.0;

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use binpick::cell::ports::{Scanner, ScannerError};
 use binpick::geometry::PoseSpec;
 use binpick::geometry::ply::Unit;
-use binpick::hw::scanner::{CaptureSource, ScannerAdapter, ScannerAdapterConfig};
+use binpick::hw::ply_scanner::{CaptureSource, ScannerAdapter, ScannerAdapterConfig};
 use nalgebra::{Point3, Vector3};
 
 /// A 3 x 2 organised frame in millimetres, scanner frame: two invalid pixels (zeros, NaN), four valid ones.

@@ -3,7 +3,7 @@
 //! calibration stroke on a held object), closes and opens with the configured speed and force, waits for the
 //! fingers to stop, and reports the object status and the opening in metres.
 //!
-//! The port is synchronous: like `hw::arm::UrArm`, the gripper owns a current-thread tokio runtime driven by a
+//! The port is synchronous: like `hw::ur_arm::UrArm`, the gripper owns a current-thread tokio runtime driven by a
 //! dedicated thread and blocks on it.
 
 use std::net::SocketAddr;

@@ -12,8 +12,8 @@ use serde::{Deserialize, Serialize};
 use super::input::SceneInput;
 use super::network::{GraNet, GraNetOutput, Guide};
 use super::{GraNetConfig, GranetError};
+use crate::atomic_file;
 use crate::config::ConfigFile;
-use crate::files;
 
 pub const CONFIG_FILE: &str = "config.json";
 pub const WEIGHTS_FILE: &str = "weights.bpk";
@@ -83,7 +83,7 @@ impl GranetModel {
         self.network.clone().save_file(&partial).map_err(|e| write_error(&partial, e.to_string()))?;
         std::fs::rename(&partial, &weights).map_err(|e| write_error(&weights, e.to_string()))?;
         let config = dir.join(CONFIG_FILE);
-        files::write_bytes(&config, &json).map_err(|e| write_error(&config, e.to_string()))
+        atomic_file::write_bytes(&config, &json).map_err(|e| write_error(&config, e.to_string()))
     }
 
     /// Loads a model folder written by `save` onto `device`.

@@ -1,11 +1,11 @@
 //! `binpick cell`: the real UR5 cell. Loads `config/ur5_cell.yaml` (the controller's address
 //! and ports, the safety limits, the Robotiq and scanner adapters' configs, and the cell
 //! geometry file it names), builds the real adapters behind the cell's ports, and runs one
-//! scene of the trial protocol with `cell::run_cell`, logging as `binpick trials` does.
+//! scene of the trial protocol with `cell::scene_run`, logging as `binpick trials` does.
 //!
 //! - `--dry-run` connects nothing that moves: it captures with the scanner adapter, reads the
 //!   arm's joints over RTDE when the controller answers (outputs only; no program, no inputs)
-//!   or takes home, and runs one attempt over a recording arm (`cell::run_cell::dry_run`).
+//!   or takes home, and runs one attempt over a recording arm (`cell::scene_run::dry_run`).
 //! - Otherwise it prints what will run and waits for `y` on stdin (unless `--yes`), powers the
 //!   arm on and releases the brakes through the dashboard only when `controller.power_on`
 //!   says so, and never unlocks a protective stop: connecting during one is an error.
@@ -24,16 +24,16 @@ use crate::cell::Pictures;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
 use crate::cell::operator::{OperatorReferee, WitnessGripper};
 use crate::cell::predictors::{PredictorFactory, PredictorKind};
-use crate::cell::run_cell::{CellRunError, dry_run, run_cell_scene};
 use crate::cell::safety::{SafeArm, SafetyConfig, SafetyError, SafetyLimits};
+use crate::cell::scene_run::{CellRunError, dry_run, run_cell_scene};
 use crate::cell::trials::TrialPorts;
 use crate::cell::{Arm, ArmError, GripperError, ScannerError};
 use crate::config::{CellConfig, ConfigError, ConfigFile, Invalid, in_range, project_file, resolve};
-use crate::hw::arm::{ArmLimits, UrArm, UrArmConfig, UrArmError};
 use crate::hw::dashboard::{DashboardClient, DashboardError};
-use crate::hw::gripper::{RobotiqGripper, RobotiqGripperConfig};
+use crate::hw::ply_scanner::{ScannerAdapter, ScannerAdapterConfig};
+use crate::hw::robotiq_gripper::{RobotiqGripper, RobotiqGripperConfig};
 use crate::hw::rtde::{ClientConfig, RobotMode, RtdeClient, SafetyMode};
-use crate::hw::scanner::{ScannerAdapter, ScannerAdapterConfig};
+use crate::hw::ur_arm::{ArmLimits, UrArm, UrArmConfig, UrArmError};
 use crate::hw::urscript::ProgramParams;
 use crate::robot::plan::PickPlanner;
 use crate::robot::timing::Joints;

@@ -119,7 +119,7 @@ impl Grasp {
 pub fn write_json(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
     let text = serde_json::to_string_pretty(grasps)
         .map_err(|e| GraspError::Format { path: path.into(), message: e.to_string() })?;
-    crate::files::write_bytes(path, text.as_bytes()).map_err(|e| GraspError::Io { path: e.path, error: e.error })
+    crate::atomic_file::write_bytes(path, text.as_bytes()).map_err(|e| GraspError::Io { path: e.path, error: e.error })
 }
 
 /// Reads a JSON array of grasps: each either a [`Grasp`] as [`write_json`] writes it, or a
@@ -164,7 +164,7 @@ pub fn write_npy(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
     }
-    crate::files::write_bytes(path, &bytes).map_err(|e| GraspError::Io { path: e.path, error: e.error })
+    crate::atomic_file::write_bytes(path, &bytes).map_err(|e| GraspError::Io { path: e.path, error: e.error })
 }
 
 /// Reads an `(N, 17)` float64 or float32 little-endian `.npy` of graspnetAPI rows.
