@@ -52,6 +52,8 @@ pub enum Error {
     #[error(transparent)]
     RobotImport(#[from] crate::robot::description::DescriptionError),
     #[error(transparent)]
+    Calib(#[from] crate::calib::CalibError),
+    #[error(transparent)]
     Yaml(#[from] yaml_serde::Error),
     #[error(transparent)]
     ProgressTemplate(#[from] indicatif::style::TemplateError),
@@ -67,6 +69,9 @@ pub enum Error {
     /// `binpick ik`: no joint solution reaches the pose.
     #[error("no joint solution within the limits reaches that pose (tool0 at {x:.3}, {y:.3}, {z:.3} m)")]
     Unreachable { x: f64, y: f64, z: f64 },
+    /// A number on the command line that is NaN or infinite.
+    #[error("{what}: {value} is not a finite number")]
+    NotFinite { what: &'static str, value: f64 },
     /// `binpick plan`: the planner rejected the grasp.
     #[error("grasp rejected: {0}")]
     Rejected(crate::robot::plan::Rejection),

@@ -4,6 +4,7 @@
 
 pub mod annotate;
 pub mod args;
+pub mod calibrate;
 pub mod cell;
 pub mod dataset;
 mod error;
@@ -92,6 +93,10 @@ enum Command {
     /// Run the real UR5 cell (config/ur5_cell.yaml): one scene of the trial protocol, logged as
     /// `trials` logs; --dry-run plans one attempt and moves nothing.
     Cell(cell::CellArgs),
+    /// Calibrate the cell in simulation: `calibrate scanner` (scanner_to_base from a held
+    /// sphere) and `calibrate bin` (the bin's pose from a scan of it empty).
+    #[command(subcommand)]
+    Calibrate(calibrate::CalibrateCommand),
     /// Build or maintain the object library.
     #[command(subcommand)]
     Assets(AssetsCommand),
@@ -202,6 +207,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             print!("{}", cell::run(&options.into(), &mut stdin.lock(), &mut stdout)?);
         }
         Command::Predict(options) => println!("{}", predict::run(&options)?),
+        Command::Calibrate(command) => print!("{}", calibrate::run(&command)?),
         Command::Assets(AssetsCommand::Import(args)) => print!("{}", crate::assets::import::run(&args.into())?),
         Command::Assets(AssetsCommand::Robot(options)) => {
             print!("{}", crate::robot::description::run(&options.into())?)

@@ -6,6 +6,7 @@ mod support;
 
 mod assets;
 mod calib;
+mod calib_cli;
 mod cli;
 mod granet;
 mod grasp;
