@@ -60,6 +60,8 @@ pub enum Error {
     #[error(transparent)]
     RobotImport(#[from] crate::robot::description::DescriptionError),
     #[error(transparent)]
+    Calib(#[from] crate::calib::CalibError),
+    #[error(transparent)]
     Yaml(#[from] yaml_serde::Error),
     #[error(transparent)]
     ProgressTemplate(#[from] indicatif::style::TemplateError),
@@ -98,6 +100,9 @@ pub enum Error {
     /// `binpick eval`: the scene sets hold no scene.
     #[error("no scenes to evaluate in {0}")]
     NoScenes(String),
+    /// A number on the command line that is NaN or infinite.
+    #[error("{what}: {value} is not a finite number")]
+    NotFinite { what: &'static str, value: f64 },
     /// `binpick plan`: the planner rejected the grasp.
     #[error("grasp rejected: {0}")]
     Rejected(crate::robot::plan::Rejection),
