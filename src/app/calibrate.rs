@@ -10,10 +10,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use super::Error;
+use crate::calib::CalibrationConfig;
 use crate::calib::bin::{BinEstimate, fit_bin, moved_bin};
 use crate::calib::poses::{self, CalibrationPlan};
 use crate::calib::run::{Progress, ScannerCalibration, calibrate_scanner};
-use crate::calib::CalibrationConfig;
 use crate::config::{CellConfig, load_cell};
 use crate::geometry::PoseSpec;
 use crate::robot::ik::pose_error;
