@@ -93,11 +93,8 @@ fn with_scanner_moved(cell: &CellConfig, offset: &[f64]) -> CellConfig {
         Translation3::from(Vector3::new(offset[0], offset[1], offset[2]) * 1e-3),
         UnitQuaternion::from_euler_angles(r, p, y),
     );
-    let pose = shift * cell.scanner.isometry();
-    let (r, p, y) = pose.rotation.euler_angles();
-    let t = pose.translation.vector;
     let mut moved = cell.clone();
-    moved.scanner.pose = PoseSpec { xyz: [t.x, t.y, t.z], rpy_deg: [r, p, y].map(f64::to_degrees) };
+    moved.scanner.pose = PoseSpec::from_isometry(&(shift * cell.scanner.isometry()));
     moved
 }
 

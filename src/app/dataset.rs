@@ -363,10 +363,8 @@ pub fn view_cell(cell: &CellConfig, seed: u64, scene_seed: u64, view: usize) -> 
         // Turn about the pivot, then shift.
         let about_pivot = Isometry3::from_parts(Translation3::from(pivot.coords - tilt * pivot.coords + shift), tilt);
         let pose = about_pivot * base;
-        let (roll, pitch, yaw) = pose.rotation.euler_angles();
         let mut moved = cell.clone();
-        let t = pose.translation.vector;
-        moved.scanner.pose = PoseSpec { xyz: [t.x, t.y, t.z], rpy_deg: [roll, pitch, yaw].map(f64::to_degrees) };
+        moved.scanner.pose = PoseSpec::from_isometry(&pose);
         match moved.validate() {
             Ok(()) => return Ok(moved),
             Err(e) => last = e.to_string(),

@@ -332,12 +332,7 @@ pub fn moved_bin(bin: &BinConfig, dx: f64, dy: f64, dyaw_deg: f64) -> BinConfig 
     let turned = Isometry3::translation(pose.translation.x + dx, pose.translation.y + dy, pose.translation.z)
         * nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, dyaw_deg.to_radians())
         * pose.rotation;
-    let (r, p, y) = turned.rotation.euler_angles();
-    let t = turned.translation.vector;
-    BinConfig {
-        pose: crate::geometry::PoseSpec { xyz: [t.x, t.y, t.z], rpy_deg: [r, p, y].map(f64::to_degrees) },
-        ..*bin
-    }
+    BinConfig { pose: crate::geometry::PoseSpec::from_isometry(&turned), ..*bin }
 }
 
 #[cfg(test)]

@@ -85,11 +85,9 @@ pub struct HandEyeResult {
 }
 
 impl HandEyeResult {
-    /// `scanner_to_base` as `(xyz m, rpy deg)` in the cell config's convention.
-    pub fn xyz_rpy_deg(&self) -> ([f64; 3], [f64; 3]) {
-        let t = self.scanner_to_base.translation.vector;
-        let (r, p, y) = self.scanner_to_base.rotation.euler_angles();
-        ([t.x, t.y, t.z], [r, p, y].map(f64::to_degrees))
+    /// `scanner_to_base` in the cell config's convention (xyz m, rpy deg).
+    pub fn pose_spec(&self) -> crate::geometry::PoseSpec {
+        crate::geometry::PoseSpec::from_isometry(&self.scanner_to_base)
     }
 
     /// The `scanner_to_base` line of `config/ur5_cell.yaml`'s `scanner:` section, or
@@ -98,7 +96,7 @@ impl HandEyeResult {
         if !self.verdict.pass {
             return Err(CalibError::VerdictFailed(self.verdict.reasons.join("; ")));
         }
-        let ([x, y, z], [r, p, w]) = self.xyz_rpy_deg();
+        let crate::geometry::PoseSpec { xyz: [x, y, z], rpy_deg: [r, p, w] } = self.pose_spec();
         Ok(format!(
             "scanner_to_base: {{ xyz: [{x:.6}, {y:.6}, {z:.6}], rpy_deg: [{r:.4}, {p:.4}, {w:.4}] }}   \
              # hand-eye calibration: {} poses, RMS {:.3} mm\n",
@@ -110,7 +108,7 @@ impl HandEyeResult {
 
 impl std::fmt::Display for HandEyeResult {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let ([x, y, z], [r, p, w]) = self.xyz_rpy_deg();
+        let crate::geometry::PoseSpec { xyz: [x, y, z], rpy_deg: [r, p, w] } = self.pose_spec();
         writeln!(f, "scanner_to_base: xyz [{x:.6}, {y:.6}, {z:.6}] m, rpy [{r:.4}, {p:.4}, {w:.4}] deg")?;
         let s = self.sphere_in_tcp * 1e3;
         writeln!(f, "sphere in the TCP frame: [{:.3}, {:.3}, {:.3}] mm", s.x, s.y, s.z)?;

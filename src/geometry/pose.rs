@@ -18,6 +18,13 @@ impl PoseSpec {
         Self { xyz, rpy_deg: [0.0; 3] }
     }
 
+    /// The pose of `pose`, as a config file writes it.
+    pub fn from_isometry(pose: &Isometry3<f64>) -> Self {
+        let (r, p, y) = pose.rotation.euler_angles();
+        let t = pose.translation.vector;
+        Self { xyz: [t.x, t.y, t.z], rpy_deg: [r, p, y].map(f64::to_degrees) }
+    }
+
     pub fn isometry(&self) -> Isometry3<f64> {
         let [r, p, y] = self.rpy_deg.map(f64::to_radians);
         Isometry3::from_parts(
@@ -41,6 +48,9 @@ mod tests {
         let pose = PoseSpec { xyz: [1.0, 2.0, 3.0], rpy_deg: [0.0, 0.0, 90.0] }.isometry();
         let x = pose.rotation * Vector3::x();
         assert!((x - Vector3::y()).norm() < 1e-12, "yaw 90 maps x to y, got {x}");
+        let back = PoseSpec::from_isometry(&pose);
+        assert!(back.xyz.iter().zip([1.0, 2.0, 3.0]).all(|(a, b)| (a - b).abs() < 1e-12), "{back:?}");
+        assert!((back.rpy_deg[2] - 90.0).abs() < 1e-9 && back.rpy_deg[0].abs() < 1e-9, "{back:?}");
         let down = PoseSpec { xyz: [0.0; 3], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
         assert!((down.rotation * Vector3::z() + Vector3::z()).norm() < 1e-12);
     }

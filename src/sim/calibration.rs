@@ -23,8 +23,8 @@ use crate::robot::model::RobotModel;
 use crate::robot::timing::TimedTrajectory;
 use crate::scene::capture_seed;
 
-/// The sphere's mesh: UV slices and stacks (0.5 degree facets' sagitta stays far below the
-/// depth noise: 3.75 degree slices on a 20 mm sphere sag by 0.01 mm).
+/// The sphere's mesh: UV slices and stacks (3.75 degree facets on a 20 mm sphere sag by
+/// 0.01 mm, far below the depth noise).
 const SPHERE_SLICES: u32 = 96;
 const SPHERE_STACKS: u32 = 48;
 /// Labels of the scanned parts (any non-background labels).

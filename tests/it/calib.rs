@@ -31,10 +31,8 @@ fn with_scanner_moved(cell: &CellConfig, dxyz: [f64; 3], drpy_deg: [f64; 3]) -> 
     let pose =
         Isometry3::from_parts(Translation3::from(Vector3::from(dxyz)), UnitQuaternion::from_euler_angles(r, p, y))
             * cell.scanner.isometry();
-    let (r, p, y) = pose.rotation.euler_angles();
-    let t = pose.translation.vector;
     let mut moved = cell.clone();
-    moved.scanner.pose = PoseSpec { xyz: [t.x, t.y, t.z], rpy_deg: [r, p, y].map(f64::to_degrees) };
+    moved.scanner.pose = PoseSpec::from_isometry(&pose);
     moved
 }
 
