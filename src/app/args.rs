@@ -1,6 +1,8 @@
 //! The command line's faces of domain enums: clap value enums, each converting into the
 //! domain's own (which knows nothing of clap).
 
+use std::path::PathBuf;
+
 use crate::assets::Split;
 use crate::cell::predictors::PredictorKind;
 use crate::geometry::ply::Unit;
@@ -90,6 +92,21 @@ impl From<PredictorArg> for PredictorKind {
             PredictorArg::Oracle => PredictorKind::Oracle,
         }
     }
+}
+
+/// `--predictor`, `--command` and `--model`: which predictor runs, the same contract in
+/// `binpick trials`, `cell` and `eval`.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct PredictorArgs {
+    #[arg(long, value_enum, default_value_t)]
+    pub predictor: PredictorArg,
+    /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
+    /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
+    #[arg(long)]
+    pub command: Option<String>,
+    /// With `--predictor granet`: the model folder (default: models/granet-cpu).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
 }
 
 #[cfg(test)]

@@ -42,6 +42,8 @@ pub enum Error {
     #[error(transparent)]
     GranetModel(#[from] crate::granet::ModelError),
     #[error(transparent)]
+    Predictor(#[from] super::predictors::PredictorError),
+    #[error(transparent)]
     StagePicture(#[from] crate::render::granet::StagePictureError),
     #[error(transparent)]
     Picture(#[from] crate::render::grasps::PictureError),

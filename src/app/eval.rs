@@ -12,7 +12,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Point3;
 use rayon::prelude::*;
 
+use super::args::PredictorArgs;
 use crate::assets::ObjectLibrary;
+use crate::cell::predictors::{PredictorKind, check_options};
 use crate::atomic_file::{WriteError, write_atomically, write_bytes};
 use crate::config::{self, CellConfig};
 use crate::grasp::collision::CollisionFilter;
@@ -29,33 +31,21 @@ use crate::scene::{SceneSet, SceneSpec, SceneState};
 use crate::sim::Scene;
 use crate::sim::SimScanner;
 
-/// Which grasps are evaluated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum PredictorChoice {
-    /// The antipodal baseline sampler on the scanned cloud (`grasp::baseline`).
-    Baseline,
-    /// Grasps built from the true object models and poses: the protocol's ceiling check, not a predictor.
-    Oracle,
-    /// The scene's ground-truth labels (`grasp::annotate`, one grasp per annotated point;
-    /// objects missing from the label cache are annotated first, which takes a while).
-    GroundTruth,
-    /// GraNet from a model folder (`--model`), on the cloud cropped as the pick loop crops it.
-    Granet,
-}
-
 /// Command-line options of `binpick eval`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct EvalOptions {
     /// Scene set YAML; repeat for several (e.g. seen, similar, novel).
     #[arg(long, required = true)]
     pub scenes: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value_t = PredictorChoice::Baseline)]
-    pub predictor: PredictorChoice,
-    /// GraNet model folder for `--predictor granet` (default: models/granet-cpu).
-    #[arg(long)]
-    pub model: Option<PathBuf>,
+    /// The predictor, as in `binpick trials`: every one sees the capture cropped as the pick
+    /// loop crops it. `ground-truth` is the scene's labels (one grasp per annotated point;
+    /// objects missing from the label cache are annotated first, which takes a while) and
+    /// `oracle` grasps built from the true models and poses: the protocol's ceiling checks.
+    #[command(flatten)]
+    pub predictor: PredictorArgs,
     /// Evaluate dumped grasps instead of predicting: `<DIR>/<set>/<scene>/<capture>.npy`
-    /// (graspnetAPI's 17-float rows, as this command writes them under `--out`/grasps).
+    /// (graspnetAPI's 17-float rows, as this command writes them under `--out`/grasps). They
+    /// pass the same collision filter as a live predictor's grasps.
     #[arg(long)]
     pub grasps: Option<PathBuf>,
     /// Cell config (default: the embedded config/sim.yaml).
@@ -76,9 +66,9 @@ pub struct EvalOptions {
     /// Voxel of the object model points, metres (graspnetAPI: 0.008).
     #[arg(long, default_value_t = 0.008)]
     pub model_voxel: f64,
-    /// Evaluate a predictor's grasps as they come, without graspnet-baseline's model-free
-    /// collision detector (0.01 x 0.06 m fingers, 0.05 m approach corridor, the cloud only)
-    /// that its test script and GraNet's run before evaluation.
+    /// Evaluate the grasps (predicted or dumped) as they come, without graspnet-baseline's
+    /// model-free collision detector (0.01 x 0.06 m fingers, 0.05 m approach corridor, the
+    /// cropped cloud only) that its test script and GraNet's run before evaluation.
     #[arg(long)]
     pub no_collision_filter: bool,
 }
@@ -110,6 +100,8 @@ struct Context<'a> {
     /// Evaluation models, labels and the truth grasps built from them.
     truth: SceneTruth,
     source: Source,
+    /// The pick loop's crop of every capture.
+    workspace: Workspace,
     options: &'a EvalOptions,
 }
 
@@ -117,20 +109,18 @@ struct Context<'a> {
 pub fn run(options: &EvalOptions) -> Result<EvalReport, super::Error> {
     let cell = config::load_cell(options.config.as_deref())?;
     let library = ObjectLibrary::load(&cell.objects)?;
-    let source = match (&options.grasps, options.predictor) {
+    let PredictorArgs { predictor, command, model } = &options.predictor;
+    let kind = PredictorKind::from(*predictor);
+    check_options(kind, command.as_deref(), model.as_deref()).map_err(super::predictors::PredictorError::Options)?;
+    let source = match (&options.grasps, kind) {
         (Some(dir), _) => Source::Dumped(dir.clone()),
-        (None, PredictorChoice::Oracle) => Source::Oracle,
-        (None, PredictorChoice::GroundTruth) => {
+        (None, PredictorKind::Oracle) => Source::Oracle,
+        (None, PredictorKind::GroundTruth) => {
             // The label grid is checked before any scene runs.
             crate::grasp::annotate::LabelParams::from_config(&cell.grasping.annotation)?;
             Source::GroundTruth
         }
-        (None, PredictorChoice::Baseline) => Source::Predictor(Box::new(super::predictors::baseline(0)?)),
-        (None, PredictorChoice::Granet) => {
-            let predictor = super::predictors::granet(options.model.as_deref(), 0)?
-                .with_crop(Workspace::from_config(&cell.trials), cell.bin);
-            Source::Predictor(Box::new(predictor))
-        }
+        (None, kind) => Source::Predictor(super::predictors::make(kind, command.as_deref(), model.as_deref())?),
     };
     run_with(options, &cell, &library, source)
 }
@@ -181,6 +171,7 @@ fn run_with(
         truth: SceneTruth::new(cell, config.clone()),
         config,
         source,
+        workspace: Workspace::from_config(&cell.trials),
         options,
     };
     let bar = ProgressBar::new(jobs.len() as u64).with_style(
@@ -278,27 +269,27 @@ fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Res
         _ => None,
     };
     for capture in 0..ctx.options.captures {
-        let cloud =
-            ctx.scanner.capture(&scan_objects, scene.capture_seed(ctx.cell, capture)).map_err(|e| e.to_string())?;
+        let capture_seed = scene.capture_seed(ctx.cell, capture);
+        let full = ctx.scanner.capture(&scan_objects, capture_seed).map_err(|e| e.to_string())?;
+        // What the pick loop hands every predictor (`cell::attempt`).
+        let cloud = ctx.workspace.crop(&full, &ctx.cell.bin, capture_seed);
         let started = Instant::now();
         let predicted: Result<Vec<Grasp>, String> = match &ctx.source {
-            Source::Predictor(p) => {
-                let grasps = p.predict(&Observation::new(&cloud, viewpoint)).map_err(|e| e.to_string());
-                // As graspnet-baseline's and GraNet's test scripts do before dumping.
-                match ctx.options.no_collision_filter {
-                    true => grasps,
-                    false => grasps.map(|g| {
-                        CollisionFilter::new(&cloud, JawGripper::graspnet(), &ctx.cell.grasping.filter, None)
-                            .filter(g)
-                            .kept
-                    }),
-                }
-            }
+            Source::Predictor(p) => p.predict(&Observation::new(&cloud, viewpoint)).map_err(|e| e.to_string()),
             Source::Oracle => Ok(ctx.truth.oracle_on(&model, &objects, record.seed ^ capture)),
             Source::GroundTruth => truth.clone().unwrap_or_else(|| Ok(Vec::new())),
             Source::Dumped(dir) => {
                 read_npy(&dump_path(dir, &record.set, &record.scene, capture)).map_err(|e| e.to_string())
             }
+        };
+        // Predicted and dumped grasps alike, as graspnet-baseline's and GraNet's test scripts
+        // filter before dumping; the truth-built ones are the protocol's own.
+        let reads_cloud = matches!(ctx.source, Source::Predictor(_) | Source::Dumped(_));
+        let predicted = match reads_cloud && !ctx.options.no_collision_filter {
+            true => predicted.map(|g| {
+                CollisionFilter::new(&cloud, JawGripper::graspnet(), &ctx.cell.grasping.filter, None).filter(g).kept
+            }),
+            false => predicted,
         };
         let predict_ms = started.elapsed().as_secs_f64() * 1e3;
         let (grasps, predict_error) = match predicted {

@@ -4,13 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-use super::eval::{EvalOptions, PredictorChoice, run_with_predictor};
+use super::args::{PredictorArg, PredictorArgs};
+use super::eval::{EvalOptions, run_with_predictor};
 use crate::assets::ObjectLibrary;
 use crate::config::{self, CellConfig, project_file};
 use crate::granet::model_folder::GranetModel;
 use crate::granet::predictor::GranetPredictor;
 use crate::granet::train::{ApFigures, EpochHooks, EpochRecord, TrainError, TrainOptions, train};
-use crate::grasp::workspace::Workspace;
 use crate::plot::{Figure, Panel, Series, palette, write_figure_png};
 
 /// Command-line options of `binpick train` ([`TrainOptions`]).
@@ -144,8 +144,7 @@ fn ap(setup: &EvalSetup, model: &GranetModel, out: &Path, epoch: usize) -> Resul
     let EvalSetup { cell, library, scenes, limit, cell_config } = setup;
     let options = EvalOptions {
         scenes: vec![scenes.clone()],
-        predictor: PredictorChoice::Granet,
-        model: None,
+        predictor: PredictorArgs { predictor: PredictorArg::Granet, ..Default::default() },
         grasps: None,
         config: cell_config.clone(),
         out: out.join("eval").join(format!("epoch-{:03}", epoch + 1)),
@@ -155,7 +154,7 @@ fn ap(setup: &EvalSetup, model: &GranetModel, out: &Path, epoch: usize) -> Resul
         model_voxel: 0.008,
         no_collision_filter: false,
     };
-    let predictor = GranetPredictor::new(model.clone(), 0).with_crop(Workspace::from_config(&cell.trials), cell.bin);
+    let predictor = GranetPredictor::new(model.clone(), 0);
     let report =
         run_with_predictor(&options, cell, library, Box::new(predictor)).map_err(|e| TrainError::Eval(Box::new(e)))?;
     let scenes: usize = report.rows.iter().map(|r| r.scenes).sum();

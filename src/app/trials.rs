@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::args::PredictorArg;
+use super::args::PredictorArgs;
 use super::predictors::Predictors;
 use crate::render::CellPictures;
 use crate::sim::campaign::{CampaignError, RunOptions, TrialsCommand, TrialsOptions};
@@ -45,15 +45,8 @@ pub struct RunArgs {
     /// Scene set YAML; repeat for several (default: scenes/paper-novel.yaml).
     #[arg(long)]
     pub scenes: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value_t)]
-    pub predictor: PredictorArg,
-    /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
-    /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
-    #[arg(long)]
-    pub command: Option<String>,
-    /// With `--predictor granet`: the model folder (default: models/granet-cpu).
-    #[arg(long)]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub predictor: PredictorArgs,
     /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.
     #[arg(long, default_value_t = 1)]
     pub rounds: u32,
@@ -83,9 +76,9 @@ impl From<RunArgs> for RunOptions {
         Self {
             config: a.config,
             scenes: a.scenes,
-            predictor: a.predictor.into(),
-            command: a.command,
-            model: a.model,
+            predictor: a.predictor.predictor.into(),
+            command: a.predictor.command,
+            model: a.predictor.model,
             rounds: a.rounds,
             seed: a.seed,
             limit: a.limit,

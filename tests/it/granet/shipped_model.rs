@@ -2,12 +2,12 @@
 //! its AP on the first three `seen` scenes stays above a floor recorded when it was trained
 //! (a regression guard for the network, the decoding and the evaluation around it).
 
-use binpick::app::eval::{EvalOptions, PredictorChoice, run_with_predictor};
+use binpick::app::args::{PredictorArg, PredictorArgs};
+use binpick::app::eval::{EvalOptions, run_with_predictor};
 use binpick::assets::ObjectLibrary;
 use binpick::config::{load_cell, project_file};
 use binpick::granet::tensor::cpu_device;
 use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor};
-use binpick::grasp::workspace::Workspace;
 
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml
 /// --predictor granet --limit 3` measured with the shipped weights (8.51), less a fifth for
@@ -24,8 +24,7 @@ fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {
     let out = tempfile::tempdir().unwrap();
     let options = EvalOptions {
         scenes: vec![project_file("scenes/seen.yaml")],
-        predictor: PredictorChoice::Granet,
-        model: Some(dir),
+        predictor: PredictorArgs { predictor: PredictorArg::Granet, command: None, model: Some(dir) },
         grasps: None,
         config: None,
         out: out.path().into(),
@@ -35,7 +34,7 @@ fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {
         model_voxel: 0.008,
         no_collision_filter: false,
     };
-    let predictor = GranetPredictor::new(model, 0).with_crop(Workspace::from_config(&cell.trials), cell.bin);
+    let predictor = GranetPredictor::new(model, 0);
     let report = run_with_predictor(&options, &cell, &library, Box::new(predictor)).unwrap();
     let seen = report.rows.iter().find(|r| r.split == "seen").unwrap();
     assert_eq!(seen.scenes, 3);

@@ -4,7 +4,8 @@
 
 use std::sync::Arc;
 
-use binpick::app::eval::{EvalOptions, PredictorChoice, run_with_predictor};
+use binpick::app::args::{PredictorArg, PredictorArgs};
+use binpick::app::eval::{EvalOptions, run_with_predictor};
 use binpick::assets::ObjectLibrary;
 use binpick::config::{self, CellConfig, project_file};
 use binpick::geometry::shapes::cuboid;
@@ -224,8 +225,7 @@ fn good_grasps_on_a_real_scene_score_high_and_perturbed_ones_low() {
 fn options(out: &std::path::Path, scenes: std::path::PathBuf) -> EvalOptions {
     EvalOptions {
         scenes: vec![scenes],
-        predictor: PredictorChoice::Baseline,
-        model: None,
+        predictor: PredictorArgs::default(),
         grasps: None,
         config: None,
         out: out.into(),
@@ -267,20 +267,70 @@ fn a_failing_predictor_counts_as_zero_and_a_bad_scene_file_is_named() {
 fn dumped_grasps_evaluate_as_they_did_when_predicted() {
     let dir = tempfile::tempdir().unwrap();
     let first = EvalOptions {
-        predictor: PredictorChoice::Oracle,
+        predictor: PredictorArgs { predictor: PredictorArg::Oracle, ..Default::default() },
         captures: 2,
         ..options(&dir.path().join("a"), project_file("scenes/paper-novel.yaml"))
     };
     let predicted = binpick::app::eval::run(&first).unwrap();
     let dumped = dir.path().join("a").join("grasps");
     assert!(dumped.join("paper-novel").is_dir(), "grasps are dumped per set and scene");
-    let again = EvalOptions { grasps: Some(dumped), out: dir.path().join("b"), ..first.clone() };
+    // Oracle grasps are dumped unfiltered: replayed unfiltered they score as they did.
+    let again =
+        EvalOptions { grasps: Some(dumped), out: dir.path().join("b"), no_collision_filter: true, ..first.clone() };
     let replayed = binpick::app::eval::run(&again).unwrap();
     assert_eq!(replayed.predict_errors, 0);
     assert_eq!(predicted.rows, replayed.rows);
     let novel = predicted.rows.iter().find(|r| r.split == "novel").unwrap();
     assert_eq!((novel.scenes, novel.views), (1, 2));
     assert!(novel.summary.as_ref().unwrap().ap > 0.5);
+}
+
+#[test]
+fn dumped_grasps_pass_the_filter_a_live_predictors_grasps_pass() {
+    let dir = tempfile::tempdir().unwrap();
+    let oracle = EvalOptions {
+        predictor: PredictorArgs { predictor: PredictorArg::Oracle, ..Default::default() },
+        ..options(&dir.path().join("oracle"), project_file("scenes/paper-novel.yaml"))
+    };
+    binpick::app::eval::run(&oracle).unwrap();
+    let npy = |root: &std::path::Path| root.join("grasps/paper-novel/novel-a/0000.npy");
+    let mut grasps = binpick::grasp::read_npy(&npy(&dir.path().join("oracle"))).unwrap();
+    // The best grasp turned to approach from below: its palm and fingers go through the
+    // object it held, so the model-free filter must drop it.
+    let mut flipped = grasps[0];
+    flipped.pose.rotation *= UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI);
+    grasps.push(flipped);
+    let dumps = dir.path().join("dumps");
+    std::fs::create_dir_all(npy(&dumps).parent().unwrap()).unwrap();
+    binpick::grasp::write_npy(&npy(&dumps), &grasps).unwrap();
+
+    // A live predictor answering the same grasps: an external command, as `trials` runs one.
+    let command = format!("cp {} {{grasps}}", npy(&dumps).display());
+    let live = EvalOptions {
+        predictor: PredictorArgs { predictor: PredictorArg::Command, command: Some(command), model: None },
+        ..options(&dir.path().join("live"), project_file("scenes/paper-novel.yaml"))
+    };
+    let live = binpick::app::eval::run(&live).unwrap();
+    assert_eq!(live.predict_errors, 0);
+    let replay = |filter: bool, out: &str| {
+        let replay = EvalOptions {
+            grasps: Some(dumps.join("grasps")),
+            no_collision_filter: !filter,
+            ..options(&dir.path().join(out), project_file("scenes/paper-novel.yaml"))
+        };
+        binpick::app::eval::run(&replay).unwrap()
+    };
+    let (filtered, unfiltered) = (replay(true, "filtered"), replay(false, "unfiltered"));
+    assert_eq!(live.rows, filtered.rows, "a dump and a live predictor of the same grasps score alike");
+    let input = |run: &str| {
+        let jsonl = std::fs::read_to_string(dir.path().join(run).join("scenes.jsonl")).unwrap();
+        let record: serde_json::Value = serde_json::from_str(jsonl.lines().next().unwrap()).unwrap();
+        record["views"][0]["result"]["input"].as_u64().unwrap() as usize
+    };
+    assert_eq!(input("unfiltered"), grasps.len(), "unfiltered, every dumped grasp is evaluated");
+    assert!(input("filtered") < grasps.len(), "the flipped grasp is filtered out: {}", input("filtered"));
+    assert_eq!(input("filtered"), input("live"));
+    assert_ne!(filtered.rows, unfiltered.rows);
 }
 
 #[test]
