@@ -36,6 +36,8 @@ pub enum Error {
     #[error(transparent)]
     Eval(#[from] crate::grasp::eval::EvalError),
     #[error(transparent)]
+    Truth(#[from] crate::grasp::eval::truth::TruthError),
+    #[error(transparent)]
     Baseline(#[from] crate::grasp::baseline::BadBaselineConfig),
     #[error(transparent)]
     Grasp(#[from] crate::grasp::GraspError),
@@ -107,7 +109,7 @@ pub enum Error {
     NotFinite { what: &'static str, value: f64 },
     /// `binpick plan`: the planner rejected the grasp.
     #[error("grasp rejected: {0}")]
-    Rejected(crate::robot::plan::Rejection),
+    Rejected(crate::robot::plan::PlanRejection),
 }
 
 impl Error {

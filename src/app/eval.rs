@@ -14,8 +14,8 @@ use rayon::prelude::*;
 
 use super::args::PredictorArgs;
 use crate::assets::ObjectLibrary;
-use crate::cell::predictors::{PredictorKind, check_options};
 use crate::atomic_file::{WriteError, write_atomically, write_bytes};
+use crate::cell::predictors::{PredictorKind, check_options};
 use crate::config::{self, CellConfig};
 use crate::grasp::collision::CollisionFilter;
 use crate::grasp::eval::report::{
@@ -111,7 +111,7 @@ pub fn run(options: &EvalOptions) -> Result<EvalReport, super::Error> {
     let library = ObjectLibrary::load(&cell.objects)?;
     let PredictorArgs { predictor, command, model } = &options.predictor;
     let kind = PredictorKind::from(*predictor);
-    check_options(kind, command.as_deref(), model.as_deref()).map_err(super::predictors::PredictorError::Options)?;
+    check_options(kind, command.as_deref(), model.as_deref()).map_err(super::predictors::PredictorError::from)?;
     let source = match (&options.grasps, kind) {
         (Some(dir), _) => Source::Dumped(dir.clone()),
         (None, PredictorKind::Oracle) => Source::Oracle,
@@ -232,26 +232,26 @@ fn evaluate_spec(ctx: &Context, set: &str, spec: &SceneSpec) -> SceneRecord {
         error: None,
     };
     if let Err(e) = fill_record(ctx, spec, &mut record) {
-        record.error = Some(e);
+        record.error = Some(e.chain());
     }
     record
 }
 
-fn load_scene(ctx: &Context, spec: &SceneSpec) -> Result<Scene, String> {
+fn load_scene(ctx: &Context, spec: &SceneSpec) -> Result<Scene, super::Error> {
     let saved = ctx.options.saved.as_ref().map(|d| d.join(format!("{}.yaml", spec.name))).filter(|p| p.exists());
     match saved {
         Some(path) => {
-            let state: SceneState = config::load(&path).map_err(|e| e.to_string())?;
-            Scene::restore(ctx.cell, ctx.library, state).map_err(|e| e.to_string())
+            let state: SceneState = config::load(&path)?;
+            Ok(Scene::restore(ctx.cell, ctx.library, state)?)
         }
-        None => crate::sim::settle::generate(ctx.cell, ctx.library, spec).map_err(|e| e.to_string()),
+        None => Ok(crate::sim::settle::generate(ctx.cell, ctx.library, spec)?),
     }
 }
 
-fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Result<(), String> {
+fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Result<(), super::Error> {
     let scene = load_scene(ctx, spec)?;
     record.seed = scene.state.seed;
-    let scan_objects = scene.scan_objects().map_err(|e| e.to_string())?;
+    let scan_objects = scene.scan_objects()?;
     let truth_objects: Vec<TruthObject> = scan_objects
         .iter()
         .map(|so| TruthObject { label: so.label, id: &scene.models[&so.label].info.id, mesh: so.mesh, pose: so.pose })
@@ -260,17 +260,17 @@ fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Res
         let info = &scene.models[&so.label].info;
         record.objects.push(ObjectRecord { label: o.label, id: o.id.into(), split: info.split.to_string() });
     }
-    let (objects, model): (_, SceneModel) = ctx.truth.scene_model(&truth_objects).map_err(|e| e.to_string())?;
+    let (objects, model): (_, SceneModel) = ctx.truth.scene_model(&truth_objects)?;
     record.split = scene_split(&record.objects);
     let viewpoint = Point3::from(ctx.cell.scanner.isometry().translation.vector);
     // Ground truth depends on the scene only, not on the capture.
     let truth = match &ctx.source {
-        Source::GroundTruth => Some(ctx.truth.ground_truth(&truth_objects).map_err(|e| e.to_string())),
+        Source::GroundTruth => Some(ctx.truth.ground_truth(&truth_objects).map_err(|e| super::Error::from(e).chain())),
         _ => None,
     };
     for capture in 0..ctx.options.captures {
         let capture_seed = scene.capture_seed(ctx.cell, capture);
-        let full = ctx.scanner.capture(&scan_objects, capture_seed).map_err(|e| e.to_string())?;
+        let full = ctx.scanner.capture(&scan_objects, capture_seed)?;
         // What the pick loop hands every predictor (`cell::attempt`).
         let cloud = ctx.workspace.crop(&full, &ctx.cell.bin, capture_seed);
         let started = Instant::now();
@@ -278,9 +278,8 @@ fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Res
             Source::Predictor(p) => p.predict(&Observation::new(&cloud, viewpoint)).map_err(|e| e.to_string()),
             Source::Oracle => Ok(ctx.truth.oracle_on(&model, &objects, record.seed ^ capture)),
             Source::GroundTruth => truth.clone().unwrap_or_else(|| Ok(Vec::new())),
-            Source::Dumped(dir) => {
-                read_npy(&dump_path(dir, &record.set, &record.scene, capture)).map_err(|e| e.to_string())
-            }
+            Source::Dumped(dir) => read_npy(&dump_path(dir, &record.set, &record.scene, capture))
+                .map_err(|e| super::Error::from(e).chain()),
         };
         // Predicted and dumped grasps alike, as graspnet-baseline's and GraNet's test scripts
         // filter before dumping; the truth-built ones are the protocol's own.
@@ -298,10 +297,12 @@ fn fill_record(ctx: &Context, spec: &SceneSpec, record: &mut SceneRecord) -> Res
         };
         if !matches!(ctx.source, Source::Dumped(_)) && predict_error.is_none() {
             let path = dump_path(&ctx.options.out.join("grasps"), &record.set, &record.scene, capture);
-            let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).map_err(|e| e.to_string());
-            written.and_then(|()| write_npy(&path, &grasps).map_err(|e| e.to_string()))?;
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir).map_err(|source| super::Error::Create { path: dir.into(), source })?;
+            }
+            write_npy(&path, &grasps)?;
         }
-        let result = evaluate_scene(&model, &objects, &grasps, &ctx.config).map_err(|e| e.to_string())?;
+        let result = evaluate_scene(&model, &objects, &grasps, &ctx.config)?;
         if result.non_finite > 0 {
             tracing::warn!(scene = %record.scene, capture, count = result.non_finite, "non-finite grasps dropped");
         }

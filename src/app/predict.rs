@@ -12,6 +12,7 @@ use nalgebra::Point3;
 use crate::geometry::ply::read_cloud;
 use crate::grasp::baseline::SamplingStats;
 use crate::grasp::collision::CollisionFilter;
+use crate::grasp::collision::CollisionRejection;
 use crate::grasp::predictor::Observation;
 use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
@@ -129,10 +130,9 @@ impl fmt::Display for PredictSummary {
 }
 
 /// Rejection reasons without their counts, so equal causes group ("the palm hits the bin").
-fn reason_key(why: &crate::grasp::collision::Rejection) -> String {
-    use crate::grasp::collision::Rejection;
+fn reason_key(why: &CollisionRejection) -> String {
     match why {
-        Rejection::Cloud { part, .. } => format!("cloud points in the {}", part.name()),
+        CollisionRejection::Cloud { part, .. } => format!("cloud points in the {}", part.name()),
         other => other.to_string(),
     }
 }

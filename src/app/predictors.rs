@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use crate::cell::predictors::{PredictorBuildError, PredictorFactory, PredictorKind, check_options};
+use crate::cell::predictors::{OptionMismatch, PredictorBuildError, PredictorFactory, PredictorKind, check_options};
 use crate::granet::predictor::default_model_dir;
 use crate::granet::{GranetPredictor, ModelError};
 use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
@@ -16,8 +16,8 @@ use crate::grasp::predictor::GraspPredictor;
 #[non_exhaustive]
 pub enum PredictorError {
     /// `--command` or `--model` does not go with the predictor.
-    #[error("{0}")]
-    Options(String),
+    #[error(transparent)]
+    Options(#[from] OptionMismatch),
     #[error(transparent)]
     Baseline(#[from] BadBaselineConfig),
     #[error(transparent)]
@@ -49,11 +49,11 @@ pub fn make(
     command: Option<&str>,
     model: Option<&Path>,
 ) -> Result<Box<dyn GraspPredictor>, PredictorError> {
-    check_options(kind, command, model).map_err(PredictorError::Options)?;
+    check_options(kind, command, model)?;
     match (kind, command) {
         (PredictorKind::Baseline, _) => Ok(Box::new(baseline(0)?)),
         (PredictorKind::Command, Some(command)) => Ok(Box::new(CommandPredictor::new(command))),
-        (PredictorKind::Command, None) => Err(PredictorError::Options("--predictor command needs --command".into())),
+        (PredictorKind::Command, None) => Err(OptionMismatch::MissingCommand.into()),
         // The pick loop crops the cloud to the workspace before predicting.
         (PredictorKind::Granet, _) => Ok(Box::new(granet(model, 0)?)),
         (PredictorKind::GroundTruth | PredictorKind::Oracle, _) => {

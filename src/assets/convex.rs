@@ -11,6 +11,27 @@ use rapier3d::parry::transformation::vhacd::{VHACD, VHACDParameters};
 use super::meshops::is_closed;
 use crate::geometry::TriMesh;
 
+/// Why no convex hull or decomposition came out of a mesh.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConvexError {
+    /// parry's hull failed on the points.
+    #[error("convex hull failed: {0}")]
+    Hull(String),
+    /// The hull has no volume (fewer than 4 vertices) or is not closed.
+    #[error("convex hull of {points} points is flat or open")]
+    Flat { points: usize },
+    /// Group labels and triangles do not pair up.
+    #[error("{groups} group labels for {triangles} triangles")]
+    Groups { groups: usize, triangles: usize },
+    /// parry's VHACD panicked (it unwraps internally on degenerate geometry).
+    #[error("VHACD panicked on this mesh")]
+    VhacdPanicked,
+    /// Every piece failed or was negligible.
+    #[error("no usable convex piece out of {total}{}", first.as_ref().map(|e| format!(" (first failure: {e})")).unwrap_or_default())]
+    NoPiece { total: usize, first: Option<Box<ConvexError>> },
+}
+
 /// VHACD settings the importer exposes; the rest are parry's defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VhacdOptions {
@@ -121,21 +142,21 @@ impl Decomposition {
 }
 
 /// The closed, outward-facing convex hull of `points`; an error for flat or degenerate sets.
-pub fn hull(points: &[Point3<f32>]) -> Result<TriMesh, String> {
+pub fn hull(points: &[Point3<f32>]) -> Result<TriMesh, ConvexError> {
     let input: Vec<Vector> = points.iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
-    let (vertices, triangles) = try_convex_hull(&input).map_err(|e| format!("convex hull failed: {e:?}"))?;
+    let (vertices, triangles) = try_convex_hull(&input).map_err(|e| ConvexError::Hull(format!("{e:?}")))?;
     let mut mesh = TriMesh::new(vertices.iter().map(|v| Point3::new(v.x, v.y, v.z)).collect(), triangles);
     if mesh.vertices.len() < 4 || !is_closed(&mesh) {
-        return Err(format!("convex hull of {} points is flat or open", points.len()));
+        return Err(ConvexError::Flat { points: points.len() });
     }
     super::meshops::orient_outward(&mut mesh);
     Ok(mesh)
 }
 
 /// One hull per group of triangles (the convex pieces a modeller already made).
-pub fn from_groups(mesh: &TriMesh, groups: &[u32]) -> Result<Decomposition, String> {
+pub fn from_groups(mesh: &TriMesh, groups: &[u32]) -> Result<Decomposition, ConvexError> {
     if groups.len() != mesh.triangles.len() {
-        return Err(format!("{} group labels for {} triangles", groups.len(), mesh.triangles.len()));
+        return Err(ConvexError::Groups { groups: groups.len(), triangles: mesh.triangles.len() });
     }
     let count = groups.iter().max().map_or(0, |&g| g as usize + 1);
     let mut points = vec![Vec::new(); count];
@@ -149,7 +170,7 @@ pub fn from_groups(mesh: &TriMesh, groups: &[u32]) -> Result<Decomposition, Stri
 /// Approximate convex decomposition with parry's VHACD; hulls are fitted to the mesh
 /// triangles inside each voxel part (not to voxel corners, which would inflate them), then
 /// merged down to `max_pieces` and simplified to `max_hull_vertices`.
-pub fn vhacd(mesh: &TriMesh, options: &VhacdOptions) -> Result<Decomposition, String> {
+pub fn vhacd(mesh: &TriMesh, options: &VhacdOptions) -> Result<Decomposition, ConvexError> {
     let params = VHACDParameters {
         resolution: options.resolution,
         concavity: options.concavity,
@@ -161,7 +182,7 @@ pub fn vhacd(mesh: &TriMesh, options: &VhacdOptions) -> Result<Decomposition, St
     let hulls = catch_unwind(AssertUnwindSafe(|| {
         VHACD::decompose(&params, &points, &mesh.triangles, true).compute_exact_convex_hulls(&points, &mesh.triangles)
     }))
-    .map_err(|_| "VHACD panicked on this mesh".to_string())?;
+    .map_err(|_| ConvexError::VhacdPanicked)?;
     let pieces = hulls
         .iter()
         .map(|(vertices, _)| hull(&vertices.iter().map(|v| Point3::new(v.x, v.y, v.z)).collect::<Vec<_>>()))
@@ -173,7 +194,7 @@ pub fn vhacd(mesh: &TriMesh, options: &VhacdOptions) -> Result<Decomposition, St
 }
 
 /// Drops failed and negligible pieces; an error only when nothing is left.
-fn finish(pieces: Vec<Result<TriMesh, String>>) -> Result<Decomposition, String> {
+fn finish(pieces: Vec<Result<TriMesh, ConvexError>>) -> Result<Decomposition, ConvexError> {
     let total = pieces.len();
     let mut first_error = None;
     let mut kept = Vec::new();
@@ -188,10 +209,7 @@ fn finish(pieces: Vec<Result<TriMesh, String>>) -> Result<Decomposition, String>
     let volume: f64 = kept.iter().map(TriMesh::signed_volume).sum();
     kept.retain(|p| p.signed_volume() > MIN_PIECE_FRACTION * volume);
     if kept.is_empty() {
-        return Err(format!(
-            "no usable convex piece out of {total}{}",
-            first_error.map(|e| format!(" (first failure: {e})")).unwrap_or_default()
-        ));
+        return Err(ConvexError::NoPiece { total, first: first_error.map(Box::new) });
     }
     Ok(Decomposition { dropped: total - kept.len(), pieces: kept })
 }

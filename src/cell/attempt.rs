@@ -11,7 +11,7 @@ use super::execute::{ExecuteError, PickExecution, execute_pick};
 use super::ports::{Arm, Gripper, Scanner};
 use crate::config::{CellConfig, ConfigError};
 use crate::geometry::PointCloud;
-use crate::grasp::collision::{CollisionFilter, Rejection, filter_gripper};
+use crate::grasp::collision::{CollisionFilter, CollisionRejection, filter_gripper};
 use crate::grasp::gripper::JawGripper;
 use crate::grasp::nms::within;
 use crate::grasp::predictor::{GraspPredictor, Observation};
@@ -265,7 +265,7 @@ fn end_of(run: &PickExecution) -> AttemptEnd {
     AttemptEnd::Executed { gripper }
 }
 
-fn no_grasp_reason(counts: GraspCounts, first_rejection: Option<&Rejection>) -> String {
+fn no_grasp_reason(counts: GraspCounts, first_rejection: Option<&CollisionRejection>) -> String {
     match (counts.predicted, counts.predicted - counts.too_wide, first_rejection) {
         (0, ..) => format!("the predictor found no grasp in {} points", counts.cloud_points),
         (n, 0, _) => format!("all {n} grasps are wider than the gripper's stroke"),

@@ -46,16 +46,28 @@ impl PredictorKind {
     }
 }
 
+/// `--command` or `--model` given to a predictor they do not go with, or `--command` missing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OptionMismatch {
+    #[error("--model goes with --predictor granet")]
+    ModelWithoutGranet,
+    #[error("--predictor command needs --command")]
+    MissingCommand,
+    #[error("--command goes with --predictor command")]
+    CommandWithoutCommandPredictor,
+}
+
 /// Checks that `command` (the `--command` line) goes with `Command` only, and `model` (a GraNet
 /// model folder) with `Granet` only.
-pub fn check_options(kind: PredictorKind, command: Option<&str>, model: Option<&Path>) -> Result<(), String> {
+pub fn check_options(kind: PredictorKind, command: Option<&str>, model: Option<&Path>) -> Result<(), OptionMismatch> {
     if model.is_some() && kind != PredictorKind::Granet {
-        return Err("--model goes with --predictor granet".into());
+        return Err(OptionMismatch::ModelWithoutGranet);
     }
     match (kind, command) {
-        (PredictorKind::Command, None) => Err("--predictor command needs --command".into()),
+        (PredictorKind::Command, None) => Err(OptionMismatch::MissingCommand),
         (PredictorKind::Command, Some(_)) | (_, None) => Ok(()),
-        (_, Some(_)) => Err("--command goes with --predictor command".into()),
+        (_, Some(_)) => Err(OptionMismatch::CommandWithoutCommandPredictor),
     }
 }
 
@@ -83,10 +95,12 @@ mod tests {
     fn options_go_with_their_predictor() {
         assert!(check_options(PredictorKind::Baseline, None, None).is_ok());
         assert!(check_options(PredictorKind::GroundTruth, None, None).is_ok());
-        let wrong = check_options(PredictorKind::Oracle, Some("true"), None).unwrap_err();
-        assert!(wrong.contains("--command goes with --predictor command"), "{wrong}");
-        let model = check_options(PredictorKind::GroundTruth, None, Some(Path::new("m"))).unwrap_err();
-        assert!(model.contains("--model goes with --predictor granet"), "{model}");
+        let wrong = check_options(PredictorKind::Oracle, Some("true"), None);
+        assert_eq!(wrong, Err(OptionMismatch::CommandWithoutCommandPredictor));
+        let model = check_options(PredictorKind::GroundTruth, None, Some(Path::new("m")));
+        assert_eq!(model, Err(OptionMismatch::ModelWithoutGranet));
+        assert_eq!(check_options(PredictorKind::Command, None, None), Err(OptionMismatch::MissingCommand));
+        assert!(OptionMismatch::ModelWithoutGranet.to_string().contains("--model goes with --predictor granet"));
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! fingertips to the palm, as tall as the fingers. A grasp that holds a bin wall or the
 //! floor there (fingers either side of a wall top, fingertips down on the floor) would close
 //! on the cell, not on an object, whatever the cloud says: it is rejected as
-//! [`Rejection::ClosesOnCell`].
+//! [`CollisionRejection::ClosesOnCell`].
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d::math::{Pose, Vector};
@@ -35,7 +35,7 @@ const MAX_CELLS: usize = 1 << 21;
 /// Why a grasp was rejected.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Rejection {
+pub enum CollisionRejection {
     /// More cloud points inside the gripper than `allowed`; `part` held the most (counting
     /// stops once the limit is passed).
     Cloud { points: usize, allowed: f64, part: Part },
@@ -50,20 +50,20 @@ pub enum Rejection {
     Invalid { reason: String },
 }
 
-impl std::fmt::Display for Rejection {
+impl std::fmt::Display for CollisionRejection {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Rejection::Cloud { points, allowed, part } => {
+            CollisionRejection::Cloud { points, allowed, part } => {
                 write!(f, "{points}+ cloud points in the gripper (allowed {allowed:.1}), most in the {}", part.name())
             }
-            Rejection::Obstacle { part, obstacle } => write!(f, "the {} hits the {obstacle}", part.name()),
-            Rejection::ClosesOnCell { obstacle } => {
+            CollisionRejection::Obstacle { part, obstacle } => write!(f, "the {} hits the {obstacle}", part.name()),
+            CollisionRejection::ClosesOnCell { obstacle } => {
                 write!(f, "the fingers would close on the {obstacle} (it lies between them)")
             }
-            Rejection::Empty { points, needed } => {
+            CollisionRejection::Empty { points, needed } => {
                 write!(f, "empty: {points} points between the fingers, needs {needed:.1}")
             }
-            Rejection::Invalid { reason } => write!(f, "invalid grasp: {reason}"),
+            CollisionRejection::Invalid { reason } => write!(f, "invalid grasp: {reason}"),
         }
     }
 }
@@ -72,7 +72,7 @@ impl std::fmt::Display for Rejection {
 #[derive(Debug, Clone, Default)]
 pub struct Filtered {
     pub kept: Vec<Grasp>,
-    pub rejected: Vec<(Grasp, Rejection)>,
+    pub rejected: Vec<(Grasp, CollisionRejection)>,
 }
 
 /// Voxelised cloud points bucketed in a uniform grid (cells in x-fastest order).
@@ -150,13 +150,13 @@ impl CollisionFilter {
         self.grid.points.len()
     }
 
-    pub fn check(&self, grasp: &Grasp) -> Result<(), Rejection> {
+    pub fn check(&self, grasp: &Grasp) -> Result<(), CollisionRejection> {
         let finite =
             grasp.pose.translation.vector.iter().chain(grasp.pose.rotation.coords.iter()).all(|v| v.is_finite());
         let sizes_ok = [grasp.width, grasp.height, grasp.depth].iter().all(|v| v.is_finite() && *v >= 0.0);
         if !(finite && sizes_ok) {
             let reason = format!("pose {:?}, width {}, depth {}", grasp.pose, grasp.width, grasp.depth);
-            return Err(Rejection::Invalid { reason });
+            return Err(CollisionRejection::Invalid { reason });
         }
         let boxes = self.gripper.boxes(grasp.width, grasp.depth, grasp.height, self.config.approach_corridor);
         self.check_obstacles(&grasp.pose, &boxes)?;
@@ -170,21 +170,21 @@ impl CollisionFilter {
             total += counts[i];
             if total > limit {
                 let worst = (0..4).max_by_key(|&j| counts[j]).unwrap_or(i);
-                return Err(Rejection::Cloud { points: total, allowed, part: boxes.solid[worst].part });
+                return Err(CollisionRejection::Cloud { points: total, allowed, part: boxes.solid[worst].part });
             }
         }
         if self.config.empty_threshold > 0.0 {
             let needed = self.config.empty_threshold * boxes.inner.volume() / voxel3;
             let points = self.grid.count_in(&grasp.pose, &boxes.inner, usize::MAX - 1);
             if (points as f64) < needed {
-                return Err(Rejection::Empty { points, needed });
+                return Err(CollisionRejection::Empty { points, needed });
             }
         }
         Ok(())
     }
 
     /// Each grasp's verdict, in parallel.
-    pub fn check_all(&self, grasps: &[Grasp]) -> Vec<Result<(), Rejection>> {
+    pub fn check_all(&self, grasps: &[Grasp]) -> Vec<Result<(), CollisionRejection>> {
         grasps.par_iter().with_min_len(16).map(|g| self.check(g)).collect()
     }
 
@@ -201,17 +201,17 @@ impl CollisionFilter {
     }
 
     /// The closing region first (what the fingers would close on), then every solid box.
-    fn check_obstacles(&self, pose: &Isometry3<f64>, boxes: &GripperBoxes) -> Result<(), Rejection> {
+    fn check_obstacles(&self, pose: &Isometry3<f64>, boxes: &GripperBoxes) -> Result<(), CollisionRejection> {
         // The closing region lies within the fingers' hull: inside the cavity with them.
         if self.obstacles.is_empty() || self.inside_cavity(pose, &boxes.solid) {
             return Ok(());
         }
         if let Some(o) = self.first_hit(pose, &boxes.inner) {
-            return Err(Rejection::ClosesOnCell { obstacle: o.obstacle.to_string() });
+            return Err(CollisionRejection::ClosesOnCell { obstacle: o.obstacle.to_string() });
         }
         for b in &boxes.solid {
             if let Some(o) = self.first_hit(pose, b) {
-                return Err(Rejection::Obstacle { part: b.part, obstacle: o.obstacle.to_string() });
+                return Err(CollisionRejection::Obstacle { part: b.part, obstacle: o.obstacle.to_string() });
             }
         }
         Ok(())
@@ -396,7 +396,7 @@ mod tests {
         assert_eq!(filter.check(&top_down([0.0, 0.0, 0.08], 0.06, true)), Ok(()));
         let narrow = filter.check(&top_down([0.0, 0.0, 0.08], 0.03, true));
         assert!(
-            matches!(narrow, Err(Rejection::Cloud { part: Part::FingerMinusY | Part::FingerPlusY, .. })),
+            matches!(narrow, Err(CollisionRejection::Cloud { part: Part::FingerMinusY | Part::FingerPlusY, .. })),
             "{narrow:?}"
         );
         // Closing along y the box is 6 cm wide: a 5 cm opening puts the fingers in it.
@@ -410,7 +410,7 @@ mod tests {
         let filter = CollisionFilter::new(&box_cloud(), JawGripper::graspnet(), &config, None);
         assert_eq!(filter.check(&top_down([0.0, 0.0, 0.08], 0.06, true)), Ok(()));
         let air = filter.check(&top_down([0.3, 0.0, 0.08], 0.06, true));
-        assert!(matches!(air, Err(Rejection::Empty { points: 0, .. })), "{air:?}");
+        assert!(matches!(air, Err(CollisionRejection::Empty { points: 0, .. })), "{air:?}");
     }
 
     #[test]
@@ -428,7 +428,7 @@ mod tests {
         // here 5.5 mm into the 1 cm wall, the space between the fingers 0.5 mm short of it.
         let inside = filter.check(&grasp_at(wall_x - 0.0255));
         assert!(
-            matches!(&inside, Err(Rejection::Obstacle { part: Part::FingerPlusY, obstacle }) if obstacle == "bin wall +x"),
+            matches!(&inside, Err(CollisionRejection::Obstacle { part: Part::FingerPlusY, obstacle }) if obstacle == "bin wall +x"),
             "{inside:?}"
         );
         assert_eq!(filter.check(&grasp_at(hi.x - 0.035)), Ok(()), "finger 5 mm short of the wall");
@@ -456,12 +456,15 @@ mod tests {
         };
         let across = straddle(true);
         assert!(
-            matches!(&across, Err(Rejection::ClosesOnCell { obstacle }) if obstacle == "bin wall +x"),
+            matches!(&across, Err(CollisionRejection::ClosesOnCell { obstacle }) if obstacle == "bin wall +x"),
             "{across:?}"
         );
         assert!(across.unwrap_err().to_string().contains("close on the bin wall +x"));
         // The same grasp closing along the wall puts the fingers into it.
-        assert!(matches!(straddle(false), Err(Rejection::Obstacle { .. } | Rejection::ClosesOnCell { .. })));
+        assert!(matches!(
+            straddle(false),
+            Err(CollisionRejection::Obstacle { .. } | CollisionRejection::ClosesOnCell { .. })
+        ));
         // Lifted until the fingertips clear the rim by 5 mm, nothing of the cell is between them.
         let p = bin * Point3::new(wall_x, 0.0, hi.z + 0.025);
         assert_eq!(filter.check(&top_down([p.x, p.y, p.z], 0.04, true)), Ok(()));
@@ -473,7 +476,7 @@ mod tests {
         let open = top_down([p.x, p.y, p.z], cell.gripper.stroke, false);
         let verdict = filter.check(&open);
         assert!(
-            matches!(&verdict, Err(Rejection::ClosesOnCell { obstacle }) if obstacle == "bin wall -y"),
+            matches!(&verdict, Err(CollisionRejection::ClosesOnCell { obstacle }) if obstacle == "bin wall -y"),
             "{verdict:?}"
         );
     }
@@ -488,7 +491,7 @@ mod tests {
         let p = bin * Point3::new(0.0, 0.0, lo.z + 0.015);
         let floor = filter.check(&top_down([p.x, p.y, p.z], 0.04, true));
         assert!(
-            matches!(&floor, Err(Rejection::ClosesOnCell { obstacle }) if obstacle == "bin floor"),
+            matches!(&floor, Err(CollisionRejection::ClosesOnCell { obstacle }) if obstacle == "bin floor"),
             "fingertips 5 mm into the floor: {floor:?}"
         );
         // 5 mm above it they are free.
@@ -512,7 +515,7 @@ mod tests {
         assert_eq!(filter.check(&grasp), Ok(()));
         // Opened only 3 cm, the fingers come down into the box: the cloud rejects it.
         let narrow = filter.check(&top_down([top.x, top.y, top.z], 0.03, true));
-        assert!(matches!(narrow, Err(Rejection::Cloud { .. })), "{narrow:?}");
+        assert!(matches!(narrow, Err(CollisionRejection::Cloud { .. })), "{narrow:?}");
     }
 
     #[test]
@@ -548,9 +551,9 @@ mod tests {
         let filter = CollisionFilter::new(&box_cloud(), JawGripper::graspnet(), &CONFIG, None);
         let mut g = top_down([0.0, 0.0, 0.08], 0.06, true);
         g.width = f64::NAN;
-        assert!(matches!(filter.check(&g), Err(Rejection::Invalid { .. })));
+        assert!(matches!(filter.check(&g), Err(CollisionRejection::Invalid { .. })));
         g.width = 0.06;
         g.pose.translation.vector.x = f64::INFINITY;
-        assert!(matches!(filter.check(&g), Err(Rejection::Invalid { .. })));
+        assert!(matches!(filter.check(&g), Err(CollisionRejection::Invalid { .. })));
     }
 }

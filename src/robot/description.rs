@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 
 use super::model::{ModelError, RobotModel};
-use crate::assets::convex::{self, Decomposition, VhacdOptions};
+use crate::assets::convex::{self, ConvexError, Decomposition, VhacdOptions};
 use crate::assets::{meshio, meshops};
 use crate::geometry::TriMesh;
 use crate::geometry::ply::{self, PlyError};
@@ -127,8 +127,8 @@ pub fn run(options: &RobotImportOptions) -> Result<RobotImportSummary, Descripti
             let mesh_path = resolve(filename, source, &options.packages).map_err(fail)?;
             let mesh = meshio::read(&mesh_path, 1.0).map_err(|e| fail(e.to_string()))?.mesh;
             let welded = meshops::weld(&mesh);
-            let mut pieces = convex::vhacd(&welded, &vhacd).map_err(fail)?;
-            cover(&mut pieces, &welded.vertices).map_err(fail)?;
+            let mut pieces = convex::vhacd(&welded, &vhacd).map_err(|e| fail(e.to_string()))?;
+            cover(&mut pieces, &welded.vertices).map_err(|e| fail(e.to_string()))?;
             let relative = if i == 0 {
                 format!("collision/{}.ply", link.name)
             } else {
@@ -254,7 +254,7 @@ const COVER_TOLERANCE: f64 = 1e-5;
 /// Grows the pieces until every mesh vertex lies in one: VHACD and hull simplification
 /// undercut the surface by a few millimetres, and collision pieces must not. Each outside
 /// vertex joins the hull of the piece it is nearest to.
-fn cover(pieces: &mut Decomposition, points: &[Point3<f32>]) -> Result<(), String> {
+fn cover(pieces: &mut Decomposition, points: &[Point3<f32>]) -> Result<(), ConvexError> {
     let mut extra = vec![Vec::new(); pieces.pieces.len()];
     for p in points {
         let (piece, outside) = nearest_piece(pieces, p);

@@ -109,7 +109,7 @@ impl std::fmt::Display for Location {
 
 /// Why a grasp cannot be executed.
 #[derive(Debug, thiserror::Error)]
-pub enum Rejection {
+pub enum PlanRejection {
     #[error("no joint solution within the limits reaches the {waypoint} pose")]
     NoIk { waypoint: WaypointKind },
     #[error(
@@ -151,7 +151,7 @@ impl PickPlan {
 pub struct Picked {
     pub index: usize,
     pub plan: PickPlan,
-    pub rejected: Vec<(usize, Rejection)>,
+    pub rejected: Vec<(usize, PlanRejection)>,
 }
 
 /// Plans picks for one cell: IK, collision checks, timing.
@@ -189,7 +189,7 @@ impl PickPlanner {
         &self,
         grasps: &[Isometry3<f64>],
         current: &[f64; DOF],
-    ) -> Result<Picked, Vec<(usize, Rejection)>> {
+    ) -> Result<Picked, Vec<(usize, PlanRejection)>> {
         let mut rejected = Vec::new();
         for (index, grasp) in grasps.iter().enumerate() {
             match self.plan(grasp, current) {
@@ -207,7 +207,7 @@ impl PickPlanner {
     /// starting from and returning to `current`. Every IK solution of the pre-grasp is tried,
     /// cheapest (see [`solution_cost`]) first; when none works, the reason is the one of the
     /// solution that got furthest along the pick.
-    pub fn plan(&self, grasp_tcp: &Isometry3<f64>, current: &[f64; DOF]) -> Result<PickPlan, Rejection> {
+    pub fn plan(&self, grasp_tcp: &Isometry3<f64>, current: &[f64; DOF]) -> Result<PickPlan, PlanRejection> {
         self.plan_holding(grasp_tcp, current, None)
     }
 
@@ -218,14 +218,14 @@ impl PickPlanner {
         grasp_tcp: &Isometry3<f64>,
         current: &[f64; DOF],
         held: Option<&HeldObject>,
-    ) -> Result<PickPlan, Rejection> {
+    ) -> Result<PickPlan, PlanRejection> {
         let started = Instant::now();
         let approach = grasp_tcp.rotation * Vector3::z();
         let pre_grasp = shifted(grasp_tcp, &(-PRE_GRASP_BACKOFF * approach));
         let mut candidates = self.ur5.inverse(&self.tool0(&pre_grasp), current).as_slice().to_vec();
         let cost = |q: &[f64; DOF]| solution_cost(q, current, &self.ur5.margins);
         candidates.sort_by(|a, b| cost(a).total_cmp(&cost(b)));
-        let mut furthest: Option<(usize, Rejection)> = None;
+        let mut furthest: Option<(usize, PlanRejection)> = None;
         for q_pre in candidates {
             let mut path = Path { waypoints: vec![*current], kinds: vec![WaypointKind::Current], held: None };
             match self.plan_through(&mut path, grasp_tcp, &pre_grasp, q_pre, held) {
@@ -238,9 +238,9 @@ impl PickPlanner {
                     let reached = path.waypoints.len()
                         + matches!(
                             reason,
-                            Rejection::Collision { at: Location::Trajectory { .. }, .. }
-                                | Rejection::OutOfLimits { .. }
-                                | Rejection::Timing(_)
+                            PlanRejection::Collision { at: Location::Trajectory { .. }, .. }
+                                | PlanRejection::OutOfLimits { .. }
+                                | PlanRejection::Timing(_)
                         ) as usize;
                     // Between equally far branches, a gripper collision says what is wrong with
                     // the grasp itself; an arm collision only what is wrong with that branch.
@@ -253,7 +253,7 @@ impl PickPlanner {
                 }
             }
         }
-        Err(furthest.map_or(Rejection::NoIk { waypoint: WaypointKind::PreGrasp }, |(_, reason)| reason))
+        Err(furthest.map_or(PlanRejection::NoIk { waypoint: WaypointKind::PreGrasp }, |(_, reason)| reason))
     }
 
     /// The pick through the pre-grasp configuration `q_pre`, appended to `path` (which holds
@@ -265,7 +265,7 @@ impl PickPlanner {
         pre_grasp: &Isometry3<f64>,
         q_pre: [f64; DOF],
         held: Option<&'a HeldObject>,
-    ) -> Result<(Vec<usize>, TimedTrajectory), Rejection> {
+    ) -> Result<(Vec<usize>, TimedTrajectory), PlanRejection> {
         let current = path.waypoints[0];
         self.push_joint_move(path, WaypointKind::PreGrasp, q_pre)?;
         let steps = (PRE_GRASP_BACKOFF / CARTESIAN_STEP).round() as usize;
@@ -281,7 +281,7 @@ impl PickPlanner {
 
         let lifted = *path.waypoints.last().expect("lifted");
         let q_drop =
-            self.drop_configuration(grasp_tcp, &lifted).ok_or(Rejection::NoIk { waypoint: WaypointKind::Drop })?;
+            self.drop_configuration(grasp_tcp, &lifted).ok_or(PlanRejection::NoIk { waypoint: WaypointKind::Drop })?;
         self.push_joint_move(path, WaypointKind::Drop, q_drop)?;
         let drop = path.waypoints.len() - 1;
         path.held = None;
@@ -293,7 +293,7 @@ impl PickPlanner {
         for _ in 0..MAX_REFINEMENTS {
             let trajectory = time_path(&path.waypoints, &self.limits, &stops)?;
             match self.verify(&trajectory, held, &stops) {
-                Err(Rejection::Collision { at: Location::Trajectory { t }, .. }) => {
+                Err(PlanRejection::Collision { at: Location::Trajectory { t }, .. }) => {
                     let k =
                         trajectory.boundary_times().partition_point(|&b| b <= t).clamp(1, path.waypoints.len() - 1) - 1;
                     let (a, b) = (path.waypoints[k], path.waypoints[k + 1]);
@@ -315,7 +315,7 @@ impl PickPlanner {
     }
 
     /// Appends `q` as waypoint `kind` after checking the straight segment to it.
-    fn push_segment(&self, path: &mut Path, kind: WaypointKind, q: [f64; DOF]) -> Result<(), Rejection> {
+    fn push_segment(&self, path: &mut Path, kind: WaypointKind, q: [f64; DOF]) -> Result<(), PlanRejection> {
         let (from, a) = (*path.kinds.last().expect("a start"), *path.waypoints.last().expect("a start"));
         if let Some(SegmentContact { s, contact, .. }) = self.collision.first_collision_holding(path.held, &a, &q) {
             let at = match s {
@@ -323,7 +323,7 @@ impl PickPlanner {
                 s if s >= 1.0 => Location::Waypoint(kind),
                 s => Location::Segment { from, to: kind, s },
             };
-            return Err(Rejection::Collision { at, link: contact.link, obstacle: contact.obstacle });
+            return Err(PlanRejection::Collision { at, link: contact.link, obstacle: contact.obstacle });
         }
         path.waypoints.push(q);
         path.kinds.push(kind);
@@ -333,7 +333,7 @@ impl PickPlanner {
     /// A joint-space move to `q` (checked like [`Self::push_segment`]), with via points on the
     /// straight path every [`MAX_SWING`] rad of the most-moving joint so the timed motion
     /// stays near the checked path.
-    fn push_joint_move(&self, path: &mut Path, kind: WaypointKind, q: [f64; DOF]) -> Result<(), Rejection> {
+    fn push_joint_move(&self, path: &mut Path, kind: WaypointKind, q: [f64; DOF]) -> Result<(), PlanRejection> {
         let a = *path.waypoints.last().expect("a start");
         self.push_segment(path, kind, q)?;
         let swing = (0..DOF).map(|j| (q[j] - a[j]).abs()).fold(0.0, f64::max);
@@ -356,7 +356,7 @@ impl PickPlanner {
         offset: &Vector3<f64>,
         steps: usize,
         kind: fn(usize) -> WaypointKind,
-    ) -> Result<(), Rejection> {
+    ) -> Result<(), PlanRejection> {
         for k in 1..=steps {
             let waypoint = kind(k);
             let pose = shifted(start, &(offset * (k as f64 / steps as f64)));
@@ -370,9 +370,9 @@ impl PickPlanner {
                 .iter()
                 .map(|q| (*q, jump(q)))
                 .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
-                .ok_or(Rejection::NoIk { waypoint })?;
+                .ok_or(PlanRejection::NoIk { waypoint })?;
             if jump > MAX_JOINT_JUMP {
-                return Err(Rejection::JointJump { waypoint, joint, jump });
+                return Err(PlanRejection::JointJump { waypoint, joint, jump });
             }
             self.push_segment(path, waypoint, q)?;
         }
@@ -411,10 +411,10 @@ impl PickPlanner {
         trajectory: &TimedTrajectory,
         held: Option<&HeldObject>,
         stops: &[usize],
-    ) -> Result<(), Rejection> {
+    ) -> Result<(), PlanRejection> {
         let samples = trajectory.sample(VERIFY_RATE_HZ)?;
         for sample in &samples {
-            self.model().check_limits(&sample.q).map_err(|error| Rejection::OutOfLimits { t: sample.t, error })?;
+            self.model().check_limits(&sample.q).map_err(|error| PlanRejection::OutOfLimits { t: sample.t, error })?;
         }
         let configurations: Vec<[f64; DOF]> = samples.iter().map(|s| s.q).collect();
         let carried = match (held, stops) {
@@ -430,7 +430,7 @@ impl PickPlanner {
             _ => None,
         };
         match carried.or_else(|| self.collision.first_collision_in(&configurations)) {
-            Some((index, contact)) => Err(Rejection::Collision {
+            Some((index, contact)) => Err(PlanRejection::Collision {
                 at: Location::Trajectory { t: samples[index].t },
                 link: contact.link,
                 obstacle: contact.obstacle,
@@ -452,6 +452,6 @@ fn shifted(pose: &Isometry3<f64>, offset: &Vector3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(pose.translation.vector + offset), pose.rotation)
 }
 /// Whether a rejection is the gripper's own collision (as opposed to the arm's).
-fn blames_gripper(reason: &Rejection) -> bool {
-    matches!(reason, Rejection::Collision { link, .. } if link.starts_with("gripper"))
+fn blames_gripper(reason: &PlanRejection) -> bool {
+    matches!(reason, PlanRejection::Collision { link, .. } if link.starts_with("gripper"))
 }

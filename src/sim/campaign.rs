@@ -184,7 +184,7 @@ fn make_predictor(
             .map(LoopPredictor::Shared)
             .map_err(|e| CampaignError::Setup(e.to_string()));
     };
-    check_options(kind, command, model).map_err(CampaignError::Setup)?;
+    check_options(kind, command, model).map_err(|e| CampaignError::Setup(e.to_string()))?;
     let config = EvalConfig::from_cell(cell);
     config
         .validate()

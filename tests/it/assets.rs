@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use binpick::assets::convex::VhacdOptions;
-use binpick::assets::import::{self, ImportOptions, PieceSource, ProcessParams, Rejection, SizeLimits};
+use binpick::assets::import::{self, ImportOptions, ImportRejection, PieceSource, ProcessParams, SizeLimits};
 use binpick::assets::meshio::SourceMesh;
 use binpick::assets::meshops;
 use binpick::assets::{ObjectLibrary, Split};
@@ -99,7 +99,7 @@ fn broken_meshes_are_rejected_with_the_reason() {
     let mut mesh = l_prism(0.1, 0.03, 0.04, [0.0; 3]);
     mesh.vertices[7].y = f32::NAN;
     let reason = import::process(soup(mesh), PieceSource::Vhacd, &params()).unwrap_err();
-    assert!(matches!(reason, Rejection::Defect(_)));
+    assert!(matches!(reason, ImportRejection::Defect(_)));
     assert!(reason.to_string().contains("vertex 7 is not finite"), "{reason}");
 
     let flat = TriMesh::new(
@@ -111,10 +111,10 @@ fn broken_meshes_are_rejected_with_the_reason() {
 
     let wide = l_prism(0.2, 0.1, 0.09, [0.0; 3]);
     let reason = import::process(soup(wide), PieceSource::Vhacd, &params()).unwrap_err();
-    assert!(matches!(reason, Rejection::TooWide { .. }), "{reason}");
+    assert!(matches!(reason, ImportRejection::TooWide { .. }), "{reason}");
 
     let ungrouped = import::process(soup(l_prism(0.1, 0.03, 0.04, [0.0; 3])), PieceSource::Groups, &params());
-    assert!(matches!(ungrouped, Err(Rejection::Decomposition(_))));
+    assert!(matches!(ungrouped, Err(ImportRejection::NoGroups)));
 }
 
 fn write_binary_stl(path: &Path, mesh: &TriMesh) {

@@ -56,7 +56,7 @@ pub enum ImportError {
     #[error(transparent)]
     MeshFile(#[from] MeshFileError),
     #[error("{path}: {reason}")]
-    Rejected { path: PathBuf, reason: Rejection },
+    Rejected { path: PathBuf, reason: ImportRejection },
     #[error("{path}: {message}")]
     Source { path: PathBuf, message: String },
     #[error("option --{option} = {value}: {reason}")]
@@ -73,7 +73,7 @@ pub enum ImportError {
 
 /// Why an object is left out of the library.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum Rejection {
+pub enum ImportRejection {
     #[error("broken mesh: {0}")]
     Defect(String),
     #[error("too wide for the gripper: min_width {min_width:.3} m > {limit:.3} m")]
@@ -85,8 +85,12 @@ pub enum Rejection {
     #[error("too little material: volume {volume:.2e} m^3 < {limit:.2e} m^3")]
     TooLittle { volume: f64, limit: f64 },
     #[error("convex decomposition failed: {0}")]
-    Decomposition(String),
+    Decomposition(#[from] crate::assets::convex::ConvexError),
+    /// `pieces: groups` for a mesh without groups.
+    #[error("the mesh has no groups to take pieces from")]
+    NoGroups,
 }
+
 /// What an import wrote, and what it left out.
 #[derive(Debug, Clone)]
 pub struct ImportSummary {

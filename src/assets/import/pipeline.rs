@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use tracing::{info, warn};
 
 use super::sources::Candidate;
-use super::{ImportError, Rejection};
+use super::{ImportError, ImportRejection};
 use crate::assets::convex::{self, Decomposition, VhacdOptions};
 use crate::assets::meshio::{self, SourceMesh};
 use crate::assets::meshops;
@@ -68,13 +68,17 @@ pub struct ProcessedObject {
 
 /// Cleans, measures, filters, decimates and decomposes one mesh and moves it into its
 /// centre-of-mass frame.
-pub fn process(source: SourceMesh, pieces: PieceSource, params: &ProcessParams) -> Result<ProcessedObject, Rejection> {
+pub fn process(
+    source: SourceMesh,
+    pieces: PieceSource,
+    params: &ProcessParams,
+) -> Result<ProcessedObject, ImportRejection> {
     if let Some(defect) = source.mesh.defect() {
-        return Err(Rejection::Defect(defect));
+        return Err(ImportRejection::Defect(defect));
     }
     let mut mesh = meshops::weld(&source.mesh);
     if mesh.triangles.len() < 4 {
-        return Err(Rejection::Defect(format!("only {} non-degenerate triangles", mesh.triangles.len())));
+        return Err(ImportRejection::Defect(format!("only {} non-degenerate triangles", mesh.triangles.len())));
     }
     let widths = meshops::principal_widths(&mesh);
     let extent = meshops::extent(&mesh);
@@ -82,18 +86,18 @@ pub fn process(source: SourceMesh, pieces: PieceSource, params: &ProcessParams) 
     // source frame's axes, often the object's own, are tried too.
     let min_width = extent.into_iter().fold(widths[0], f64::min);
     if min_width <= 1e-6 {
-        return Err(Rejection::Defect(format!("flat: principal widths {widths:?} m, extent {extent:?} m")));
+        return Err(ImportRejection::Defect(format!("flat: principal widths {widths:?} m, extent {extent:?} m")));
     }
     let limits = &params.limits;
     let largest = extent.into_iter().fold(0.0, f64::max);
     if min_width > limits.max_min_width {
-        return Err(Rejection::TooWide { min_width, limit: limits.max_min_width });
+        return Err(ImportRejection::TooWide { min_width, limit: limits.max_min_width });
     }
     if min_width < limits.min_min_width {
-        return Err(Rejection::TooThin { min_width, limit: limits.min_min_width });
+        return Err(ImportRejection::TooThin { min_width, limit: limits.min_min_width });
     }
     if largest < limits.min_extent {
-        return Err(Rejection::TooSmall { extent: largest, limit: limits.min_extent });
+        return Err(ImportRejection::TooSmall { extent: largest, limit: limits.min_extent });
     }
     let watertight = meshops::is_closed(&mesh);
     if watertight {
@@ -102,18 +106,17 @@ pub fn process(source: SourceMesh, pieces: PieceSource, params: &ProcessParams) 
     let mut surface = meshops::decimate(&mesh, params.target_triangles);
     let mut decomposition = match (pieces, &source.groups) {
         // Groups index the source triangles, so hull those (welding does not move points).
-        (PieceSource::Groups, Some(groups)) => convex::from_groups(&source.mesh, groups),
-        (PieceSource::Groups, None) => Err("the mesh has no groups to take pieces from".into()),
-        (PieceSource::Vhacd, _) => convex::vhacd(&surface, &params.vhacd),
-    }
-    .map_err(Rejection::Decomposition)?;
+        (PieceSource::Groups, Some(groups)) => convex::from_groups(&source.mesh, groups)?,
+        (PieceSource::Groups, None) => return Err(ImportRejection::NoGroups),
+        (PieceSource::Vhacd, _) => convex::vhacd(&surface, &params.vhacd)?,
+    };
     let (volume, centre) = if watertight && mesh.signed_volume() > 0.0 {
         (mesh.signed_volume(), mesh.solid_centroid())
     } else {
         (decomposition.volume(), decomposition.centroid())
     };
     if volume < limits.min_volume {
-        return Err(Rejection::TooLittle { volume, limit: limits.min_volume });
+        return Err(ImportRejection::TooLittle { volume, limit: limits.min_volume });
     }
     let shift = -centre.coords.cast::<f32>();
     surface.translate(shift);

@@ -10,9 +10,10 @@ use binpick::granet::tensor::cpu_device;
 use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor};
 
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml
-/// --predictor granet --limit 3` measured with the shipped weights (8.51), less a fifth for
-/// float differences between machines and thread counts.
-const AP_FLOOR: f64 = 6.8;
+/// --predictor granet --limit 3` measured with the shipped weights (6.40 since `eval` crops
+/// every capture with the capture's seed; 8.51 on the crop of the predictor's seed before),
+/// less a fifth for float differences between machines and thread counts.
+const AP_FLOOR: f64 = 5.1;
 
 #[test]
 fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {

@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use binpick::config::{CellConfig, load_cell};
 use binpick::robot::collision::Obstacle;
-use binpick::robot::plan::{LIFT_HEIGHT, PRE_GRASP_BACKOFF, PickPlanner, Rejection, WaypointKind};
+use binpick::robot::plan::{LIFT_HEIGHT, PRE_GRASP_BACKOFF, PickPlanner, PlanRejection, WaypointKind};
 
 fn cell() -> CellConfig {
     load_cell(None).expect("embedded cell config")
@@ -99,7 +99,7 @@ fn unreachable_grasp_has_no_ik() {
     let cell = cell();
     let planner = PickPlanner::new(&cell).unwrap();
     let rejection = planner.plan(&top_down(2.0, 0.0, 0.3), &home(&cell)).unwrap_err();
-    assert!(matches!(rejection, Rejection::NoIk { waypoint: WaypointKind::PreGrasp }), "{rejection}");
+    assert!(matches!(rejection, PlanRejection::NoIk { waypoint: WaypointKind::PreGrasp }), "{rejection}");
     assert_eq!(rejection.to_string(), "no joint solution within the limits reaches the pre-grasp pose");
 }
 
@@ -109,7 +109,7 @@ fn grasp_with_fingers_in_a_wall_is_rejected_naming_the_wall() {
     let planner = PickPlanner::new(&cell).unwrap();
     let rejection = planner.plan(&wall_grasp(&cell), &home(&cell)).unwrap_err();
     match &rejection {
-        Rejection::Collision { link, obstacle, .. } => {
+        PlanRejection::Collision { link, obstacle, .. } => {
             assert_eq!(*obstacle, Obstacle::BinWall("+x"), "{rejection}");
             assert!(link.starts_with("gripper"), "{rejection}");
         }
@@ -127,8 +127,8 @@ fn plan_first_skips_rejected_grasps_and_keeps_their_reasons() {
     assert_eq!(picked.index, 2);
     let reasons: Vec<usize> = picked.rejected.iter().map(|(i, _)| *i).collect();
     assert_eq!(reasons, [0, 1]);
-    assert!(matches!(picked.rejected[0].1, Rejection::NoIk { .. }));
-    assert!(matches!(picked.rejected[1].1, Rejection::Collision { .. }));
+    assert!(matches!(picked.rejected[0].1, PlanRejection::NoIk { .. }));
+    assert!(matches!(picked.rejected[1].1, PlanRejection::Collision { .. }));
     let none = planner.plan_first(&grasps[..2], &home(&cell)).unwrap_err();
     assert_eq!(none.len(), 2);
 }
@@ -152,7 +152,7 @@ fn a_held_object_is_checked_from_the_grasp_to_the_release() {
     // floor as soon as it is held: rejected, blaming the held object.
     let pole = planner.collision().hold(&held_box([0.02, 0.02, 0.15], 0.15)).unwrap();
     match planner.plan_holding(&grasp, &home(&cell), Some(&pole)) {
-        Err(Rejection::Collision { link, .. }) => assert_eq!(link, "held object"),
+        Err(PlanRejection::Collision { link, .. }) => assert_eq!(link, "held object"),
         other => panic!("expected the held pole to collide, got {other:?}"),
     }
     // Without it the same grasp plans: the pole is what was checked.
