@@ -153,8 +153,12 @@ impl PlyData {
 
 fn read_ply(path: &Path) -> Result<PlyData, PlyError> {
     let bytes = std::fs::read(path).map_err(|error| PlyError::Io { path: path.into(), error })?;
+    parse_ply(&bytes, path)
+}
+
+fn parse_ply(bytes: &[u8], path: &Path) -> Result<PlyData, PlyError> {
     let err = |message: String| PlyError::Format { path: path.into(), message };
-    let header_end = find_header_end(&bytes).ok_or_else(|| err("no `end_header` line: not a PLY file".into()))?;
+    let header_end = find_header_end(bytes).ok_or_else(|| err("no `end_header` line: not a PLY file".into()))?;
     let header = std::str::from_utf8(&bytes[..header_end]).map_err(|_| err("header is not ASCII text".into()))?;
     let (encoding, headers) = parse_header(header).map_err(err)?;
     let body = &bytes[header_end..];
@@ -262,7 +266,9 @@ fn read_binary(
                 }
             })
             .collect();
-        for row in 0..header.count {
+        // Rows without properties hold no bytes: a huge count of them would spin for nothing.
+        let rows = if header.properties.is_empty() { 0 } else { header.count };
+        for row in 0..rows {
             for ((name, _), column) in header.properties.iter().zip(&mut columns) {
                 let what = || format!("{} {row} property {name}", header.name);
                 let mut take = |size: usize| -> Result<&[u8], String> {
@@ -340,7 +346,15 @@ fn read_ascii(body: &[u8], headers: &[ElementHeader]) -> Result<HashMap<String, 
 /// organised cloud) or not finite are dropped; coordinates are scaled from `unit` to metres.
 /// Normals (`nx ny nz`) and labels (`label`) are kept where present.
 pub fn read_cloud(path: &Path, unit: Unit) -> Result<PointCloud, PlyError> {
-    let ply = read_ply(path)?;
+    cloud_of(read_ply(path)?, unit)
+}
+
+/// [`read_cloud`] of a file's bytes already in memory; `origin` names them in errors.
+pub fn parse_cloud(bytes: &[u8], unit: Unit, origin: &Path) -> Result<PointCloud, PlyError> {
+    cloud_of(parse_ply(bytes, origin)?, unit)
+}
+
+fn cloud_of(ply: PlyData, unit: Unit) -> Result<PointCloud, PlyError> {
     let points = ply.xyz(unit.to_metres())?;
     let normals = match ["nx", "ny", "nz"].map(|c| ply.vertex_column(c)) {
         [Some(x), Some(y), Some(z)] => {
@@ -359,7 +373,15 @@ pub fn read_cloud(path: &Path, unit: Unit) -> Result<PointCloud, PlyError> {
 /// Reads a triangle mesh (polygons are fanned into triangles) and the optional per-vertex
 /// `piece` property that marks which convex piece a vertex belongs to.
 pub fn read_mesh(path: &Path) -> Result<(TriMesh, Option<Vec<u16>>), PlyError> {
-    let ply = read_ply(path)?;
+    mesh_of(read_ply(path)?)
+}
+
+/// [`read_mesh`] of a file's bytes already in memory; `origin` names them in errors.
+pub fn parse_mesh(bytes: &[u8], origin: &Path) -> Result<(TriMesh, Option<Vec<u16>>), PlyError> {
+    mesh_of(parse_ply(bytes, origin)?)
+}
+
+fn mesh_of(ply: PlyData) -> Result<(TriMesh, Option<Vec<u16>>), PlyError> {
     let vertices = ply.xyz(1.0)?;
     let faces = ply
         .elements

@@ -125,15 +125,20 @@ pub fn write_json(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
 /// Reads a JSON array of grasps: each either a [`Grasp`] as [`write_json`] writes it, or a
 /// graspnetAPI row of 17 numbers.
 pub fn read_json(path: &Path) -> Result<Vec<Grasp>, GraspError> {
+    let text = std::fs::read_to_string(path).map_err(|error| GraspError::Io { path: path.into(), error })?;
+    parse_json(&text, path)
+}
+
+/// [`read_json`] of text already in memory; `origin` names it in errors.
+pub fn parse_json(text: &str, origin: &Path) -> Result<Vec<Grasp>, GraspError> {
     #[derive(Deserialize)]
     #[serde(untagged)]
     enum Entry {
         Row([f64; GRASPNET_FLOATS]),
         Grasp(Grasp),
     }
-    let text = std::fs::read_to_string(path).map_err(|error| GraspError::Io { path: path.into(), error })?;
-    let bad = |message: String| GraspError::Format { path: path.into(), message };
-    let entries: Vec<Entry> = serde_json::from_str(&text).map_err(|e| {
+    let bad = |message: String| GraspError::Format { path: origin.into(), message };
+    let entries: Vec<Entry> = serde_json::from_str(text).map_err(|e| {
         bad(format!("expected a JSON array of grasps or of {GRASPNET_FLOATS}-number graspnetAPI rows: {e}"))
     })?;
     entries
@@ -170,7 +175,12 @@ pub fn write_npy(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
 /// Reads an `(N, 17)` float64 or float32 little-endian `.npy` of graspnetAPI rows.
 pub fn read_npy(path: &Path) -> Result<Vec<Grasp>, GraspError> {
     let bytes = std::fs::read(path).map_err(|error| GraspError::Io { path: path.into(), error })?;
-    let bad = |message: String| GraspError::Format { path: path.into(), message };
+    parse_npy(&bytes, path)
+}
+
+/// [`read_npy`] of bytes already in memory; `origin` names them in errors.
+pub fn parse_npy(bytes: &[u8], origin: &Path) -> Result<Vec<Grasp>, GraspError> {
+    let bad = |message: String| GraspError::Format { path: origin.into(), message };
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err(bad("not a .npy file".into()));
     }

@@ -15,5 +15,7 @@ pub mod predictor;
 pub mod views;
 pub mod workspace;
 
-pub use graspnet::{GRASPNET_FLOATS, Grasp, GraspError, read_json, read_npy, write_json, write_npy};
+pub use graspnet::{
+    GRASPNET_FLOATS, Grasp, GraspError, parse_json, parse_npy, read_json, read_npy, write_json, write_npy,
+};
 pub use nms::{NMS_ROTATION_DEG, NMS_TRANSLATION, nms};

@@ -4,10 +4,15 @@
 
 mod support;
 
+/// Lets the fuzz tests see the largest allocation a reader makes (`support::fuzz`).
+#[global_allocator]
+static ALLOCATOR: support::fuzz::TrackingAllocator = support::fuzz::TrackingAllocator;
+
 mod assets;
 mod calib;
 mod calib_cli;
 mod cli;
+mod fuzz;
 mod granet;
 mod grasp;
 mod hw;

@@ -1,5 +1,6 @@
 //! Helpers shared by the integration tests.
 
+pub mod fuzz;
 mod recorder;
 mod runtime;
 
