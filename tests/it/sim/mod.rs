@@ -2,4 +2,5 @@
 
 mod arm;
 mod scanner;
+mod soak;
 mod trials;
