@@ -1,6 +1,6 @@
 # binpick's real cell: a UR5 (CB3) with a Robotiq 2F-85 on its URCap socket and a PhoXi-like
-# scanner that saves PLY files. `binpick cell --config config/ur5_cell.yaml --dry-run` checks it
-# without moving anything. Every field is required unless marked; base frame as in the cell file.
+# scanner that saves PLY files. `binpick cell --host HOST --dry-run` checks it without moving
+# anything. Every field is required unless marked; base frame as in the cell file.
 
 # The cell's geometry, robot (URDF, TCP, home, joint limits), gripper drive and geometry, the
 # grasping and the trial protocol (`trials:`, e.g. max_attempts, avoid_repeated_failures): a cell
@@ -9,7 +9,8 @@
 cell: sim.yaml
 
 controller:
-  host: 192.168.56.101      # the controller's address (URSim's default); `binpick cell --host` overrides it
+  host: null                # optional: the controller's host name or IP address. None is shipped, so
+                            # `binpick cell` needs `--host HOST` or your copy of this file to name one
   rtde_port: 30004
   secondary_port: 30002     # the control program is uploaded here
   dashboard_port: 29999
@@ -41,4 +42,4 @@ scanner:                    # hw::scanner::ScannerAdapterConfig
   # or `{ kind: watch, folder: /srv/scans }` for a folder the scanner software saves into.
   source: { kind: command, run: "phoxi-capture --output {out}", timeout_s: 10 }
   unit: millimetres         # PhoXi's; or metres
-  scanner_to_base: { xyz: [0.5, 0.0, 1.0], rpy_deg: [180, 0, 0] }   # the hand-eye calibration
+  scanner_to_base: { xyz: [0.5, 0.0, 1.0], rpy_deg: [180, 0, 0] }   # measured by `binpick cell calibrate`

@@ -139,15 +139,7 @@ fn scanner(args: &ScannerArgs) -> Result<String, Error> {
 
     let mut text = String::new();
     let _ = writeln!(text, "scanner calibration in simulation, {} poses", plan.poses.len());
-    let missed: Vec<_> = calibration
-        .records
-        .iter()
-        .enumerate()
-        .filter_map(|(i, r)| match &r.sphere {
-            crate::calib::run::SphereOutcome::Missed(why) => Some(format!("  pose {i}: no sphere: {why}")),
-            crate::calib::run::SphereOutcome::Found(_) => None,
-        })
-        .collect();
+    let missed = calibration.misses();
     if !missed.is_empty() {
         let _ = writeln!(text, "{} poses without a sphere (skipped):\n{}", missed.len(), missed.join("\n"));
     }
@@ -168,17 +160,17 @@ fn scanner(args: &ScannerArgs) -> Result<String, Error> {
         dr.to_degrees(),
         offset_error * 1e3
     );
-    let snippet = match calibration.config_snippet() {
-        Ok(snippet) => snippet,
+    let file = match calibration.result_file("binpick calibrate scanner") {
+        Ok(file) => file,
         Err(e) => {
             // The result is shown, nothing is written.
             print!("{text}");
             return Err(e.into());
         }
     };
-    let _ = write!(text, "for config/ur5_cell.yaml, scanner section:\n  {snippet}");
+    let _ = write!(text, "for config/ur5_cell.yaml, scanner section:\n  {}", calibration.config_snippet()?);
     if let Some(dir) = &args.out {
-        let path = write_file(dir, "calibration.yaml", &scanner_file(&calibration, &snippet))?;
+        let path = write_file(dir, "calibration.yaml", &file)?;
         let _ = writeln!(text, "wrote {}", path.display());
     }
     Ok(text)
@@ -212,25 +204,6 @@ fn run_sim(
     });
     bar.finish_and_clear();
     Ok(outcome?)
-}
-
-/// calibration.yaml: the snippet, the residuals and the verdict.
-fn scanner_file(calibration: &ScannerCalibration, snippet: &str) -> String {
-    let r = &calibration.result;
-    let s = r.sphere_in_tcp;
-    let list = |v: &[String]| v.join(", ");
-    format!(
-        "# binpick calibrate scanner: paste scanner_to_base into the scanner section of the cell config\n\
-         {snippet}sphere_in_tcp: [{:.6}, {:.6}, {:.6}]   # m\n\
-         residuals_mm: [{}]\nused: [{}]\nrms_mm: {:.4}\ncondition: {:.2}\n",
-        s.x,
-        s.y,
-        s.z,
-        list(&r.residuals_mm.iter().map(|e| format!("{e:.4}")).collect::<Vec<_>>()),
-        list(&r.used.iter().map(|u| u.to_string()).collect::<Vec<_>>()),
-        r.verdict.rms_mm,
-        r.verdict.condition
-    )
 }
 
 fn bin(args: &BinArgs) -> Result<String, Error> {

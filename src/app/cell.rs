@@ -1,4 +1,5 @@
-//! `binpick cell`: the real UR5 cell (`hw::ur_cell`) with the pictures `render` draws.
+//! `binpick cell`: the real UR5 cell (`hw::ur_cell`) with the pictures `render` draws, and
+//! `binpick cell calibrate` (`hw::cell_calibrate`).
 
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
@@ -6,15 +7,20 @@ use std::path::PathBuf;
 use super::args::PredictorArg;
 use super::predictors::Predictors;
 
-use crate::hw::ur_cell::{CellOptions, RealCellError};
+use crate::hw::cell_calibrate::CalibrateOptions;
+use crate::hw::real_cell::RealCellError;
+use crate::hw::ur_cell::CellOptions;
 use crate::render::CellPictures;
 
 #[derive(Debug, Clone, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct CellArgs {
+    #[command(subcommand)]
+    pub action: Option<CellAction>,
     /// Real-cell config (default: config/ur5_cell.yaml).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Controller host, instead of the config's `controller.host`.
+    /// Controller host name or IP address (needed unless your config sets `controller.host`).
     #[arg(long)]
     pub host: Option<String>,
     /// Capture, predict, filter and plan one attempt; write dry-run.png and dry-run.json into
@@ -46,6 +52,48 @@ pub struct CellArgs {
     pub seed: Option<u64>,
 }
 
+/// What `binpick cell` does other than a scene run.
+#[derive(Debug, Clone, clap::Subcommand)]
+pub enum CellAction {
+    /// Calibrate the scanner on the real cell: the arm holds a matte sphere at planned poses, the
+    /// scanner captures it, the solve gives `scanner_to_base`; --bin also fits the empty bin.
+    Calibrate(CalibrateArgs),
+}
+
+/// Options of `binpick cell calibrate`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CalibrateArgs {
+    /// Real-cell config (default: config/ur5_cell.yaml).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Controller host name or IP address (needed unless your config sets `controller.host`).
+    #[arg(long)]
+    pub host: Option<String>,
+    /// Calibration parameters (default: the built-in values of config/calibration.yaml).
+    #[arg(long)]
+    pub calibration: Option<PathBuf>,
+    /// Robot poses to visit (YAML `joints_deg:` or `tcp:`, or CSV of joint angles in degrees)
+    /// instead of generated ones.
+    #[arg(long)]
+    pub poses: Option<PathBuf>,
+    /// Also fit the bin's pose in one capture at the end (the bin must be empty).
+    #[arg(long)]
+    pub bin: bool,
+    /// Plan and check every pose against the safety limits, capture once, write
+    /// calibration-plan.json into --out; move nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Start without asking.
+    #[arg(long)]
+    pub yes: bool,
+    /// Where calibration.yaml (and bin.yaml) are written, only when the verdict passes.
+    #[arg(long, default_value = "runs/cell-calibration")]
+    pub out: PathBuf,
+    /// On a pass, also replace the scanner_to_base line of the real-cell config.
+    #[arg(long, conflicts_with = "dry_run")]
+    pub update_config: bool,
+}
+
 impl From<CellArgs> for CellOptions {
     fn from(a: CellArgs) -> Self {
         Self {
@@ -64,8 +112,42 @@ impl From<CellArgs> for CellOptions {
     }
 }
 
+impl From<CalibrateArgs> for CalibrateOptions {
+    fn from(a: CalibrateArgs) -> Self {
+        Self {
+            config: a.config,
+            host: a.host,
+            calibration: a.calibration,
+            poses: a.poses,
+            bin: a.bin,
+            dry_run: a.dry_run,
+            yes: a.yes,
+            out: a.out,
+            update_config: a.update_config,
+        }
+    }
+}
+
+/// Runs the command line's `binpick cell [calibrate]` on stdin and stdout.
+pub fn command(mut args: CellArgs, input: &mut dyn BufRead, output: &mut dyn Write) -> Result<String, RealCellError> {
+    match args.action.take() {
+        Some(CellAction::Calibrate(calibrate_args)) => calibrate(&calibrate_args.into(), input, output),
+        None => run(&args.into(), input, output),
+    }
+}
+
 /// Runs `binpick cell`: questions go to `output`, answers come from `input`; returns the
 /// summary to print.
 pub fn run(options: &CellOptions, input: &mut dyn BufRead, output: &mut dyn Write) -> Result<String, RealCellError> {
     crate::hw::ur_cell::run(options, input, output, &CellPictures, &Predictors)
+}
+
+/// Runs `binpick cell calibrate`: questions and progress go to `output`, answers come from
+/// `input`; returns what to print.
+pub fn calibrate(
+    options: &CalibrateOptions,
+    input: &mut dyn BufRead,
+    output: &mut dyn Write,
+) -> Result<String, RealCellError> {
+    crate::hw::cell_calibrate::run(options, input, output)
 }

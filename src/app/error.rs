@@ -54,7 +54,7 @@ pub enum Error {
     #[error(transparent)]
     Trials(#[from] crate::sim::campaign::CampaignError),
     #[error(transparent)]
-    Cell(#[from] crate::hw::ur_cell::RealCellError),
+    Cell(#[from] crate::hw::real_cell::RealCellError),
     #[error(transparent)]
     Import(#[from] crate::assets::import::ImportError),
     #[error(transparent)]

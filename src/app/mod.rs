@@ -90,8 +90,9 @@ enum Command {
     /// Pick trials in simulation (the main job): attempts per scene until the bin is empty or
     /// the protocol ends it; SR and CR per scene; `trials merge` combines shards.
     Trials(trials::TrialsArgs),
-    /// Run the real UR5 cell (config/ur5_cell.yaml): one scene of the trial protocol, logged as
-    /// `trials` logs; --dry-run plans one attempt and moves nothing.
+    /// Run the real UR5 cell (config/ur5_cell.yaml, with --host): one scene of the trial protocol,
+    /// logged as `trials` logs; --dry-run plans one attempt and moves nothing; `cell calibrate`
+    /// calibrates the scanner (and the bin) on it.
     Cell(cell::CellArgs),
     /// Calibrate the cell in simulation: `calibrate scanner` (scanner_to_base from a held
     /// sphere) and `calibrate bin` (the bin's pose from a scan of it empty).
@@ -204,7 +205,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Command::Trials(options) => print!("{}", trials::run(&options.into())?),
         Command::Cell(options) => {
             let (stdin, mut stdout) = (std::io::stdin(), std::io::stdout());
-            print!("{}", cell::run(&options.into(), &mut stdin.lock(), &mut stdout)?);
+            print!("{}", cell::command(options, &mut stdin.lock(), &mut stdout)?);
         }
         Command::Predict(options) => println!("{}", predict::run(&options)?),
         Command::Calibrate(command) => print!("{}", calibrate::run(&command)?),

@@ -23,6 +23,10 @@ pub const FLOOR_THRESHOLD: f64 = 0.002;
 pub const RIM_BAND: f64 = 0.003;
 /// Largest floor tilt accepted, degrees.
 pub const MAX_FLOOR_TILT_DEG: f64 = 10.0;
+/// Largest difference (m) between the fitted and the configured inner length or width: more
+/// means the rectangle fit did not find this bin (a tilted cloud from a scanner pose that is
+/// off smears the wall tops into a smaller, turned rectangle).
+pub const MAX_SIZE_ERROR: f64 = 0.005;
 /// Fewest floor or rim points accepted.
 pub const MIN_POINTS: usize = 500;
 /// RANSAC samples of the floor plane.
@@ -170,6 +174,18 @@ pub fn fit_bin(cloud: &PointCloud, bin: &BinConfig) -> Result<BinFit, CalibError
         return Err(CalibError::Bin(format!("{} rim points, fewer than {MIN_POINTS}", rim.len())));
     }
     let (centre, yaw, size) = fit_rectangle(&rim, configured.yaw_deg.to_radians(), [l, w], t)?;
+    if (0..2).any(|i| (size[i] - [l, w][i]).abs() > MAX_SIZE_ERROR) {
+        return Err(CalibError::Bin(format!(
+            "the fitted cavity is {:.1} x {:.1} mm, the config's {:.1} x {:.1} mm (more than {:.0} mm apart; the floor \
+             tilts {floor_tilt_deg:.2} deg): the scanner pose is off (calibrate the scanner first), the bin is not \
+             empty, or it is another bin",
+            size[0] * 1e3,
+            size[1] * 1e3,
+            l * 1e3,
+            w * 1e3,
+            MAX_SIZE_ERROR * 1e3
+        )));
+    }
     let floor_z = floor_height(centre.x, centre.y);
     let measured = BinEstimate {
         xy: [centre.x, centre.y],
@@ -376,6 +392,15 @@ mod tests {
         assert!((dyaw - 3.0).abs() < 0.1 && dz.abs() < 1e-4, "{dyaw} {dz}");
         assert!(ds.iter().all(|v| v.abs() < 2e-3), "{ds:?}");
         assert!(fit.bin_pose_yaml().contains("rpy_deg: [0, 0, 3.0"), "{}", fit.bin_pose_yaml());
+    }
+
+    #[test]
+    fn a_bin_of_another_size_is_refused() {
+        let cell = load_cell(None).unwrap();
+        let mut bigger = cell.bin.clone();
+        bigger.inner_size[1] += 0.02;
+        let err = fit_bin(&synthetic(&bigger), &cell.bin).unwrap_err().to_string();
+        assert!(err.contains("the fitted cavity is 400.0 x 320.0 mm, the config's 400.0 x 300.0 mm"), "{err}");
     }
 
     #[test]

@@ -1,5 +1,5 @@
-//! The scanner calibration over the cell's ports: for each planned pose, move, read the joints,
-//! capture, find the sphere, collect; then back to the start and solve. A pose whose capture
+//! The scanner calibration over the cell's ports: for each planned pose, move, capture, read the
+//! joints, find the sphere, collect; then back to the start and solve. A pose whose capture
 //! shows no sphere is reported and skipped; an empty or broken capture, an arm or scanner
 //! fault ends the run with its error. Nothing is written: a passing result gives the YAML
 //! snippet ([`ScannerCalibration::config_snippet`]), a failing one refuses to.
@@ -31,7 +31,7 @@ pub enum Progress<'a> {
 /// One visited pose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoseRecord {
-    /// Joints read from the arm after the move, rad.
+    /// Joints read from the arm after the move and its capture, rad.
     pub q: [f64; 6],
     /// TCP pose by forward kinematics of `q`.
     pub tcp: Isometry3<f64>,
@@ -62,6 +62,38 @@ impl ScannerCalibration {
     pub fn config_snippet(&self) -> Result<String, CalibError> {
         self.result.scanner_to_base_yaml()
     }
+
+    /// `calibration.yaml`: the `scanner_to_base` line, the sphere offset, the residuals, which
+    /// poses were used, RMS and condition, headed by the `command` that made it; only when
+    /// the verdict passes.
+    pub fn result_file(&self, command: &str) -> Result<String, CalibError> {
+        let snippet = self.config_snippet()?;
+        let r = &self.result;
+        let s = r.sphere_in_tcp;
+        let residuals: Vec<String> = r.residuals_mm.iter().map(|e| format!("{e:.4}")).collect();
+        let used: Vec<String> = r.used.iter().map(bool::to_string).collect();
+        Ok(format!(
+            "# {command}: paste scanner_to_base into the scanner section of the real-cell config\n\
+             {snippet}sphere_in_tcp: [{:.6}, {:.6}, {:.6}]   # m\n\
+             residuals_mm: [{}]\nused: [{}]\nrms_mm: {:.4}\ncondition: {:.2}\n",
+            s.x,
+            s.y,
+            s.z,
+            residuals.join(", "),
+            used.join(", "),
+            r.verdict.rms_mm,
+            r.verdict.condition
+        ))
+    }
+
+    /// What each pose's capture showed, for the poses without a sphere: `pose i: no sphere: why`.
+    pub fn misses(&self) -> Vec<String> {
+        let missed = self.records.iter().enumerate().filter_map(|(i, r)| match &r.sphere {
+            SphereOutcome::Missed(why) => Some(format!("  pose {i}: no sphere: {why}")),
+            SphereOutcome::Found(_) => None,
+        });
+        missed.collect()
+    }
 }
 
 /// Runs `plan` on `arm` and `scanner`. `told_scanner_to_base` is the pose the scanner's
@@ -88,9 +120,10 @@ pub fn calibrate_scanner(
     for (index, trajectory) in plan.moves.iter().enumerate() {
         progress(Progress::Moving { index, total });
         arm.execute(trajectory, [0.0, trajectory.duration()]).map_err(|error| CalibError::Arm { index, error })?;
+        let capture = scanner.capture().map_err(|error| CalibError::Scanner { index, error })?;
+        // Read after the capture: by then the arm has settled where the capture saw it.
         let q = arm.configuration().map_err(|error| CalibError::Arm { index, error })?;
         let tcp = model.tcp(&q);
-        let capture = scanner.capture().map_err(|error| CalibError::Scanner { index, error })?;
         progress(Progress::Captured { index, points: capture.cloud.len() });
         let mut cloud = capture.cloud;
         for p in &mut cloud.points {

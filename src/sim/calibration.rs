@@ -144,6 +144,15 @@ impl Arm for SimCalibrationArm {
     }
 }
 
+impl SimCalibrationScanner {
+    /// A capture with the arm at `q`: for a stand-in scanner beside an arm this simulation does
+    /// not drive (an emulated controller's), whose joints say where the sphere is.
+    pub fn capture_at(&mut self, q: [f64; 6]) -> Result<Capture, ScannerError> {
+        self.sim.state.borrow_mut().q = q;
+        self.capture()
+    }
+}
+
 impl Scanner for SimCalibrationScanner {
     fn capture(&mut self) -> Result<Capture, ScannerError> {
         let sim = &self.sim;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use binpick::assets::ObjectLibrary;
 use binpick::config::{self, CellConfig};
 use binpick::granet::config::GraNetConfig;
-use binpick::hw::ur_cell::RealCell;
+use binpick::hw::real_cell::RealCell;
 use binpick::robot::gripper_model::GripperGeometry;
 use binpick::scene::SceneSet;
 

@@ -1,6 +1,8 @@
 //! The real cell's adapters against the protocol emulators (and ignored real-hardware tests).
 
+mod cell_calibrate;
 mod dashboard;
+mod emulated_cell;
 mod ply_scanner;
 mod robotiq;
 mod robotiq_gripper;

@@ -8,10 +8,10 @@
 
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use crate::support::{OnRuntimeThread, Recorder};
+use super::emulated_cell::{self, Controller, scanner_command};
+use crate::support::Recorder;
 use binpick::app::cell::run;
 use binpick::assets::ObjectLibrary;
 use binpick::cell::safety::{SafeArm, SafetyConfig, SafetyLimits, WorkspaceBox};
@@ -19,11 +19,11 @@ use binpick::cell::trial_log::read_lines;
 use binpick::cell::trials::{SceneResult, TrialEnd};
 use binpick::cell::{Arm, ArmError};
 use binpick::config::{CellConfig, load_cell, project_file};
-use binpick::hw::dashboard::{DashboardClient, DashboardEmulator};
-use binpick::hw::robotiq::emulator::{RobotiqEmulator, RobotiqEmulatorConfig};
-use binpick::hw::rtde::{ClientConfig, Emulator, EmulatorConfig, RobotMode};
+use binpick::hw::dashboard::DashboardClient;
+use binpick::hw::real_cell::{RealCell, read_joints};
+use binpick::hw::rtde::{ClientConfig, EmulatorConfig, RobotMode};
 use binpick::hw::ur_arm::{ArmLimits, UrArm, UrArmConfig};
-use binpick::hw::ur_cell::{CellOptions, RealCell, read_joints};
+use binpick::hw::ur_cell::CellOptions;
 use binpick::hw::urscript::ProgramParams;
 use binpick::robot::model::RobotModel;
 use binpick::robot::timing::{JointLimits, time_path};
@@ -32,37 +32,6 @@ use binpick::sim::SimScanner;
 
 /// Generous: the test machine is loaded and none of these tests is about timing.
 const PATIENCE: Duration = Duration::from_secs(60);
-
-/// The three emulators on one runtime thread, so the blocking adapters run on the test thread.
-struct Controller(OnRuntimeThread<(Arc<Emulator>, DashboardEmulator, RobotiqEmulator)>);
-
-impl Controller {
-    fn start(config: EmulatorConfig) -> Controller {
-        Controller(OnRuntimeThread::start(async {
-            let emu = Emulator::start(config).await.unwrap();
-            let dashboard = DashboardEmulator::start(emu.controller(), &[]).await.unwrap();
-            // Something 2/3 into the stroke: the gripper closes on it (OBJ 2).
-            let gripper = RobotiqEmulatorConfig { object_at: Some(150), ..RobotiqEmulatorConfig::default() };
-            (Arc::new(emu), dashboard, RobotiqEmulator::start(gripper).await.unwrap())
-        }))
-    }
-
-    fn emu(&self) -> &Emulator {
-        &self.0.get().0
-    }
-
-    fn shared(&self) -> Arc<Emulator> {
-        self.0.get().0.clone()
-    }
-
-    fn dashboard(&self) -> &DashboardEmulator {
-        &self.0.get().1
-    }
-
-    fn robotiq(&self) -> &RobotiqEmulator {
-        &self.0.get().2
-    }
-}
 
 fn cell() -> CellConfig {
     load_cell(None).unwrap()
@@ -92,36 +61,16 @@ fn write_scan(dir: &Path) -> PathBuf {
     path
 }
 
-/// `ur5_cell.yaml` for the emulators: the shipped one with their ports, a scanner command
-/// that copies `scan`, a 0.4 s watchdog and a 25-period link window for a loaded machine.
+/// `ur5_cell.yaml` for the emulators with a scanner command that copies `scan` (metres), the
+/// speed cap and power-on given.
 fn write_config(dir: &Path, c: &Controller, scan: &Path, speed: f64, power_on: bool) -> PathBuf {
-    let shipped = std::fs::read_to_string(project_file("config/ur5_cell.yaml")).unwrap();
-    let port = |addr: std::net::SocketAddr| addr.port().to_string();
-    let cell = project_file("config/sim.yaml");
-    let mut text = String::new();
-    for line in shipped.lines() {
-        let key = line.split(':').next().unwrap_or_default().trim();
-        let value = match key {
-            "cell" => format!("cell: {}", cell.display()),
-            "host" => "  host: 127.0.0.1".into(),
-            "rtde_port" => format!("  rtde_port: {}", port(c.emu().addr())),
-            "secondary_port" => format!("  secondary_port: {}", port(c.emu().secondary_addr())),
-            "dashboard_port" => format!("  dashboard_port: {}", port(c.dashboard().addr())),
-            "gripper_port" => format!("  gripper_port: {}", port(c.robotiq().addr())),
-            "watchdog_s" => "  watchdog_s: 0.4".into(),
-            "lost_after_periods" => "  lost_after_periods: 25".into(),
-            "power_on" => format!("  power_on: {power_on}"),
-            "max_speed_fraction" => format!("  max_speed_fraction: {speed}"),
-            "source" => format!("  source: {{ kind: command, run: \"cp {} {{out}}\", timeout_s: 10 }}", scan.display()),
-            "unit" => "  unit: metres".into(),
-            _ => line.to_string(),
-        };
-        text.push_str(&value);
-        text.push('\n');
-    }
-    let path = dir.join("ur5_cell.yaml");
-    std::fs::write(&path, text).unwrap();
-    path
+    let lines = [
+        scanner_command(&format!("cp {} {{out}}", scan.display())),
+        ("unit", "  unit: metres".into()),
+        ("power_on", format!("  power_on: {power_on}")),
+        ("max_speed_fraction", format!("  max_speed_fraction: {speed}")),
+    ];
+    emulated_cell::write_config(dir, c, &lines)
 }
 
 fn options(config: &Path, out: &Path) -> CellOptions {
@@ -369,13 +318,36 @@ fn binpick(args: &[&str]) -> (bool, String, String) {
 fn a_real_cell_refuses_the_predictors_that_read_the_simulators_truth() {
     let out = tempfile::tempdir().unwrap();
     for name in ["ground-truth", "oracle"] {
-        let args = ["cell", "--dry-run", "--predictor", name, "--out", out.path().to_str().unwrap()];
+        let args =
+            ["cell", "--host", "127.0.0.1", "--dry-run", "--predictor", name, "--out", out.path().to_str().unwrap()];
         let (ok, _, err) = binpick(&args);
         assert!(!ok, "binpick cell --dry-run --predictor {name} was accepted");
         assert!(err.contains(name) && err.contains("ground truth") && err.contains("binpick trials"), "{err}");
         assert!(!err.contains("panicked"), "{err}");
     }
     assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 0, "refused before anything was written");
+}
+
+#[test]
+fn the_shipped_config_names_no_controller_and_every_cell_command_stops_before_contacting_one() {
+    let shipped = RealCell::load(&project_file("config/ur5_cell.yaml")).unwrap();
+    assert_eq!(shipped.config.controller.host, None, "the shipped config names no controller");
+    let out = tempfile::tempdir().unwrap();
+    let out_arg = out.path().to_str().unwrap();
+    for args in
+        [vec!["cell", "--dry-run"], vec!["cell"], vec!["cell", "calibrate", "--dry-run"], vec!["cell", "calibrate"]]
+    {
+        let (ok, text, err) = binpick(&[args.as_slice(), &["--out", out_arg]].concat());
+        assert!(!ok, "{args:?} ran: {text}");
+        // Stopped before the scanner (the shipped capture command is not installed here) and
+        // before any connection: the error is the missing address, saying how to give one.
+        assert!(
+            err.contains("names no controller") && err.contains("--host") && err.contains("controller.host"),
+            "{err}"
+        );
+        assert!(text.is_empty() && !err.contains("panicked"), "{args:?}: {text}{err}");
+    }
+    assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 0, "nothing was written");
 }
 
 #[test]

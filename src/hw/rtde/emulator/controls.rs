@@ -108,6 +108,11 @@ impl Emulator {
     pub fn connections(&self) -> u64 {
         self.shared.connections.load(Ordering::SeqCst)
     }
+
+    /// Connections accepted since the start, closed or not.
+    pub fn accepted(&self) -> u64 {
+        self.shared.next_conn.load(Ordering::SeqCst) - 1
+    }
 }
 
 /// The controller modes another emulated interface (the dashboard server) reads and drives.
