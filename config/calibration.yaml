@@ -16,5 +16,5 @@ poses:
   range_margin: 0.1                # m inside the scanner's working range
   min_height: 0.25                 # m above the table top for the sphere centre
   min_spacing: 0.05                # m between sphere centres
-  speed_scale: 0.25                # of the cell's joint limits
+  speed_scale: 0.25                # of the cell's joint limits (binpick cell calibrate: at most safety.max_speed_fraction)
   max_tries: 4000

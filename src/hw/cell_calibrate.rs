@@ -28,6 +28,7 @@ use crate::calib::poses::{self, CalibrationPlan};
 use crate::calib::run::{Progress, ScannerCalibration, calibrate_scanner};
 use crate::cell::Scanner;
 use crate::cell::safety::SafetyLimits;
+use crate::config::CellConfig;
 use crate::geometry::{PointCloud, PoseSpec};
 use crate::hw::ply_scanner::ScannerAdapter;
 use crate::hw::real_cell::{
@@ -127,7 +128,7 @@ pub fn run(
     let mut scanner = ScannerAdapter::new(&config.scanner)?;
 
     if options.dry_run {
-        return dry_run(options, &plan, &calibration, &start, &start_from, &mut scanner, &real, &home);
+        return dry_run(options, &plan, &calibration, &start_from, &mut scanner, cell);
     }
     check_home(&start, &home)?;
     let summary = what_will_run(options, &controller, config, path, &calibration, &plan);
@@ -141,18 +142,15 @@ pub fn run(
         let _ = match p {
             Progress::Found { index, fit } => {
                 let c = fit.centre.coords * 1e3;
+                let (x, y, z, n) = (c.x, c.y, c.z, fit.inliers);
                 writeln!(
                     output,
-                    "pose {}/{total}: sphere at [{:.1}, {:.1}, {:.1}] mm, {} points",
-                    index + 1,
-                    c.x,
-                    c.y,
-                    c.z,
-                    fit.inliers
+                    "pose {index:2} ({} of {total}): sphere at [{x:.1}, {y:.1}, {z:.1}] mm, {n} points",
+                    index + 1
                 )
             }
             Progress::Missed { index, error } => {
-                writeln!(output, "pose {}/{total}: no sphere, skipped: {error}", index + 1)
+                writeln!(output, "pose {index:2} ({} of {total}): no sphere, skipped: {error}", index + 1)
             }
             _ => Ok(()),
         };
@@ -210,7 +208,7 @@ fn fit_bin_calibrated(
     scanner: &mut ScannerAdapter,
     told: &Isometry3<f64>,
     calibration: &ScannerCalibration,
-    cell: &crate::config::CellConfig,
+    cell: &CellConfig,
 ) -> Result<BinFit, RealCellError> {
     let capture = scanner.capture()?;
     let to_calibrated = (calibration.result.scanner_to_base * told.inverse()).cast::<f32>();
@@ -219,21 +217,18 @@ fn fit_bin_calibrated(
 }
 
 /// What the dry run does after planning: one capture, the plan written.
-#[allow(clippy::too_many_arguments)]
 fn dry_run(
     options: &CalibrateOptions,
     plan: &CalibrationPlan,
     calibration: &CalibrationConfig,
-    start: &Joints,
     start_from: &str,
     scanner: &mut ScannerAdapter,
-    real: &RealCell,
-    home: &Joints,
+    cell: &CellConfig,
 ) -> Result<String, RealCellError> {
     let capture = scanner.capture()?;
     // Through the configured scanner pose, which the calibration is to correct: a bin that is
     // not found is reported, not an error.
-    let bin = options.bin.then(|| fit_bin(&capture.cloud, &real.cell.bin));
+    let bin = options.bin.then(|| fit_bin(&capture.cloud, &cell.bin));
     let deg = |q: &Joints| q.map(f64::to_degrees);
     let poses = plan
         .poses
@@ -248,7 +243,7 @@ fn dry_run(
         .collect();
     let record = PlanRecord {
         start_from,
-        start_deg: deg(start),
+        start_deg: deg(&plan.start),
         speed_scale: calibration.poses.speed_scale,
         poses,
         back_s: plan.back.duration(),
@@ -279,7 +274,7 @@ fn dry_run(
         }
         None => {}
     }
-    if check_home(start, home).is_err() {
+    if check_home(&plan.start, &cell.robot.home_deg.map(f64::to_radians)).is_err() {
         text += "the arm is not at home: a real run would refuse to start\n";
     }
     Ok(text + &format!("wrote {}; nothing moved\n", file.display()))

@@ -270,8 +270,9 @@ pub enum RealCellError {
     Scanner(#[from] ScannerError),
     #[error(transparent)]
     Run(#[from] CellRunError),
+    /// Boxed: a calibration error carries joint vectors, and this type travels in every result.
     #[error(transparent)]
-    Calib(#[from] crate::calib::CalibError),
+    Calib(Box<crate::calib::CalibError>),
     #[error("move {index} of the calibration is refused by the safety limits: {error}")]
     MoveRefused { index: usize, error: SafetyError },
     #[error("updating {path}: {reason}; nothing written, paste the line by hand")]
@@ -297,6 +298,12 @@ impl From<SafetyError> for RealCellError {
 impl From<DashboardError> for RealCellError {
     fn from(e: DashboardError) -> Self {
         RealCellError::Dashboard(e)
+    }
+}
+
+impl From<crate::calib::CalibError> for RealCellError {
+    fn from(e: crate::calib::CalibError) -> Self {
+        RealCellError::Calib(Box::new(e))
     }
 }
 

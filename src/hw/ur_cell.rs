@@ -1,7 +1,7 @@
-//! `binpick cell`: the real UR5 cell. Loads `config/ur5_cell.yaml` (the controller's address
-//! and ports, the safety limits, the Robotiq and scanner adapters' configs, and the cell
-//! geometry file it names), builds the real adapters behind the cell's ports, and runs one
-//! scene of the trial protocol with `cell::scene_run`, logging as `binpick trials` does.
+//! `binpick cell`: one scene of the trial protocol on the real UR5 cell, logged as `binpick
+//! trials` logs (`cell::scene_run`). The cell is opened as every real-cell command opens it
+//! (`hw::real_cell`: the config, the controller's address from `--host` or `controller.host`,
+//! the confirmation, power-on, the arm behind the safety wrapper).
 //!
 //! - `--dry-run` connects nothing that moves: it captures with the scanner adapter, reads the
 //!   arm's joints over RTDE when the controller answers (outputs only; no program, no inputs)

@@ -103,7 +103,7 @@ fn calibrate_bin_recovers_a_moved_and_turned_bin() {
     assert!(ok, "{text}{err}");
     let check = &text[text.find("simulation's check").unwrap()..];
     let figures: Vec<f64> = check
-        .split(|c: char| c == ',' || c == ':')
+        .split([',', ':'])
         .filter_map(|part| part.split_whitespace().find_map(|w| w.parse::<f64>().ok()))
         .collect();
     // x, y (mm), yaw (deg), floor (mm).

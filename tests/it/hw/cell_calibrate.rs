@@ -259,7 +259,7 @@ fn a_run_recovers_the_scanner_and_the_bin_through_the_real_adapters_and_updates_
     let text = result.unwrap_or_else(|e| panic!("{e}\n{terminal}"));
     println!("{terminal}{text}");
     assert!(terminal.contains("Type y to start") && terminal.contains("12 poses and back"), "{terminal}");
-    assert!(terminal.contains("pose 12/12: sphere at"), "{terminal}");
+    assert!(terminal.contains("pose 11 (12 of 12): sphere at"), "{terminal}");
     assert!(text.contains("verdict: PASS") && text.contains("updated scanner_to_base in"), "{text}");
     let sent = rig.c.dashboard().received();
     assert!(sent.iter().any(|l| l == "power on") && sent.iter().any(|l| l == "brake release"), "{sent:?}");
