@@ -32,7 +32,7 @@ use crate::config::CellConfig;
 use crate::geometry::{PointCloud, PoseSpec};
 use crate::hw::ply_scanner::ScannerAdapter;
 use crate::hw::real_cell::{
-    Controller, DRY_RUN_RTDE_TIMEOUT, RealCell, RealCellConfig, RealCellError, check_home, confirm, write_result,
+    Controller, DRY_RUN_RTDE_TIMEOUT, RealCell, RealCellConfig, RealCellError, check_home, confirm,
 };
 use crate::robot::model::RobotModel;
 use crate::robot::timing::Joints;
@@ -338,4 +338,12 @@ fn with_scanner_to_base(path: &Path, snippet: &str, calibration: &ScannerCalibra
         return Err(fail("the replaced line does not read back as the calibrated pose".into()));
     }
     Ok(updated)
+}
+
+/// Writes `name` into `dir` (made if missing) whole or not at all.
+fn write_result(dir: &Path, name: &str, body: &str) -> Result<PathBuf, RealCellError> {
+    std::fs::create_dir_all(dir).map_err(|error| RealCellError::Create { path: dir.into(), error })?;
+    let path = dir.join(name);
+    crate::atomic_file::write_bytes(&path, body.as_bytes())?;
+    Ok(path)
 }

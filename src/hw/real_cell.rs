@@ -403,11 +403,3 @@ pub fn confirm(
     input.read_line(&mut line).map_err(RealCellError::Terminal)?;
     Ok(line.trim().eq_ignore_ascii_case("y"))
 }
-
-/// Writes `name` into `dir` (made if missing) whole or not at all.
-pub fn write_result(dir: &Path, name: &str, body: &str) -> Result<PathBuf, RealCellError> {
-    std::fs::create_dir_all(dir).map_err(|error| RealCellError::Create { path: dir.into(), error })?;
-    let path = dir.join(name);
-    crate::atomic_file::write_bytes(&path, body.as_bytes())?;
-    Ok(path)
-}
