@@ -4,7 +4,7 @@
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
 
-use super::args::PredictorArg;
+use super::args::PredictorArgs;
 use super::predictors::Predictors;
 
 use crate::hw::cell_calibrate::CalibrateOptions;
@@ -17,12 +17,8 @@ use crate::render::CellPictures;
 pub struct CellArgs {
     #[command(subcommand)]
     pub action: Option<CellAction>,
-    /// Real-cell config (default: config/ur5_cell.yaml).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Controller host name or IP address (needed unless your config sets `controller.host`).
-    #[arg(long)]
-    pub host: Option<String>,
+    #[command(flatten)]
+    pub controller: ControllerArgs,
     /// Capture, predict, filter and plan one attempt; write dry-run.png and dry-run.json into
     /// --out; move nothing.
     #[arg(long)]
@@ -33,14 +29,8 @@ pub struct CellArgs {
     pub yes: bool,
     #[arg(long, default_value = "runs/cell")]
     pub out: PathBuf,
-    #[arg(long, value_enum, default_value_t)]
-    pub predictor: PredictorArg,
-    /// With `--predictor command`: the command line (see `binpick trials --help`).
-    #[arg(long)]
-    pub command: Option<String>,
-    /// With `--predictor granet`: the model folder (default: models/granet-cpu).
-    #[arg(long)]
-    pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub predictor: PredictorArgs,
     /// The scene's name in the log.
     #[arg(long, default_value = "bin")]
     pub scene: String,
@@ -50,6 +40,17 @@ pub struct CellArgs {
     /// Seed of the workspace samples (default: the cell config's seeds.scenes).
     #[arg(long)]
     pub seed: Option<u64>,
+}
+
+/// `--config` and `--host`: which real cell, shared by `binpick cell` and `cell calibrate`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ControllerArgs {
+    /// Real-cell config (default: config/ur5_cell.yaml).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Controller host name or IP address (needed unless your config sets `controller.host`).
+    #[arg(long)]
+    pub host: Option<String>,
 }
 
 /// What `binpick cell` does other than a scene run.
@@ -63,12 +64,8 @@ pub enum CellAction {
 /// Options of `binpick cell calibrate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct CalibrateArgs {
-    /// Real-cell config (default: config/ur5_cell.yaml).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Controller host name or IP address (needed unless your config sets `controller.host`).
-    #[arg(long)]
-    pub host: Option<String>,
+    #[command(flatten)]
+    pub controller: ControllerArgs,
     /// Calibration parameters (default: the built-in values of config/calibration.yaml).
     #[arg(long)]
     pub calibration: Option<PathBuf>,
@@ -97,14 +94,14 @@ pub struct CalibrateArgs {
 impl From<CellArgs> for CellOptions {
     fn from(a: CellArgs) -> Self {
         Self {
-            config: a.config,
-            host: a.host,
+            config: a.controller.config,
+            host: a.controller.host,
             dry_run: a.dry_run,
             yes: a.yes,
             out: a.out,
-            predictor: a.predictor.into(),
-            command: a.command,
-            model: a.model,
+            predictor: a.predictor.predictor.into(),
+            command: a.predictor.command,
+            model: a.predictor.model,
             scene: a.scene,
             objects: a.objects,
             seed: a.seed,
@@ -115,8 +112,8 @@ impl From<CellArgs> for CellOptions {
 impl From<CalibrateArgs> for CalibrateOptions {
     fn from(a: CalibrateArgs) -> Self {
         Self {
-            config: a.config,
-            host: a.host,
+            config: a.controller.config,
+            host: a.controller.host,
             calibration: a.calibration,
             poses: a.poses,
             bin: a.bin,

@@ -22,9 +22,9 @@ use binpick::granet::tensor::cpu_device;
 use binpick::grasp::annotate::{LabelParams, annotate_object, read_labels, write_labels};
 use binpick::grasp::{Grasp, parse_json, parse_npy, write_json, write_npy};
 use binpick::hw::dashboard::command::{Command, robot_mode_from_name, safety_mode_from_name};
+use binpick::hw::real_cell::RealCellConfig;
 use binpick::hw::robotiq::protocol::{Var, parse_get_reply};
 use binpick::hw::rtde::packet::{ClientPacket, Protocol, ServerPacket};
-use binpick::hw::ur_cell::RealCellConfig;
 use binpick::scene::{SceneSet, SceneState};
 use nalgebra::{Isometry3, Point3, Vector3};
 

@@ -220,6 +220,7 @@ async fn stream_outputs(recipe: OutputRecipe, proto: Protocol, shared: Arc<Share
     // After a stall of the test machine, resume at the rate rather than bursting stale packages.
     tick.set_missed_tick_behavior(MissedTickBehavior::Delay);
     let recipe_id = if proto == Protocol::V2 { recipe.id } else { None };
+    let mut last_cycle = f64::NEG_INFINITY;
     loop {
         tick.tick().await;
         if shared.stalled.load(Ordering::SeqCst) {
@@ -227,6 +228,12 @@ async fn stream_outputs(recipe: OutputRecipe, proto: Protocol, shared: Arc<Share
         }
         let values: Vec<Value> = {
             let c = shared.lock();
+            // A controller sends a package after a control cycle: when the model's task has
+            // not run a cycle since the last package (a loaded test machine), wait for one.
+            if c.time <= last_cycle {
+                continue;
+            }
+            last_cycle = c.time;
             recipe.names.iter().zip(&recipe.types).map(|(n, t)| c.value(n, *t)).collect()
         };
         let Ok(payload) = recipe.encode(&values) else { return };
