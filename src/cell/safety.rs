@@ -243,6 +243,11 @@ impl<'m, A: Arm> SafeArm<'m, A> {
         &self.inner
     }
 
+    /// The arm itself, to configure it (its calls bypass the limits).
+    pub fn inner_mut(&mut self) -> &mut A {
+        &mut self.inner
+    }
+
     pub fn into_inner(self) -> A {
         self.inner
     }

@@ -9,8 +9,8 @@
 //! attempts of a scene run that never finished (a killed process); on a real cell those are
 //! real picks, so they are first copied to `attempts.interrupted.jsonl`.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use serde::Serialize;
 
@@ -19,7 +19,7 @@ use super::doubles::{ArmCall, RecordingArm, RecordingGripper};
 use super::pictures::Pictures;
 use super::ports::{GripperState, ObjectStatus, Scanner};
 use super::safety::{SafetyError, SafetyLimits};
-use super::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
+use super::trial_log::{ATTEMPTS_FILE, LogDisk, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
 use super::trial_report::{draw_attempt, write_tables};
 use super::trials::{RunKey, SceneResult, TrialEnd, TrialPorts, attempt_seed, run_scene};
 use crate::atomic_file::write_bytes;
@@ -60,9 +60,9 @@ pub struct CellOutcome {
     pub summary: String,
 }
 
-/// Copies the attempts of scene runs that never finished to [`INTERRUPTED_FILE`] (appending),
-/// since `TrialLog::open` drops them; returns how many.
-fn keep_interrupted(dir: &Path) -> Result<usize, CellRunError> {
+/// Copies the attempts of scene runs that never finished to [`INTERRUPTED_FILE`] (appending
+/// through `disk`), since `TrialLog::open` drops them; returns how many.
+fn keep_interrupted(dir: &Path, disk: &dyn LogDisk) -> Result<usize, CellRunError> {
     let finished: std::collections::BTreeSet<usize> =
         read_lines::<SceneResult>(&dir.join(SCENES_FILE))?.into_iter().map(|r| r.run.index).collect();
     let unfinished: Vec<String> = read_raw_lines(&dir.join(ATTEMPTS_FILE))?
@@ -71,10 +71,8 @@ fn keep_interrupted(dir: &Path) -> Result<usize, CellRunError> {
         .collect();
     if !unfinished.is_empty() {
         let path = dir.join(INTERRUPTED_FILE);
-        let mut file = std::fs::OpenOptions::new().create(true).append(true).open(&path).map_err(io(&path))?;
-        file.write_all(unfinished.iter().map(|l| format!("{l}\n")).collect::<String>().as_bytes())
-            .and_then(|()| file.sync_data())
-            .map_err(io(&path))?;
+        let text: String = unfinished.iter().map(|l| format!("{l}\n")).collect();
+        disk.append(&path, text.as_bytes()).map_err(io(&path))?;
         tracing::warn!(lines = unfinished.len(), file = %path.display(), "attempts of an unfinished run kept");
     }
     Ok(unfinished.len())
@@ -92,8 +90,10 @@ pub fn next_run_key<'a>(finished: impl IntoIterator<Item = &'a SceneResult>, sce
 }
 
 /// Runs the trial protocol on the cell's ports as scene run `scene` (seed `seed`: the
-/// workspace samples) in `dir`, flushing every attempt as it ends; `record` (the config and
-/// options used) goes into [`RUNS_FILE`] with the run's key first.
+/// workspace samples) in `dir`, flushing every attempt as it ends (lines are appended through
+/// `disk`); `record` (the config and options used) goes into [`RUNS_FILE`] with the run's key
+/// first.
+#[allow(clippy::too_many_arguments)]
 pub fn run_cell_scene(
     setup: &AttemptSetup,
     protocol: &TrialsConfig,
@@ -103,19 +103,13 @@ pub fn run_cell_scene(
     ports: TrialPorts,
     record: &impl Serialize,
     pictures: &dyn Pictures,
+    disk: Arc<dyn LogDisk>,
 ) -> Result<CellOutcome, CellRunError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
-    keep_interrupted(dir)?;
-    let mut log = TrialLog::open(dir)?;
+    keep_interrupted(dir, disk.as_ref())?;
+    let mut log = TrialLog::open_on(dir, disk)?;
     let key = next_run_key(log.finished.values(), scene, seed);
-    let runs = dir.join(RUNS_FILE);
-    let line = serde_json::json!({ "run": &key, "record": record });
-    std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&runs)
-        .and_then(|mut f| f.write_all(format!("{line}\n").as_bytes()))
-        .map_err(io(&runs))?;
+    log.append(RUNS_FILE, &format!("{}\n", serde_json::json!({ "run": &key, "record": record })))?;
     let picture_dir = dir.join("pictures");
     let mut last_end = None;
     let result = run_scene(setup, protocol, &key, ports, &|label| format!("object-{label}"), |record| {
@@ -307,6 +301,7 @@ mod tests {
     use crate::cell::doubles::RecordingScanner;
     use crate::cell::operator::OperatorReferee;
     use crate::cell::ports::{Scanner, ScannerError};
+    use crate::cell::trial_log::FileDisk;
     use crate::config::load_cell;
     use crate::grasp::predictor::RecordingPredictor;
     use crate::robot::plan::PickPlanner;
@@ -332,8 +327,8 @@ mod tests {
                 gripper: &mut gripper,
             };
             let ports = TrialPorts { attempt, referee: &mut referee };
-            run_cell_scene(&setup, &cell.trials, dir.path(), scene, 5, ports, &"record", &super::super::NoPictures)
-                .unwrap()
+            let (pictures, disk) = (&super::super::NoPictures, Arc::new(FileDisk));
+            run_cell_scene(&setup, &cell.trials, dir.path(), scene, 5, ports, &"record", pictures, disk).unwrap()
         };
         let first = run("bin");
         assert_eq!(

@@ -1,12 +1,14 @@
 //! The run directory of a trial campaign: `attempts.jsonl` (one line per attempt, flushed as
 //! it happens) and `scenes.jsonl` (one line per finished scene run). Resuming keeps the
 //! finished scenes, drops the attempts of a scene that was cut short (it runs again, and
-//! gives the same lines), and appends.
+//! gives the same lines), and appends. The appends go through a [`LogDisk`]: the files
+//! themselves ([`FileDisk`]), or in the fault matrix a disk that fills up.
 
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use serde::Serialize;
 
@@ -24,11 +26,28 @@ pub enum TrialLogError {
     Parse { path: PathBuf, line: usize, message: String },
 }
 
+/// Where a run directory's lines are appended.
+pub trait LogDisk {
+    /// Appends `bytes` to the file at `path` (created if missing) and flushes them to the device. A full disk
+    /// may leave a prefix of `bytes` written (a short write) before the error.
+    fn append(&self, path: &Path, bytes: &[u8]) -> std::io::Result<()>;
+}
+
+/// The files themselves.
+pub struct FileDisk;
+
+impl LogDisk for FileDisk {
+    fn append(&self, path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+        let mut file = OpenOptions::new().create(true).append(true).open(path)?;
+        file.write_all(bytes)?;
+        file.sync_data()
+    }
+}
+
 /// An open run directory.
 pub struct TrialLog {
     dir: PathBuf,
-    attempts: File,
-    scenes: File,
+    disk: Arc<dyn LogDisk>,
     /// Scene runs finished before (on resume) or in this process, by campaign index.
     pub finished: BTreeMap<usize, SceneResult>,
 }
@@ -40,6 +59,11 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> TrialLogError + '_ {
 impl TrialLog {
     /// Opens `dir` (creating it), reading what an earlier run there finished.
     pub fn open(dir: &Path) -> Result<Self, TrialLogError> {
+        TrialLog::open_on(dir, Arc::new(FileDisk))
+    }
+
+    /// As [`TrialLog::open`], appending through `disk`.
+    pub fn open_on(dir: &Path, disk: Arc<dyn LogDisk>) -> Result<Self, TrialLogError> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let scenes_path = dir.join(SCENES_FILE);
         let finished: BTreeMap<usize, SceneResult> =
@@ -59,8 +83,7 @@ impl TrialLog {
         }
         rewrite(&attempts_path, &text)?;
         rewrite(&scenes_path, &finished.values().map(json_line).collect::<String>())?;
-        let append = |path: &Path| OpenOptions::new().append(true).open(path).map_err(io(path));
-        Ok(Self { attempts: append(&attempts_path)?, scenes: append(&scenes_path)?, dir: dir.into(), finished })
+        Ok(Self { dir: dir.into(), disk, finished })
     }
 
     pub fn dir(&self) -> &Path {
@@ -69,22 +92,20 @@ impl TrialLog {
 
     /// Appends one attempt and flushes it to disk.
     pub fn attempt(&mut self, record: &impl Serialize) -> Result<(), TrialLogError> {
-        let path = self.dir.join(ATTEMPTS_FILE);
-        self.attempts
-            .write_all(json_line(record).as_bytes())
-            .and_then(|()| self.attempts.sync_data())
-            .map_err(io(&path))
+        self.append(ATTEMPTS_FILE, &json_line(record))
     }
 
     /// Appends a finished scene run.
     pub fn scene(&mut self, result: SceneResult) -> Result<(), TrialLogError> {
-        let path = self.dir.join(SCENES_FILE);
-        self.scenes
-            .write_all(json_line(&result).as_bytes())
-            .and_then(|()| self.scenes.sync_data())
-            .map_err(io(&path))?;
+        self.append(SCENES_FILE, &json_line(&result))?;
         self.finished.insert(result.run.index, result);
         Ok(())
+    }
+
+    /// Appends `text` to the run directory's file `name` through the log's disk.
+    pub fn append(&self, name: &str, text: &str) -> Result<(), TrialLogError> {
+        let path = self.dir.join(name);
+        self.disk.append(&path, text.as_bytes()).map_err(io(&path))
     }
 }
 

@@ -19,7 +19,7 @@ use crate::config::{CellConfig, ConfigError, ConfigFile, Invalid, in_range, proj
 use crate::hw::dashboard::{DashboardClient, DashboardError};
 use crate::hw::ply_scanner::ScannerAdapterConfig;
 use crate::hw::robotiq_gripper::RobotiqGripperConfig;
-use crate::hw::rtde::{ClientConfig, RobotMode, RtdeClient, SafetyMode};
+use crate::hw::rtde::{ClientConfig, RobotMode, RobotState, RtdeClient, SafetyMode};
 use crate::hw::ur_arm::{ArmLimits, UrArm, UrArmConfig, UrArmError};
 use crate::hw::urscript::ProgramParams;
 use crate::robot::model::RobotModel;
@@ -29,6 +29,8 @@ use crate::robot::timing::Joints;
 pub const HOME_TOLERANCE: f64 = 0.02;
 /// How long a dry run waits for the controller's joints before planning from home.
 pub const DRY_RUN_RTDE_TIMEOUT: Duration = Duration::from_secs(2);
+/// How long a run waits for the arm's state before it starts.
+const PREFLIGHT_TIMEOUT: Duration = Duration::from_secs(3);
 /// How long power-on and brake release may take.
 const POWER_TIMEOUT: Duration = Duration::from_secs(60);
 
@@ -199,6 +201,31 @@ impl Controller {
         read_joints(self.rtde().map_err(|e| e.to_string())?, self.config.frequency, timeout)
     }
 
+    /// Before anything is sent: reads the arm's state (RTDE outputs only) and refuses a
+    /// protective or emergency stop (naming it: only the operator clears one, at the pendant),
+    /// then an arm away from `home`. So a run after a fault refuses before it uploads, powers
+    /// on or touches the gripper.
+    pub fn preflight(&self, home: &Joints) -> Result<(), RealCellError> {
+        let fail = |e: String| RealCellError::NotReady(format!("reading the arm's state from {}: {e}", self.host));
+        let outputs = ["actual_q", "safety_mode", "safety_status_bits"];
+        let state = read_state(
+            self.rtde().map_err(|e| fail(e.to_string()))?,
+            self.config.frequency,
+            PREFLIGHT_TIMEOUT,
+            &outputs,
+        )
+        .map_err(fail)?;
+        let q = state.actual_q.ok_or_else(|| fail("no actual_q in the robot state".into()))?;
+        if state.is_emergency_stopped() || state.is_protective_stopped() {
+            let which = if state.is_emergency_stopped() { "an emergency stop" } else { "a protective stop" };
+            return Err(RealCellError::NotReady(format!(
+                "the arm is in {which} (safety mode {}): clear it at the teach pendant (binpick never unlocks a stop)",
+                state.safety_mode.map_or(0, SafetyMode::code)
+            )));
+        }
+        check_home(&q, home)
+    }
+
     /// The controller and power-on lines of what a run will do.
     pub fn describe(&self) -> String {
         let c = &self.config;
@@ -333,13 +360,18 @@ fn runtime() -> Result<tokio::runtime::Runtime, RealCellError> {
 
 /// The arm's joints over RTDE, reading outputs only (nothing that moves).
 pub fn read_joints(addr: SocketAddr, frequency: f64, timeout: Duration) -> Result<Joints, String> {
+    let state = read_state(addr, frequency, timeout, &["actual_q"])?;
+    state.actual_q.ok_or_else(|| "no actual_q in the robot state".to_string())
+}
+
+/// One robot state with `outputs` over RTDE, reading outputs only (nothing that moves).
+pub fn read_state(addr: SocketAddr, frequency: f64, timeout: Duration, outputs: &[&str]) -> Result<RobotState, String> {
     let read = async {
         let config = ClientConfig { connect_timeout: timeout, ..ClientConfig::default() };
         let mut client = RtdeClient::connect(addr, config).await.map_err(|e| e.to_string())?;
-        client.setup_outputs(&["actual_q"], frequency).await.map_err(|e| e.to_string())?;
+        client.setup_outputs(outputs, frequency).await.map_err(|e| e.to_string())?;
         client.start().await.map_err(|e| e.to_string())?;
-        let state = client.next_state().await.map_err(|e| e.to_string())?;
-        state.actual_q.ok_or_else(|| "no actual_q in the robot state".to_string())
+        client.next_state().await.map_err(|e| e.to_string())
     };
     let runtime = runtime().map_err(|e| e.to_string())?;
     runtime.block_on(async { tokio::time::timeout(timeout, read).await.unwrap_or_else(|_| Err("timed out".into())) })

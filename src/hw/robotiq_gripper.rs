@@ -4,10 +4,14 @@
 //! fingers to stop, and reports the object status and the opening in metres.
 //!
 //! The port is synchronous: like `hw::ur_arm::UrArm`, the gripper owns a current-thread tokio runtime driven by a
-//! dedicated thread and blocks on it.
+//! dedicated thread and blocks on it. Between its own requests a [`FaultWatch`] can poll FLT on the same socket, so
+//! that a fault while the arm moves (and nothing asks the gripper) stops the arm (`UrArm::set_interlock`).
 
 use std::net::SocketAddr;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
+
+use tokio::task::AbortHandle;
 
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +19,9 @@ use crate::cell::ports::{Gripper, GripperError, GripperState, ObjectStatus};
 use crate::config::{ConfigFile, Invalid};
 use crate::hw::robotiq::{self, GripperStatus, RobotiqClient, RobotiqError, RobotiqTiming, Var};
 use crate::hw::runtime::RuntimeThread;
+
+/// How often the fault watch polls FLT while the arm moves: a fault stops the arm within about this.
+pub const FAULT_WATCH_PERIOD: Duration = Duration::from_millis(50);
 
 /// How to drive the gripper and how to read its position.
 ///
@@ -129,11 +136,26 @@ fn object_status(s: robotiq::ObjectStatus) -> ObjectStatus {
     }
 }
 
+/// The client, shared by the port's calls and the fault watch (one request at a time).
+type SharedClient = Arc<tokio::sync::Mutex<RobotiqClient>>;
+
 /// A Robotiq 2F-85 behind the `Gripper` port.
 pub struct RobotiqGripper {
     config: RobotiqGripperConfig,
-    client: Option<RobotiqClient>,
+    client: Option<SharedClient>,
     runtime: RuntimeThread,
+    watch: Option<AbortHandle>,
+}
+
+/// What the fault watch found: the first gripper error while polling, kept.
+#[derive(Clone, Default)]
+pub struct FaultWatch(Arc<Mutex<Option<String>>>);
+
+impl FaultWatch {
+    /// The fault (or the lost socket) seen, if any: "gripper fault: fault 0x0E (FLT 14): overcurrent".
+    pub fn tripped(&self) -> Option<String> {
+        self.0.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
 }
 
 impl RobotiqGripper {
@@ -146,7 +168,7 @@ impl RobotiqGripper {
         // Drives the I/O and timers during calls.
         let runtime = RuntimeThread::start("robotiq-gripper")
             .map_err(|e| GripperError::Fault(format!("starting the gripper's runtime: {e}")))?;
-        let mut gripper = RobotiqGripper { config: config.clone(), client: None, runtime };
+        let mut gripper = RobotiqGripper { config: config.clone(), client: None, runtime, watch: None };
         let timing = config.timing();
         let client = gripper.runtime.block_on(async {
             let mut client = RobotiqClient::connect(addr, timing).await?;
@@ -162,17 +184,45 @@ impl RobotiqGripper {
             other => other,
         })?;
         tracing::info!(%addr, "Robotiq gripper active");
-        gripper.client = Some(client);
+        gripper.client = Some(Arc::new(tokio::sync::Mutex::new(client)));
         Ok(gripper)
+    }
+
+    /// Polls FLT every `period` between the port's own requests, until a fault (or any error on the socket)
+    /// is seen; the watch keeps it. One watch at a time: a new one replaces the last.
+    pub fn fault_watch(&mut self, period: Duration) -> Result<FaultWatch, GripperError> {
+        let client = self.client.clone().ok_or_else(|| GripperError::Fault("not connected".into()))?;
+        let found = FaultWatch::default();
+        let timeout = self.config.move_timeout_s;
+        let task = self.runtime.handle().spawn({
+            let found = found.clone();
+            async move {
+                loop {
+                    tokio::time::sleep(period).await;
+                    let polled = client.lock().await.check_fault().await;
+                    if let Err(e) = polled {
+                        *found.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(port_error(e, timeout).to_string());
+                        return;
+                    }
+                }
+            }
+        });
+        if let Some(old) = self.watch.replace(task.abort_handle()) {
+            old.abort();
+        }
+        Ok(found)
     }
 
     /// Moves to `position` and reads where the fingers stopped.
     fn move_to(&mut self, position: u8) -> Result<GripperState, GripperError> {
         let (speed, force, timeout) = (self.config.speed, self.config.force, self.config.move_timeout_s);
-        let handle = self.runtime.handle().clone();
-        let client = self.client.as_mut().ok_or_else(|| GripperError::Fault("not connected".into()))?;
-        let object = handle.block_on(client.move_to(position, speed, force)).map_err(|e| port_error(e, timeout))?;
-        let pos = handle.block_on(read_position(client)).map_err(|e| port_error(e, timeout))?;
+        let client = self.client.clone().ok_or_else(|| GripperError::Fault("not connected".into()))?;
+        let moved = self.runtime.block_on(async {
+            let mut client = client.lock().await;
+            let object = client.move_to(position, speed, force).await?;
+            Ok::<_, RobotiqError>((object, read_position(&mut client).await?))
+        });
+        let (object, pos) = moved.map_err(|e| port_error(e, timeout))?;
         Ok(GripperState { opening: self.config.opening(pos), object: object_status(object) })
     }
 }
@@ -197,10 +247,10 @@ impl Gripper for RobotiqGripper {
 
     fn state(&mut self) -> Result<GripperState, GripperError> {
         let timeout = self.config.move_timeout_s;
-        let handle = self.runtime.handle().clone();
-        let client = self.client.as_mut().ok_or_else(|| GripperError::Fault("not connected".into()))?;
-        let read = handle.block_on(async {
-            let pos = read_position(client).await?;
+        let client = self.client.clone().ok_or_else(|| GripperError::Fault("not connected".into()))?;
+        let read = self.runtime.block_on(async {
+            let mut client = client.lock().await;
+            let pos = read_position(&mut client).await?;
             let obj = client.get(Var::Obj).await?.unwrap_or(robotiq::ObjectStatus::Moving.code());
             let obj = robotiq::ObjectStatus::from_code(obj).ok_or(RobotiqError::UnknownObjectStatus { code: obj })?;
             Ok::<_, RobotiqError>((pos, obj))
@@ -212,7 +262,10 @@ impl Gripper for RobotiqGripper {
 
 impl Drop for RobotiqGripper {
     fn drop(&mut self) {
-        // The socket goes while the runtime still runs; then the runtime thread ends.
+        // The watch and the socket go while the runtime still runs; then the runtime thread ends.
+        if let Some(watch) = self.watch.take() {
+            watch.abort();
+        }
         drop(self.client.take());
     }
 }

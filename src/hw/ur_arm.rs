@@ -161,7 +161,13 @@ pub enum UrArmError {
     MissingField(&'static str),
     #[error("the arm did not reach the span's end within {ms} ms: joint error {error:.4} rad > {tolerance} rad")]
     NotArrived { ms: u128, error: f64, tolerance: f64 },
+    #[error("{0}: the arm stopped")]
+    Interlock(String),
 }
+
+/// Another device's veto on motion, checked every controller cycle of a motion: `Some(reason)`
+/// stops the arm (the gripper's fault watch, `RobotiqGripper::fault_watch`).
+pub type Interlock = Box<dyn Fn() -> Option<String> + Send>;
 
 impl From<UrArmError> for ArmError {
     fn from(e: UrArmError) -> ArmError {
@@ -242,6 +248,13 @@ impl Link {
         self.send(command, target).await
     }
 
+    /// The next state that arrives from now on: a decision to move is never taken on a package
+    /// that was waiting from before (the last one before a silent link, say).
+    async fn fresh_state(&mut self, patience: Duration) -> Result<RobotState, UrArmError> {
+        self.client.skip_pending();
+        self.next_state(patience).await
+    }
+
     async fn next_state(&mut self, patience: Duration) -> Result<RobotState, UrArmError> {
         match tokio::time::timeout(patience, self.client.next_state()).await {
             Ok(state) => state.map_err(lost),
@@ -316,6 +329,7 @@ pub struct UrArm {
     config: UrArmConfig,
     link: Option<Link>,
     runtime: RuntimeThread,
+    interlock: Option<Interlock>,
 }
 
 impl UrArm {
@@ -327,7 +341,7 @@ impl UrArm {
         let script = config.program.render()?;
         // Drives the I/O and timers, and the RTDE receive task, between and during calls.
         let runtime = RuntimeThread::start("ur-arm-rtde").map_err(UrArmError::Runtime)?;
-        let mut arm = UrArm { config, link: None, runtime };
+        let mut arm = UrArm { config, link: None, runtime, interlock: None };
         let link = arm.runtime.handle().clone().block_on(arm.start(&script))?;
         arm.link = Some(link);
         Ok(arm)
@@ -342,6 +356,8 @@ impl UrArm {
         let patience = self.patience();
         let mut link = Link { client, inputs, seq: 0, watchdog: 0 };
         let state = link.next_state(patience).await?;
+        // A stop, or an arm that is not running, refuses before anything is sent or uploaded.
+        check_robot(&state)?;
         let q = joints(&state)?;
         // Idle, with a sequence number the old program (if any) has not seen and the arm's own position as target.
         link.seq = register(&state, REG_ACK).unwrap_or(0);
@@ -370,8 +386,10 @@ impl UrArm {
         Duration::from_secs_f64(2.0 * f64::from(self.config.client.lost_after_periods.max(1)) / self.config.frequency)
     }
 
-    fn link(&mut self) -> Result<&mut Link, UrArmError> {
-        self.link.as_mut().ok_or_else(|| UrArmError::ConnectionLost("not connected".into()))
+    /// Checks `interlock` before and during every motion: once it gives a reason, the motion
+    /// stops with it (`UrArmError::Interlock`) and no other starts.
+    pub fn set_interlock(&mut self, interlock: Interlock) {
+        self.interlock = Some(interlock);
     }
 
     /// The latest robot state.
@@ -385,8 +403,8 @@ impl UrArm {
         validate_set_points(&points, &self.config.limits, self.config.jump_factor)?;
         let handle = self.runtime.handle().clone();
         let (config, patience) = (self.config.clone(), self.patience());
-        let link = self.link()?;
-        let result = handle.block_on(stream(link, &config, patience, &points));
+        let (link, interlock) = (connected(&mut self.link)?, self.interlock.as_ref());
+        let result = handle.block_on(stream(link, &config, patience, &points, interlock));
         if let Err(e) = &result {
             if !matches!(e, UrArmError::NotAtStart { .. }) {
                 tracing::error!(error = %e, "UR arm: span aborted");
@@ -404,13 +422,20 @@ impl UrArm {
         validate_set_points(&[SetPoint { t: 0.0, q: goal }], &self.config.limits, self.config.jump_factor)?;
         let handle = self.runtime.handle().clone();
         let (tolerance, patience) = (self.config.arrival_tolerance, self.patience());
-        let link = self.link()?;
+        let (link, interlock) = (connected(&mut self.link)?, self.interlock.as_ref());
         handle.block_on(async {
+            check(&link.fresh_state(patience).await?, link.seq)?;
+            check_interlock(interlock)?;
             link.command(Command::Movej, &goal).await?;
             let begin = tokio::time::Instant::now();
             loop {
                 let state = link.next_state(patience).await?;
                 check(&state, link.seq)?;
+                if let Err(e) = check_interlock(interlock) {
+                    let q = joints(&state)?;
+                    link.command(Command::Stopj, &q).await?;
+                    return Err(e);
+                }
                 let q = joints(&state)?;
                 let done = register(&state, REG_ACK) == Some(link.seq)
                     && register(&state, REG_STATUS) == Some(Status::Done as i32);
@@ -424,6 +449,17 @@ impl UrArm {
                 link.send(Command::Movej, &goal).await?;
             }
         })
+    }
+}
+
+fn connected(link: &mut Option<Link>) -> Result<&mut Link, UrArmError> {
+    link.as_mut().ok_or_else(|| UrArmError::ConnectionLost("not connected".into()))
+}
+
+fn check_interlock(interlock: Option<&Interlock>) -> Result<(), UrArmError> {
+    match interlock.and_then(|veto| veto()) {
+        Some(reason) => Err(UrArmError::Interlock(reason)),
+        None => Ok(()),
     }
 }
 
@@ -445,10 +481,12 @@ async fn stream(
     config: &UrArmConfig,
     patience: Duration,
     points: &[SetPoint],
+    interlock: Option<&Interlock>,
 ) -> Result<(), UrArmError> {
     let (first, last) = (points[0].q, points[points.len() - 1].q);
-    let state = link.next_state(patience).await?;
+    let state = link.fresh_state(patience).await?;
     check(&state, link.seq)?;
+    check_interlock(interlock)?;
     let actual = joints(&state)?;
     if max_error(&actual, &first) > config.start_tolerance {
         return Err(UrArmError::NotAtStart { actual, start: first });
@@ -459,6 +497,7 @@ async fn stream(
     loop {
         let state = link.next_state(patience).await?;
         check(&state, link.seq)?;
+        check_interlock(interlock)?;
         let q = joints(&state)?;
         let elapsed = state.timestamp.ok_or(UrArmError::MissingField("timestamp"))? - t0;
         // The target for the coming cycle.
@@ -479,7 +518,7 @@ async fn stream(
 
 impl Arm for UrArm {
     fn configuration(&mut self) -> Result<Joints, ArmError> {
-        let link = self.link()?;
+        let link = connected(&mut self.link)?;
         if let Some(e) = link.client.lost() {
             return Err(lost(e).into());
         }

@@ -14,6 +14,7 @@
 
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use serde::Serialize;
 
@@ -23,6 +24,7 @@ use crate::cell::operator::{OperatorReferee, WitnessGripper};
 use crate::cell::predictors::{PredictorFactory, PredictorKind};
 use crate::cell::safety::SafetyLimits;
 use crate::cell::scene_run::{dry_run, run_cell_scene};
+use crate::cell::trial_log::{FileDisk, LogDisk};
 use crate::cell::trials::TrialPorts;
 use crate::cell::{Arm, Gripper};
 use crate::config::CellConfig;
@@ -30,7 +32,7 @@ use crate::hw::ply_scanner::ScannerAdapter;
 use crate::hw::real_cell::{
     Controller, DRY_RUN_RTDE_TIMEOUT, RealCell, RealCellConfig, RealCellError, away_from_home, check_home, confirm,
 };
-use crate::hw::robotiq_gripper::RobotiqGripper;
+use crate::hw::robotiq_gripper::{FAULT_WATCH_PERIOD, RobotiqGripper};
 use crate::robot::plan::PickPlanner;
 
 /// The options of a real-cell run (`binpick cell`), recorded in `cell_runs.jsonl`.
@@ -114,6 +116,19 @@ pub fn run(
     pictures: &dyn Pictures,
     predictors: &dyn PredictorFactory,
 ) -> Result<String, RealCellError> {
+    run_logging_to(options, input, output, pictures, predictors, Arc::new(FileDisk))
+}
+
+/// [`run`], appending the run directory's lines through `disk` (the fault matrix's disk that
+/// fills up).
+pub fn run_logging_to(
+    options: &CellOptions,
+    input: &mut dyn BufRead,
+    output: &mut dyn Write,
+    pictures: &dyn Pictures,
+    predictors: &dyn PredictorFactory,
+    disk: Arc<dyn LogDisk>,
+) -> Result<String, RealCellError> {
     if options.yes && options.objects.is_none() && !options.dry_run {
         return Err(RealCellError::Options("--yes needs --objects: nobody is there to count them".into()));
     }
@@ -148,14 +163,20 @@ pub fn run(
         return Ok(format!("{}{away}wrote {}\n", run.describe(), files.join(", ")));
     }
 
+    // A stop or an arm left away from home (a fault in the last run) refuses before anything
+    // is sent; the arm is checked again once connected, before the gripper is touched.
+    controller.preflight(&home)?;
     let summary = what_will_run(options, &controller, &config, &cell, predictor.name(), seed);
     if !confirm(&summary, options.yes, input, output)? {
         return Ok("not started\n".into());
     }
     let mut arm = controller.connect_arm(planner.model(), limits)?;
+    check_home(&arm.configuration()?, &home)?;
     let mut scanner = ScannerAdapter::new(&config.scanner)?;
     let mut robotiq = RobotiqGripper::connect(controller.gripper()?, &config.gripper)?;
-    check_home(&arm.configuration()?, &home)?;
+    // A gripper fault while the arm moves (nothing asks the gripper then) stops the arm.
+    let watch = robotiq.fault_watch(FAULT_WATCH_PERIOD)?;
+    arm.inner_mut().set_interlock(Box::new(move || watch.tripped()));
     robotiq.open()?;
     let mut gripper = WitnessGripper::new(robotiq);
     let answers = (!options.yes).then_some(input);
@@ -164,8 +185,8 @@ pub fn run(
         AttemptPorts { scanner: &mut scanner, predictor: predictor.as_ref(), arm: &mut arm, gripper: &mut gripper };
     let record = RunRecord { options, config: &config, planned_cell: &planned_cell };
     let ports = TrialPorts { attempt, referee: &mut referee };
-    let outcome =
-        run_cell_scene(&setup, &planned_cell.trials, &options.out, &options.scene, seed, ports, &record, pictures)?;
+    let (dir, scene) = (&options.out, &options.scene);
+    let outcome = run_cell_scene(&setup, &planned_cell.trials, dir, scene, seed, ports, &record, pictures, disk)?;
     let r = &outcome.result;
     let mut text = format!(
         "{}\n\nscene `{}`: {} attempts, {} successes, {} of {} objects removed; ended by {:?}\n",

@@ -1,8 +1,10 @@
 //! An in-process dashboard server for tests. It greets like a UR controller, answers each line with the
 //! controller's reply text, records what it was sent, and changes the shared emulated controller's modes (power,
-//! brakes, program state, protective-stop unlock) so the RTDE stream shows the effect.
+//! brakes, program state, protective-stop unlock) so the RTDE stream shows the effect. A test can make it stop
+//! answering (connections are accepted, lines read, nothing is sent: a hung server).
 
 use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use tokio::io::{AsyncBufReadExt, AsyncWriteExt, BufReader};
@@ -20,6 +22,8 @@ struct Shared {
     programs: Vec<String>,
     loaded: Mutex<Option<String>>,
     received: Mutex<Vec<String>>,
+    /// Cleared: greets nobody and answers nothing.
+    answering: AtomicBool,
 }
 
 /// A running emulated dashboard server on 127.0.0.1; stops when dropped.
@@ -39,6 +43,7 @@ impl DashboardEmulator {
             programs: programs.iter().map(|s| s.to_string()).collect(),
             loaded: Mutex::new(None),
             received: Mutex::new(Vec::new()),
+            answering: AtomicBool::new(true),
         });
         let task = tokio::spawn(accept_loop(listener, shared.clone()));
         Ok(DashboardEmulator { addr, shared, task })
@@ -51,6 +56,12 @@ impl DashboardEmulator {
     /// Every line received, in order.
     pub fn received(&self) -> Vec<String> {
         self.shared.received.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// Stops (or resumes) answering: while stopped, connections are accepted and lines read, but no greeting and
+    /// no reply is sent, as from a hung dashboard server.
+    pub fn set_answering(&self, answering: bool) {
+        self.shared.answering.store(answering, Ordering::SeqCst);
     }
 
     pub fn loaded_program(&self) -> Option<String> {
@@ -72,12 +83,16 @@ async fn accept_loop(listener: TcpListener, shared: Arc<Shared>) {
 
 async fn serve(stream: TcpStream, shared: Arc<Shared>) {
     let (rd, mut wr) = stream.into_split();
-    if wr.write_all(format!("{GREETING}\n").as_bytes()).await.is_err() {
+    let answering = || shared.answering.load(Ordering::SeqCst);
+    if answering() && wr.write_all(format!("{GREETING}\n").as_bytes()).await.is_err() {
         return;
     }
     let mut lines = BufReader::new(rd).lines();
     while let Ok(Some(line)) = lines.next_line().await {
         shared.received.lock().unwrap_or_else(|e| e.into_inner()).push(line.clone());
+        if !answering() {
+            continue;
+        }
         let (reply, close) = answer(&shared, &line);
         if wr.write_all(format!("{reply}\n").as_bytes()).await.is_err() || close {
             return;

@@ -1,6 +1,7 @@
 //! An in-process Robotiq URCap socket server for tests: `SET` / `GET` lines answered as the URCap does, activation
 //! through STA 1 to STA 3, and a simulated finger that travels at a speed set by SPE and stops on an object placed
-//! in its stroke. Time advances with the wall clock, evaluated when a request arrives.
+//! in its stroke. Time advances with the wall clock, evaluated when a request arrives. Tests can inject a fault code
+//! (the fingers stop), jam the fingers (they stop short and OBJ stays "moving") and read every exchange with its time.
 
 use std::net::SocketAddr;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -53,7 +54,17 @@ struct Gripper {
     position: f64,
     activated_at: Option<Instant>,
     updated: Instant,
-    received: Vec<String>,
+    /// Jammed: the fingers do not move, whatever is requested.
+    stuck: bool,
+    exchanges: Vec<Exchange>,
+}
+
+/// One line the gripper socket received, when, and its reply (`None`: not understood, no reply).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exchange {
+    pub at: Instant,
+    pub line: String,
+    pub reply: Option<String>,
 }
 
 impl Gripper {
@@ -73,7 +84,8 @@ impl Gripper {
             position: 0.0,
             activated_at: None,
             updated: now,
-            received: Vec::new(),
+            stuck: false,
+            exchanges: Vec::new(),
         }
     }
 
@@ -87,7 +99,8 @@ impl Gripper {
         {
             self.sta = 3;
         }
-        if self.sta != 3 || self.gto != 1 || self.obj != ObjectStatus::Moving {
+        // A fault stops the fingers where they are, as a jam does.
+        if self.sta != 3 || self.gto != 1 || self.obj != ObjectStatus::Moving || self.flt != 0 || self.stuck {
             return;
         }
         let target = f64::from(self.pre);
@@ -237,14 +250,28 @@ impl RobotiqEmulator {
         self.lock().config.object_at = at;
     }
 
-    /// Makes the gripper report a fault code.
+    /// Makes the gripper report a fault code; the fingers stop.
     pub fn inject_fault(&self, code: u8) {
-        self.lock().flt = code;
+        let mut g = self.lock();
+        g.update(Instant::now());
+        g.flt = code;
+    }
+
+    /// Jams (or frees) the fingers: while jammed they do not move and a move never finishes (OBJ stays 0).
+    pub fn set_stuck(&self, stuck: bool) {
+        let mut g = self.lock();
+        g.update(Instant::now());
+        g.stuck = stuck;
     }
 
     /// Every line received, in order.
     pub fn received(&self) -> Vec<String> {
-        self.lock().received.clone()
+        self.lock().exchanges.iter().map(|e| e.line.clone()).collect()
+    }
+
+    /// Every line received with its time and reply, in order.
+    pub fn exchanges(&self) -> Vec<Exchange> {
+        self.lock().exchanges.clone()
     }
 }
 
@@ -269,8 +296,10 @@ async fn serve(stream: TcpStream, gripper: Arc<Mutex<Gripper>>) {
     while let Ok(Some(line)) = lines.next_line().await {
         let reply = {
             let mut g = gripper.lock().unwrap_or_else(|e| e.into_inner());
-            g.received.push(line.clone());
-            g.answer(&line, Instant::now())
+            let at = Instant::now();
+            let reply = g.answer(&line, at);
+            g.exchanges.push(Exchange { at, line, reply: reply.clone() });
+            reply
         };
         if let Some(reply) = reply
             && wr.write_all(format!("{reply}\n").as_bytes()).await.is_err()

@@ -269,6 +269,12 @@ impl RtdeClient {
         }
     }
 
+    /// Marks the latest state as seen, so that the next [`RtdeClient::next_state`] waits for a
+    /// package that arrives after this call (none is taken from before a silence).
+    pub fn skip_pending(&mut self) {
+        self.states.borrow_and_update();
+    }
+
     /// Data packages decoded so far.
     pub fn packages_received(&self) -> u64 {
         self.link.received.load(Ordering::SeqCst)

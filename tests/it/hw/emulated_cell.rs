@@ -1,15 +1,18 @@
 //! The emulated controller the real-cell command tests run against: the RTDE controller (which
 //! runs the uploaded program), the dashboard and the Robotiq socket on 127.0.0.1, and the
-//! real-cell config that points at them.
+//! real-cell config that points at them, and the scan the scanner command copies.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::support::OnRuntimeThread;
-use binpick::config::project_file;
+use binpick::assets::ObjectLibrary;
+use binpick::config::{load_cell, project_file};
 use binpick::hw::dashboard::DashboardEmulator;
 use binpick::hw::robotiq::emulator::{RobotiqEmulator, RobotiqEmulatorConfig};
 use binpick::hw::rtde::{Emulator, EmulatorConfig};
+use binpick::scene::SceneSet;
+use binpick::sim::SimScanner;
 
 /// The three emulators on one runtime thread, so the blocking adapters run on the test thread.
 pub struct Controller(OnRuntimeThread<(Arc<Emulator>, DashboardEmulator, RobotiqEmulator)>);
@@ -70,6 +73,26 @@ pub fn write_config(dir: &Path, c: &Controller, lines: &[(&str, String)]) -> Pat
     }
     let path = dir.join("ur5_cell.yaml");
     std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// A scan of the paper's first novel bin as the scanner would save it: in the scanner frame
+/// (the cell's scanner pose), metres.
+pub fn write_scan(dir: &Path) -> PathBuf {
+    let cell = load_cell(None).unwrap();
+    let library = ObjectLibrary::load(&cell.objects).unwrap();
+    let set = SceneSet::load(&project_file("scenes/paper-novel.yaml")).unwrap();
+    let spec = set.find(Some("novel-a"), cell.seeds.scenes).unwrap();
+    let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
+    let mut cloud =
+        SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
+    let to_scanner = cell.scanner.isometry().inverse().cast::<f32>();
+    cloud.points.iter_mut().for_each(|p| *p = to_scanner * *p);
+    if let Some(normals) = &mut cloud.normals {
+        normals.iter_mut().for_each(|n| *n = to_scanner.rotation * *n);
+    }
+    let path = dir.join("scan.ply");
+    binpick::render::write_cloud(&path, &cloud).unwrap();
     path
 }
 

@@ -3,6 +3,7 @@
 mod cell_calibrate;
 mod dashboard;
 mod emulated_cell;
+mod fault_matrix;
 mod ply_scanner;
 mod robotiq;
 mod robotiq_gripper;

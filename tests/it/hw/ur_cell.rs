@@ -10,10 +10,9 @@ use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use super::emulated_cell::{self, Controller, scanner_command};
+use super::emulated_cell::{self, Controller, scanner_command, write_scan};
 use crate::support::Recorder;
 use binpick::app::cell::run;
-use binpick::assets::ObjectLibrary;
 use binpick::cell::safety::{SafeArm, SafetyConfig, SafetyLimits, WorkspaceBox};
 use binpick::cell::trial_log::read_lines;
 use binpick::cell::trials::{SceneResult, TrialEnd};
@@ -27,8 +26,6 @@ use binpick::hw::ur_cell::CellOptions;
 use binpick::hw::urscript::ProgramParams;
 use binpick::robot::model::RobotModel;
 use binpick::robot::timing::{JointLimits, time_path};
-use binpick::scene::SceneSet;
-use binpick::sim::SimScanner;
 
 /// Generous: the test machine is loaded and none of these tests is about timing.
 const PATIENCE: Duration = Duration::from_secs(60);
@@ -39,26 +36,6 @@ fn cell() -> CellConfig {
 
 fn home(cell: &CellConfig) -> [f64; 6] {
     cell.robot.home_deg.map(f64::to_radians)
-}
-
-/// A scan of the paper's first novel bin as the scanner would save it: in the scanner frame
-/// (the cell's scanner pose), metres.
-fn write_scan(dir: &Path) -> PathBuf {
-    let cell = cell();
-    let library = ObjectLibrary::load(&cell.objects).unwrap();
-    let set = SceneSet::load(&project_file("scenes/paper-novel.yaml")).unwrap();
-    let spec = set.find(Some("novel-a"), cell.seeds.scenes).unwrap();
-    let scene = binpick::sim::settle::generate(&cell, &library, &spec).unwrap();
-    let mut cloud =
-        SimScanner::new(&cell).capture(&scene.scan_objects().unwrap(), scene.capture_seed(&cell, 0)).unwrap();
-    let to_scanner = cell.scanner.isometry().inverse().cast::<f32>();
-    cloud.points.iter_mut().for_each(|p| *p = to_scanner * *p);
-    if let Some(normals) = &mut cloud.normals {
-        normals.iter_mut().for_each(|n| *n = to_scanner.rotation * *n);
-    }
-    let path = dir.join("scan.ply");
-    binpick::render::write_cloud(&path, &cloud).unwrap();
-    path
 }
 
 /// `ur5_cell.yaml` for the emulators with a scanner command that copies `scan` (metres), the

@@ -40,6 +40,8 @@ pub(super) struct Controller {
     pub(super) owners: HashMap<String, u64>,
     /// The uploaded control program, once one runs; until then the register stand-in moves the joints.
     pub(super) program: Option<Program>,
+    /// When (wall clock) the program last reported a watchdog fault.
+    pub(super) watchdog_fault_at: Option<std::time::Instant>,
 }
 
 impl Controller {
@@ -67,6 +69,7 @@ impl Controller {
             output_double: [0.0; REGISTER_COUNT],
             owners: HashMap::new(),
             program: None,
+            watchdog_fault_at: None,
         }
     }
 

@@ -1,13 +1,46 @@
-//! Test controls: what tests read and inject (registers, stops, stalls, disconnects); the dashboard's handle.
+//! Test controls: what tests read and inject (registers, stops, stalls, lost inputs, disconnects), what the
+//! controller received and sent; the dashboard's handle.
 
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
+use std::time::Instant;
 
 use super::controller::SAFETY_BIT_NORMAL;
 use super::{Emulator, EmulatorConfig, Shared, lock};
-use crate::hw::rtde::state::{RobotMode, RuntimeState, SAFETY_BIT_PROTECTIVE_STOP, SafetyMode};
-use crate::hw::urscript::{REG_STATUS, Status};
+use crate::hw::rtde::state::{
+    RobotMode, RuntimeState, SAFETY_BIT_EMERGENCY_STOP, SAFETY_BIT_PROTECTIVE_STOP, SafetyMode,
+};
+use crate::hw::rtde::types::{Register, Value};
+use crate::hw::urscript::{REG_COMMAND, REG_SEQUENCE, REG_STATUS, REG_TARGET, Status};
+
+/// One input package as the controller read it, in the terms of binpick's control program (`hw::urscript`): the
+/// command and sequence registers and the joint target, each `None` when the recipe does not carry it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceivedInputs {
+    pub at: Instant,
+    pub command: Option<i32>,
+    pub sequence: Option<i32>,
+    pub target: Option<[f64; 6]>,
+}
+
+impl ReceivedInputs {
+    pub(super) fn of(names: &[String], values: &[Value]) -> ReceivedInputs {
+        let (mut command, mut sequence, mut target) = (None, None, [None; 6]);
+        for (name, value) in names.iter().zip(values) {
+            match (Register::parse(name), *value) {
+                (Some(Register::InputInt(REG_COMMAND)), Value::Int32(v)) => command = Some(v),
+                (Some(Register::InputInt(REG_SEQUENCE)), Value::Int32(v)) => sequence = Some(v),
+                (Some(Register::InputDouble(i)), Value::Double(v)) if (REG_TARGET..REG_TARGET + 6).contains(&i) => {
+                    target[i - REG_TARGET] = Some(v);
+                }
+                _ => {}
+            }
+        }
+        let target = target.iter().all(Option::is_some).then(|| target.map(|v| v.unwrap_or_default()));
+        ReceivedInputs { at: Instant::now(), command, sequence, target }
+    }
+}
 
 impl Emulator {
     pub fn addr(&self) -> SocketAddr {
@@ -82,6 +115,50 @@ impl Emulator {
         c.safety_status_bits = (c.safety_status_bits & !SAFETY_BIT_NORMAL) | SAFETY_BIT_PROTECTIVE_STOP;
         c.runtime_state = RuntimeState::Paused;
         c.qd = [0.0; 6];
+    }
+
+    /// An emergency stop (the pendant's button): safety mode 7 (robot emergency stop), status bit 7, the program
+    /// stops and the joints are held. Only the pendant clears it.
+    pub fn inject_emergency_stop(&self) {
+        let mut c = self.shared.lock();
+        c.safety_mode = SafetyMode::RobotEmergencyStop;
+        c.safety_status_bits = (c.safety_status_bits & !SAFETY_BIT_NORMAL) | SAFETY_BIT_EMERGENCY_STOP;
+        c.runtime_state = RuntimeState::Stopped;
+        c.qd = [0.0; 6];
+    }
+
+    /// The program stops (the pendant's stop button, a runtime error in the script): runtime state stopped, the
+    /// joints are held and the program is gone (the next one must be uploaded).
+    pub fn stop_program(&self) {
+        let mut c = self.shared.lock();
+        c.runtime_state = RuntimeState::Stopped;
+        c.qd = [0.0; 6];
+    }
+
+    /// While set, input packages are read but not applied, as when the client's updates stop reaching the
+    /// controller: a running servoj or movej then trips the program's watchdog.
+    pub fn set_inputs_lost(&self, lost: bool) {
+        self.shared.inputs_lost.store(lost, Ordering::SeqCst);
+    }
+
+    /// Every input package read since the start, applied or not, in order.
+    pub fn inputs_received(&self) -> Vec<ReceivedInputs> {
+        lock(&self.shared.received).clone()
+    }
+
+    /// When the first data package at or after `since` was sent (to any connection).
+    pub fn first_package_sent_after(&self, since: Instant) -> Option<Instant> {
+        lock(&self.shared.sent).iter().copied().find(|t| *t >= since)
+    }
+
+    /// When each script arrived on the secondary interface.
+    pub fn scripts_received_at(&self) -> Vec<Instant> {
+        lock(&self.shared.scripts).arrived.clone()
+    }
+
+    /// When the control program last reported a watchdog fault.
+    pub fn watchdog_fault_at(&self) -> Option<Instant> {
+        self.shared.lock().watchdog_fault_at
     }
 
     /// What "unlock protective stop" does: normal safety mode; the program stays paused until played.

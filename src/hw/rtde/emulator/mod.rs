@@ -2,7 +2,9 @@
 //! answers setup requests with the controller's real types (NOT_FOUND for unknown names, IN_USE for input registers
 //! another client owns), streams output data packages at the requested rate, applies input packages to its
 //! registers, and integrates joint motion toward a target written to six input double registers (a stand-in for
-//! the control program). Tests can inject a protective stop, a silent stall and a disconnect.
+//! the control program). Tests can inject a protective stop, an emergency stop, a stopped program, a silent stall,
+//! input packages that stop reaching the program, and a disconnect, and read what the controller received and sent
+//! (for the fault matrix: what was commanded after a fault).
 //!
 //! It also listens on an emulated secondary interface (TCP 30002): a script uploaded there that is binpick's control
 //! program (`hw::urscript`: marker, protocol registers, parameters) replaces the stand-in and is executed cycle by
@@ -18,7 +20,7 @@
 use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, AtomicU64};
 use std::sync::{Arc, Mutex, MutexGuard};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use tokio::net::TcpListener;
 use tokio::sync::watch;
@@ -34,7 +36,7 @@ mod session;
 
 pub use config::EmulatorConfig;
 pub use controller::ur5_tcp_pose;
-pub use controls::ControllerHandle;
+pub use controls::{ControllerHandle, ReceivedInputs};
 
 use controller::Controller;
 use secondary::{ScriptLog, secondary_loop};
@@ -47,6 +49,12 @@ struct Shared {
     disconnect: watch::Sender<u64>,
     /// While set, no data packages are sent (a silent link: sockets stay open).
     stalled: AtomicBool,
+    /// While set, input packages are read but not applied: the client's updates no longer reach the program.
+    inputs_lost: AtomicBool,
+    /// Every input package read, applied or not.
+    received: Mutex<Vec<ReceivedInputs>>,
+    /// When each data package was handed to a connection's writer.
+    sent: Mutex<Vec<Instant>>,
     next_conn: AtomicU64,
     connections: AtomicU64,
     scripts: Mutex<ScriptLog>,
@@ -85,6 +93,9 @@ impl Emulator {
             config,
             disconnect: watch::channel(0).0,
             stalled: AtomicBool::new(false),
+            inputs_lost: AtomicBool::new(false),
+            received: Mutex::new(Vec::new()),
+            sent: Mutex::new(Vec::new()),
             next_conn: AtomicU64::new(1),
             connections: AtomicU64::new(0),
             scripts: Mutex::new(ScriptLog::default()),

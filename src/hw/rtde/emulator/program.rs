@@ -69,6 +69,9 @@ impl Controller {
             p.mode = Mode::Idle;
             if let Some(status) = then {
                 self.output_int[REG_STATUS] = status as i32;
+                if status == Status::WatchdogFault {
+                    self.watchdog_fault_at = Some(std::time::Instant::now());
+                }
             }
         }
         let seq = self.input_int[REG_SEQUENCE];

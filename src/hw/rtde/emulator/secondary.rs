@@ -1,7 +1,7 @@
 //! The secondary port (TCP 30002): URScript text in, nothing out; the script is loaded into the controller.
 
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use tokio::io::AsyncReadExt;
 use tokio::net::TcpListener;
@@ -18,6 +18,8 @@ const SCRIPT_READ_TIMEOUT: Duration = Duration::from_secs(10);
 pub(super) struct ScriptLog {
     pub(super) last: Option<String>,
     pub(super) error: Option<String>,
+    /// When each script arrived.
+    pub(super) arrived: Vec<Instant>,
 }
 
 /// The secondary interface: each connection sends script text and closes (or goes quiet); the script then runs.
@@ -32,6 +34,7 @@ pub(super) async fn secondary_loop(listener: TcpListener, shared: Arc<Shared>) {
             if bytes.is_empty() {
                 return;
             }
+            let arrived = Instant::now();
             let text = String::from_utf8_lossy(&bytes).into_owned();
             let result = shared.lock().load_script(&text);
             if let Err(e) = &result {
@@ -39,6 +42,7 @@ pub(super) async fn secondary_loop(listener: TcpListener, shared: Arc<Shared>) {
             }
             let mut log = lock(&shared.scripts);
             log.last = Some(text);
+            log.arrived.push(arrived);
             log.error = result.err();
         });
     }

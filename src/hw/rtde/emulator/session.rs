@@ -3,14 +3,14 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::mpsc;
 use tokio::task::JoinHandle;
 use tokio::time::MissedTickBehavior;
 
-use super::Shared;
+use super::{ReceivedInputs, Shared, lock};
 use crate::hw::rtde::error::RtdeError;
 use crate::hw::rtde::frame::{read_packet, write_packet};
 use crate::hw::rtde::packet::{ClientPacket, Protocol, ServerPacket, SetupType, TextMessage};
@@ -196,6 +196,10 @@ async fn handle(bytes: &[u8], s: &mut Session, shared: &Arc<Shared>, tx: &Tx) ->
             }
             match recipe.decode(recipe_id, &payload) {
                 Ok(values) => {
+                    lock(&shared.received).push(ReceivedInputs::of(&recipe.names, &values));
+                    if shared.inputs_lost.load(Ordering::SeqCst) {
+                        return Ok(());
+                    }
                     let mut c = shared.lock();
                     for (name, v) in recipe.names.iter().zip(values) {
                         c.apply_input(name, v, config.joint_target_register);
@@ -240,5 +244,6 @@ async fn stream_outputs(recipe: OutputRecipe, proto: Protocol, shared: Arc<Share
         if send(&tx, proto, ServerPacket::Data { recipe_id, payload }).await.is_err() {
             return;
         }
+        lock(&shared.sent).push(Instant::now());
     }
 }
