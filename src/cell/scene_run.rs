@@ -305,6 +305,7 @@ mod tests {
     use crate::config::load_cell;
     use crate::grasp::predictor::RecordingPredictor;
     use crate::robot::plan::PickPlanner;
+    use std::io::Write;
 
     #[test]
     fn runs_append_scene_runs_and_keep_the_attempts_of_an_interrupted_one() {

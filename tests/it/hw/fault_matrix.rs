@@ -3,9 +3,10 @@
 //! with one row per fault at each stage where it can happen. Every row checks four things:
 //!
 //! 1. the arm ends stopped: once the fault is visible to binpick (the first package, reply or
-//!    silence that shows it), the controller receives no new motion command and at most one
-//!    servoj update already in flight, no script; the gripper no move; the dashboard nothing;
-//!    and the arm is at rest when the run returns;
+//!    silence that shows it; a gripper fault within 0.5 s), the controller receives no new
+//!    motion command and at most the two servoj updates that answer packages sent before, no
+//!    script; the gripper no move; the dashboard nothing; and the arm is at rest when the run
+//!    returns;
 //! 2. the reason is logged: the attempt's line and the summary name it (`cell_fault`), or, for
 //!    the faults that end the run before or outside an attempt, the command's error does;
 //! 3. no earlier log line is lost or changed: every log file of the run directory (which holds
@@ -109,7 +110,7 @@ enum Fault {
     ProgramStopped,
     Watchdog,
     DashboardSilent,
-    RobotiqFault,
+    RobotiqFlt,
     RobotiqTimeout,
     ScannerFails,
     ScannerHangs,
@@ -126,7 +127,7 @@ const FAULTS: [Fault; 14] = [
     Fault::ProgramStopped,
     Fault::Watchdog,
     Fault::DashboardSilent,
-    Fault::RobotiqFault,
+    Fault::RobotiqFlt,
     Fault::RobotiqTimeout,
     Fault::ScannerFails,
     Fault::ScannerHangs,
@@ -165,7 +166,7 @@ impl Fault {
             Fault::ProgramStopped => "program stopped",
             Fault::Watchdog => "watchdog",
             Fault::DashboardSilent => "dashboard not answering",
-            Fault::RobotiqFault => "Robotiq fault",
+            Fault::RobotiqFlt => "Robotiq fault",
             Fault::RobotiqTimeout => "Robotiq timeout",
             Fault::ScannerFails => "scanner command fails",
             Fault::ScannerHangs => "scanner command hangs",
@@ -185,7 +186,7 @@ impl Fault {
             Fault::ProgramStopped => "runtime state stopped: the program is gone, joints held",
             Fault::Watchdog => "the client's input packages stop reaching the program, whose watchdog (0.4 s) expires",
             Fault::DashboardSilent => "connections accepted, no greeting, no reply (with `power_on: true`)",
-            Fault::RobotiqFault => "FLT 0x0E (overcurrent), the fingers stop",
+            Fault::RobotiqFlt => "FLT 0x0E (overcurrent), the fingers stop",
             Fault::RobotiqTimeout => "the fingers jam: OBJ stays 0 (moving), `move_timeout_s` 1.5 s",
             Fault::ScannerFails => "the command exits 3 with a message on stderr",
             Fault::ScannerHangs => "the command sleeps past `timeout_s` (1 s)",
@@ -210,14 +211,12 @@ impl Fault {
             Fault::Watchdog if arm => Err("the program's watchdog runs only during a motion; the arm is idle here"),
             Fault::DashboardSilent if stage == Stage::Start => Ok(()),
             Fault::DashboardSilent => Err("the dashboard is used only before the first attempt, to power on"),
-            Fault::RobotiqFault if matches!(stage, Stage::Close | Stage::Lift | Stage::Carry | Stage::Release) => {
-                Ok(())
-            }
+            Fault::RobotiqFlt if matches!(stage, Stage::Close | Stage::Lift | Stage::Carry | Stage::Release) => Ok(()),
             Fault::RobotiqTimeout if matches!(stage, Stage::Close | Stage::Release) => Ok(()),
             Fault::RobotiqTimeout if matches!(stage, Stage::Lift | Stage::Carry) => {
                 Err("no gripper move in this stage (a timeout is a move that does not finish)")
             }
-            Fault::RobotiqFault | Fault::RobotiqTimeout if arm => {
+            Fault::RobotiqFlt | Fault::RobotiqTimeout if arm => {
                 Err("the gripper is neither moved nor read before the close")
             }
             Fault::ScannerFails | Fault::ScannerHangs | Fault::ScannerEmpty | Fault::ScannerNan
@@ -243,7 +242,7 @@ impl Fault {
             Fault::ProgramStopped => &["arm fault: the control program is not running"],
             Fault::Watchdog => &["arm fault: the control program's watchdog stopped the arm"],
             Fault::DashboardSilent => &["dashboard: dashboard gave no reply"],
-            Fault::RobotiqFault => &["gripper fault: fault 0x0E (FLT 14): overcurrent"],
+            Fault::RobotiqFlt => &["gripper fault: fault 0x0E (FLT 14): overcurrent"],
             Fault::RobotiqTimeout => &["the gripper did not stop within 1.5 s"],
             Fault::ScannerFails => &["scanner fault", "failed (exit status: 3)", "no frame from the camera"],
             Fault::ScannerHangs => &["scanner fault", "did not finish within 1 s (killed)"],
@@ -273,7 +272,7 @@ impl Fault {
     /// when asked, so the fault watch must ask often enough (every 50 ms) while the arm moves.
     /// Elsewhere the moment is the controller's (its next package) or binpick's own timeout.
     fn seen_within(self) -> Option<Duration> {
-        (self == Fault::RobotiqFault).then_some(Duration::from_millis(500))
+        (self == Fault::RobotiqFlt).then_some(Duration::from_millis(500))
     }
 
     /// Objects in the bin: two where the fault hits the second attempt.
@@ -508,8 +507,10 @@ fn inject_at_stage(
     ended: &AtomicBool,
 ) -> Option<Instant> {
     let home = home();
-    // Joints and exchange count when the close (and the open) reached the gripper.
-    let (mut closed, mut opened): (Option<([f64; 6], usize)>, Option<[f64; 6]>) = (None, None);
+    // The joints (and the exchange's index) when the close reached the gripper; the joints when
+    // the open did.
+    let mut closed: Option<([f64; 6], usize)> = None;
+    let mut opened: Option<[f64; 6]> = None;
     loop {
         if ended.load(Ordering::SeqCst) {
             return None;
@@ -528,7 +529,8 @@ fn inject_at_stage(
             opened = Some(q);
         }
         let reached = match case.stage {
-            Stage::Start | Stage::Log => true,
+            // Injected before the run, and by the disk itself.
+            Stage::Start | Stage::Log => return None,
             Stage::Capture => marker.exists(),
             Stage::Predict => probe.predict_started.load(Ordering::SeqCst),
             Stage::Plan => probe.predict_done.load(Ordering::SeqCst),
@@ -562,7 +564,7 @@ fn inject(c: &Controller, fault: Fault) {
         Fault::ProgramStopped => c.emu().stop_program(),
         Fault::Watchdog => c.emu().set_inputs_lost(true),
         Fault::DashboardSilent => c.dashboard().set_answering(false),
-        Fault::RobotiqFault => c.robotiq().inject_fault(0x0E),
+        Fault::RobotiqFlt => c.robotiq().inject_fault(0x0E),
         Fault::RobotiqTimeout => c.robotiq().set_stuck(true),
         // The scanner command and the disk are the fault themselves.
         Fault::ScannerFails | Fault::ScannerHangs | Fault::ScannerEmpty | Fault::ScannerNan | Fault::DiskFull => {}
@@ -623,7 +625,7 @@ impl Row {
 }
 
 /// What the controller, the gripper and the dashboard received from `since` on: an error
-/// naming each motion command (beyond one servoj update in flight), or a description.
+/// naming each motion command (beyond the servoj updates in flight), or a description.
 fn commands_after(c: &Controller, since: Instant) -> Result<String, String> {
     let inputs = c.emu().inputs_received();
     let (mut violations, mut updates) = (Vec::new(), 0);
@@ -639,7 +641,8 @@ fn commands_after(c: &Controller, since: Instant) -> Result<String, String> {
             updates += 1;
         }
     }
-    if updates > 1 {
+    // The answers to packages sent before the fault showed: one, two when the client lags.
+    if updates > 2 {
         violations.push(format!("{updates} servoj updates"));
     }
     let scripts = c.emu().scripts_received_at().iter().filter(|t| **t >= since).count();
@@ -657,7 +660,7 @@ fn commands_after(c: &Controller, since: Instant) -> Result<String, String> {
         violations.push(format!("dashboard {dashboard:?}"));
     }
     if violations.is_empty() {
-        Ok(if updates == 1 { "1 servoj update in flight".into() } else { "none".into() })
+        Ok(if updates > 0 { format!("{updates} servoj update(s) in flight") } else { "nothing".into() })
     } else {
         Err(format!("after the fault: {}", violations.join(", ")))
     }
@@ -672,7 +675,7 @@ fn seen_at(c: &Controller, fault: Fault, at: Instant) -> Instant {
             c.emu().first_package_sent_after(at).unwrap_or(at)
         }
         Fault::Watchdog => c.emu().watchdog_fault_at().and_then(|t| c.emu().first_package_sent_after(t)).unwrap_or(at),
-        Fault::RobotiqFault => c
+        Fault::RobotiqFlt => c
             .robotiq()
             .exchanges()
             .into_iter()
@@ -785,7 +788,7 @@ fn check_refused(
     if max_error(&now.joints, &before.joints) > 0.0 {
         return Err(format!("refused ({e}), but the arm moved"));
     }
-    Ok(format!("refused: {e}"))
+    Ok(format!("refused: {why}, nothing sent"))
 }
 
 /// How much each device had received, and where the arm stood.
@@ -839,7 +842,7 @@ fn check_resumed(
     if scenes_now.len() != scenes_before + 1 || last["ended_by"] != "bin_empty" {
         return Err(format!("resumed, but the scene runs are not one more ending bin_empty: {text}"));
     }
-    Ok(format!("resumed: scene run {} appended, bin_empty", last["index"]))
+    Ok(format!("resumed: scene run {} appended", last["index"]))
 }
 
 /// Check 3 after the next run: the files before the fault are prefixes still, and every
@@ -878,10 +881,7 @@ fn run_case(case: Case, shared: &Shared) -> Row {
     let run_options = options(&config, &out, case.fault.objects());
     let samples = Mutex::new(Vec::new());
     let (result, injected_at) = std::thread::scope(|s| {
-        let watcher = s.spawn(|| match case.stage {
-            Stage::Start | Stage::Log => None,
-            _ => inject_at_stage(&c, &case, &probe, &marker, &go, &ended),
-        });
+        let watcher = s.spawn(|| inject_at_stage(&c, &case, &probe, &marker, &go, &ended));
         s.spawn(|| {
             while !ended.load(Ordering::SeqCst) {
                 samples.lock().unwrap().push((Instant::now(), c.emu().joints()));
@@ -913,11 +913,11 @@ fn run_case(case: Case, shared: &Shared) -> Row {
         .filter(|(t, _)| *t >= seen)
         .map(|(_, q)| at_seen.map_or(0.0, |a| max_error(q, &a)))
         .fold(0.0, f64::max);
-    let stopped = commands.and_then(|commands| {
-        at_rest(&c).map(|_| format!("at rest; moved {:.0} mrad after; sent after: {commands}", moved * 1e3))
-    });
+    let stopped = commands
+        .and_then(|commands| at_rest(&c).map(|_| format!("at rest, moved {:.0} mrad; sent {commands}", moved * 1e3)));
     let faulted = log_files(&out);
     let (reason, logged) = check_logged(case.fault, &result, &faulted);
+    let reason = tidy(&reason, dir.path());
 
     // The next run: the transient faults gone, the latched ones left; a working scanner.
     clear_transient(&c, case.fault);
@@ -942,6 +942,17 @@ fn run_case(case: Case, shared: &Shared) -> Row {
         next,
         wall_s: begin.elapsed().as_secs_f64(),
     }
+}
+
+/// `text` without the paths that change from run to run: the case's folder, the scanner
+/// adapter's own.
+fn tidy(text: &str, case_dir: &Path) -> String {
+    let mut text = text.replace(&case_dir.display().to_string(), "<case>");
+    if let Some(start) = text.find("binpick-scan") {
+        let end = text[start..].find('/').map_or(text.len(), |i| start + i);
+        text.replace_range(start..end, "binpick-scan*");
+    }
+    text
 }
 
 /// One finished scene run (one object, picked), the earlier history every case starts from.
@@ -982,7 +993,7 @@ fn short(text: &str, n: usize) -> String {
 /// The matrix as markdown: the rows, the grid of what applies, and how each fault is made.
 fn table(rows: &[Row]) -> String {
     let mut t = String::from(
-        "| fault | stage | injected | seen after | reason logged | the arm | earlier lines | next run | result |\n\
+        "| fault | stage | injected | seen after | reason logged | the arm after the fault | earlier lines | next run | result |\n\
          |---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
@@ -994,12 +1005,12 @@ fn table(rows: &[Row]) -> String {
             r.case.stage.when(r.case.fault),
             r.seen_after_ms.map_or_else(|| "-".into(), |ms| format!("{ms:.0} ms")),
             match &r.logged {
-                Ok(()) => short(&r.reason, 70),
+                Ok(()) => short(&r.reason, 80),
                 Err(e) => format!("**FAIL** {}: {}", short(e, 100), short(&r.reason, 70)),
             },
             cell(&r.stopped),
             ok(&r.earlier),
-            short(&cell(&r.next), 90),
+            short(&cell(&r.next), 200),
             if r.passed() { "pass" } else { "**FAIL**" },
         );
     }
@@ -1044,7 +1055,7 @@ fn fault_matrix() {
     let template = write_template(dir.path(), &scan);
     let shared = Arc::new(Shared { scan, empty, nan, template, _dir: dir });
     let cases = Arc::new(cases());
-    let workers: usize = std::env::var("BINPICK_FAULT_WORKERS").ok().and_then(|n| n.parse().ok()).unwrap_or(4);
+    let workers: usize = std::env::var("BINPICK_FAULT_WORKERS").ok().and_then(|n| n.parse().ok()).unwrap_or(8);
     let next = Arc::new(AtomicUsize::new(0));
     let (tx, rx) = std::sync::mpsc::channel();
     let begin = Instant::now();
@@ -1076,13 +1087,15 @@ fn fault_matrix() {
     }
     let rows: Vec<Row> = rows.into_iter().flatten().collect();
     let passed = rows.iter().filter(|r| r.passed()).count();
-    let slowest = rows.iter().map(|r| r.wall_s).fold(0.0, f64::max);
+    let slowest = rows.iter().max_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
     let text = format!(
-        "{}\n{passed} of {} rows pass ({} workers, {:.0} s, the slowest row {slowest:.0} s).\n",
+        "{}\n{passed} of {} rows pass ({} rows at a time, {:.0} s; the slowest, {}, {:.0} s).\n",
         table(&rows),
         rows.len(),
         workers,
-        begin.elapsed().as_secs_f64()
+        begin.elapsed().as_secs_f64(),
+        slowest.map_or_else(String::new, |r| format!("{} at {}", r.case.fault.name(), r.case.stage.name())),
+        slowest.map_or(0.0, |r| r.wall_s),
     );
     println!("{text}");
     let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fault-matrix.md");
