@@ -6,10 +6,12 @@
 //! - `--dry-run` connects nothing that moves: it captures with the scanner adapter, reads the
 //!   arm's joints over RTDE when the controller answers (outputs only; no program, no inputs)
 //!   or takes home, and runs one attempt over a recording arm (`cell::scene_run::dry_run`).
-//! - Otherwise it prints what will run and waits for `y` on stdin (unless `--yes`), powers the
-//!   arm on and releases the brakes through the dashboard only when `controller.power_on`
-//!   says so, and never unlocks a protective stop: connecting during one is an error.
-//! - The arm runs behind `cell::safety::SafeArm`; the planner plans at the speed cap.
+//! - Otherwise it refuses a stop or an arm away from home before anything is sent (reading the
+//!   arm's state, outputs only), prints what will run and waits for `y` on stdin (unless
+//!   `--yes`), powers the arm on and releases the brakes through the dashboard only when
+//!   `controller.power_on` says so, and never unlocks a protective stop.
+//! - The arm runs behind `cell::safety::SafeArm`; the planner plans at the speed cap; the
+//!   gripper's fault watch stops the arm when the gripper faults during a motion.
 //! - The referee is the operator (`cell::operator`); with `--yes`, the gripper's account.
 
 use std::io::{BufRead, Write};

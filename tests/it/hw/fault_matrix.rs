@@ -145,6 +145,9 @@ enum Next {
     Refuses(&'static str),
 }
 
+/// Why a fault other than the dashboard's and the disk's has no row at start and log.
+const NOT_AN_ATTEMPT_STAGE: &str = "start holds the dashboard and log the disk, which nothing else uses";
+
 const ARM_STAGES: [Stage; 8] = [
     Stage::Capture,
     Stage::Predict,
@@ -211,13 +214,11 @@ impl Fault {
             Fault::Watchdog if arm => Err("the program's watchdog runs only during a motion; the arm is idle here"),
             Fault::DashboardSilent if stage == Stage::Start => Ok(()),
             Fault::DashboardSilent => Err("the dashboard is used only before the first attempt, to power on"),
-            Fault::RobotiqFlt if matches!(stage, Stage::Close | Stage::Lift | Stage::Carry | Stage::Release) => Ok(()),
+            // The fault watch reads the gripper all along, not only when it moves.
+            Fault::RobotiqFlt if arm => Ok(()),
             Fault::RobotiqTimeout if matches!(stage, Stage::Close | Stage::Release) => Ok(()),
-            Fault::RobotiqTimeout if matches!(stage, Stage::Lift | Stage::Carry) => {
-                Err("no gripper move in this stage (a timeout is a move that does not finish)")
-            }
-            Fault::RobotiqFlt | Fault::RobotiqTimeout if arm => {
-                Err("the gripper is neither moved nor read before the close")
+            Fault::RobotiqTimeout if arm => {
+                Err("no gripper move in this stage (a timeout is a move that does not end)")
             }
             Fault::ScannerFails | Fault::ScannerHangs | Fault::ScannerEmpty | Fault::ScannerNan
                 if stage == Stage::Capture =>
@@ -229,7 +230,7 @@ impl Fault {
             }
             Fault::DiskFull if stage == Stage::Log => Ok(()),
             Fault::DiskFull if arm => Err("nothing is written during an attempt; its line is written once it ends"),
-            _ => Err("start holds the dashboard and log the disk, which nothing else uses"),
+            _ => Err(NOT_AN_ATTEMPT_STAGE),
         }
     }
 
@@ -283,7 +284,7 @@ impl Fault {
 
 /// The files a case needs, shared by all: the scan, the faulty scans, an earlier finished run.
 struct Shared {
-    _dir: tempfile::TempDir,
+    dir: tempfile::TempDir,
     scan: PathBuf,
     empty: PathBuf,
     nan: PathBuf,
@@ -917,7 +918,7 @@ fn run_case(case: Case, shared: &Shared) -> Row {
         .and_then(|commands| at_rest(&c).map(|_| format!("at rest, moved {:.0} mrad; sent {commands}", moved * 1e3)));
     let faulted = log_files(&out);
     let (reason, logged) = check_logged(case.fault, &result, &faulted);
-    let reason = tidy(&reason, dir.path());
+    let reason = tidy(&reason, dir.path(), shared);
 
     // The next run: the transient faults gone, the latched ones left; a working scanner.
     clear_transient(&c, case.fault);
@@ -944,10 +945,11 @@ fn run_case(case: Case, shared: &Shared) -> Row {
     }
 }
 
-/// `text` without the paths that change from run to run: the case's folder, the scanner
-/// adapter's own.
-fn tidy(text: &str, case_dir: &Path) -> String {
-    let mut text = text.replace(&case_dir.display().to_string(), "<case>");
+/// `text` without the paths that change from run to run: the case's folder, the shared files',
+/// the scanner adapter's own.
+fn tidy(text: &str, case_dir: &Path, shared: &Shared) -> String {
+    let text = text.replace(&case_dir.display().to_string(), "<case>");
+    let mut text = text.replace(&shared.dir.path().display().to_string(), "<files>");
     if let Some(start) = text.find("binpick-scan") {
         let end = text[start..].find('/').map_or(text.len(), |i| start + i);
         text.replace_range(start..end, "binpick-scan*");
@@ -1034,17 +1036,21 @@ fn table(rows: &[Row]) -> String {
         t += "\n";
         let mut why: Vec<(&str, Vec<&str>)> = Vec::new();
         for stage in STAGES {
-            if let Err(reason) = fault.applies(stage) {
+            if let Err(reason) = fault.applies(stage)
+                && reason != NOT_AN_ATTEMPT_STAGE
+            {
                 match why.iter_mut().find(|(r, _)| *r == reason) {
                     Some((_, stages)) => stages.push(stage.name()),
                     None => why.push((reason, vec![stage.name()])),
                 }
             }
         }
-        let why: Vec<String> = why.iter().map(|(r, s)| format!("{}: {r}", s.join(", "))).collect();
-        notes += &format!("- {}: not at {}.\n", fault.name(), why.join("; "));
+        if !why.is_empty() {
+            let why: Vec<String> = why.iter().map(|(r, s)| format!("{}: {r}", s.join(", "))).collect();
+            notes += &format!("- {}: not at {}.\n", fault.name(), why.join("; "));
+        }
     }
-    t + "\nWhere a fault does not apply:\n\n" + &notes
+    t + &format!("\nWhere a fault does not apply (start and log: {NOT_AN_ATTEMPT_STAGE}):\n\n") + &notes
 }
 
 #[test]
@@ -1053,7 +1059,7 @@ fn fault_matrix() {
     let scan = write_scan(dir.path());
     let (empty, nan) = write_faulty_scans(dir.path());
     let template = write_template(dir.path(), &scan);
-    let shared = Arc::new(Shared { scan, empty, nan, template, _dir: dir });
+    let shared = Arc::new(Shared { scan, empty, nan, template, dir });
     let cases = Arc::new(cases());
     let workers: usize = std::env::var("BINPICK_FAULT_WORKERS").ok().and_then(|n| n.parse().ok()).unwrap_or(8);
     let next = Arc::new(AtomicUsize::new(0));
