@@ -431,12 +431,11 @@ impl UrArm {
             loop {
                 let state = link.next_state(patience).await?;
                 check(&state, link.seq)?;
+                let q = joints(&state)?;
                 if let Err(e) = check_interlock(interlock) {
-                    let q = joints(&state)?;
                     link.command(Command::Stopj, &q).await?;
                     return Err(e);
                 }
-                let q = joints(&state)?;
                 let done = register(&state, REG_ACK) == Some(link.seq)
                     && register(&state, REG_STATUS) == Some(Status::Done as i32);
                 if done && max_error(&q, &goal) <= tolerance {

@@ -62,8 +62,11 @@ struct Gripper {
 /// One line the gripper socket received, when, and its reply (`None`: not understood, no reply).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Exchange {
+    /// When the line was read.
     pub at: Instant,
+    /// The line, without its newline.
     pub line: String,
+    /// The reply sent, without its newline.
     pub reply: Option<String>,
 }
 

@@ -358,8 +358,8 @@ impl Probe {
     }
 }
 
-/// The baseline's grasps, computed once per observation for all cases (it is deterministic,
-/// and the matrix is about faults, not grasps): keeps 60 runs within a CI budget.
+/// The baseline's grasps, computed once per observation and reused by every case (the matrix
+/// is about faults, not grasps): keeps 60 rows within a CI budget.
 fn memo_grasps(observation: &Observation) -> Result<Vec<Grasp>, PredictError> {
     static MEMO: OnceLock<Mutex<HashMap<u64, Vec<Grasp>>>> = OnceLock::new();
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
@@ -705,8 +705,8 @@ fn at_rest(c: &Controller) -> Result<[f64; 6], String> {
 }
 
 /// The capture command of a case, and its timeout (s).
-fn scanner_command(fault: Fault, stage: Stage, case_dir: &Path, shared: &Shared) -> (String, f64) {
-    let (marker, go) = (case_dir.join("capturing"), case_dir.join("go"));
+/// `marker` is created as the capture starts; a capture held for the fault waits for `go`.
+fn scanner_command(fault: Fault, stage: Stage, (marker, go): (&Path, &Path), shared: &Shared) -> (String, f64) {
     let (marker, go, scan) = (marker.display(), go.display(), shared.scan.display());
     let command = match (fault, stage) {
         (Fault::ScannerFails, _) => {
@@ -864,7 +864,8 @@ fn run_case(case: Case, shared: &Shared) -> Row {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     copy_dir(&shared.template, &out);
-    let (command, timeout_s) = scanner_command(case.fault, case.stage, dir.path(), shared);
+    let (marker, go) = (dir.path().join("capturing"), dir.path().join("go"));
+    let (command, timeout_s) = scanner_command(case.fault, case.stage, (&marker, &go), shared);
     let power_on = case.fault == Fault::DashboardSilent;
     let config = write_config(dir.path(), &c, &command, timeout_s, power_on);
     let first = log_files(&out);
@@ -878,7 +879,6 @@ fn run_case(case: Case, shared: &Shared) -> Row {
         inject(&c, case.fault);
     }
     let ended = AtomicBool::new(false);
-    let (marker, go) = (dir.path().join("capturing"), dir.path().join("go"));
     let run_options = options(&config, &out, case.fault.objects());
     let samples = Mutex::new(Vec::new());
     let (result, injected_at) = std::thread::scope(|s| {

@@ -18,9 +18,13 @@ use crate::hw::urscript::{REG_COMMAND, REG_SEQUENCE, REG_STATUS, REG_TARGET, Sta
 /// command and sequence registers and the joint target, each `None` when the recipe does not carry it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReceivedInputs {
+    /// When the package was read.
     pub at: Instant,
+    /// `input_int_register_24`: 0 idle, 1 servoj, 2 movej, 3 stopj.
     pub command: Option<i32>,
+    /// `input_int_register_25`: a command runs when it changes.
     pub sequence: Option<i32>,
+    /// `input_double_register_24..29` (rad).
     pub target: Option<[f64; 6]>,
 }
 
