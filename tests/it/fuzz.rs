@@ -3,7 +3,7 @@
 //! directions, dashboard and Robotiq replies, the YAML configs and scene files, grasp `.npy`
 //! and `.json`, dataset samples, the label cache and GraNet model folders. Each test runs
 //! 10,000 mutated inputs (`BINPICK_FUZZ_INPUTS` sets another count) and fails on any panic,
-//! input slower than a second, or allocation the input cannot justify; the long run is
+//! input taking more than a second of CPU, or allocation the input cannot justify; the long run is
 //! `BINPICK_FUZZ_INPUTS=1000000 cargo test --release --test it fuzz:: -- --nocapture`
 //! (docs/reliability.md).
 
@@ -37,7 +37,7 @@ fn run(target: Target) {
     let n = inputs(CI_INPUTS);
     let findings = fuzz(&target, n, 0x5eed);
     println!(
-        "{}: {} inputs, slowest {:.1} ms, largest allocation {} KiB, {} failures",
+        "{}: {} inputs, slowest {:.1} ms of CPU, largest allocation {} KiB, {} failures",
         target.name,
         findings.inputs,
         findings.slowest.as_secs_f64() * 1e3,

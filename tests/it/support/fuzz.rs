@@ -1,7 +1,8 @@
 //! A small fuzzer on stable Rust for the readers of outside bytes: it mutates valid seed
 //! files (truncation, bit flips, overwritten runs, huge or negative counts and lengths, NaN
 //! and infinities in text and binary, deleted, repeated and spliced chunks, stray syntax)
-//! and runs a reader on each input, counting panics, inputs slower than [`SLOW`], and
+//! and runs a reader on each input, counting panics, inputs slower than [`SLOW`] (CPU time)
+//! or [`STUCK`] (wall time), and
 //! allocations larger than the input can justify ([`alloc_limit`]). Crashing inputs are
 //! written under `target/fuzz-failures/` to be kept as regression cases
 //! (`tests/fuzz-regressions/<target>/`), which every run replays first.
@@ -17,8 +18,18 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-/// An input that takes longer than this counts as a hang.
+/// An input whose reader spends longer than this on the CPU counts as a hang.
 pub const SLOW: Duration = Duration::from_secs(1);
+/// ... and so does one that takes longer than this on the wall clock (a reader that blocks).
+pub const STUCK: Duration = Duration::from_secs(10);
+
+/// CPU time the calling thread has used: unlike wall time, a loaded machine does not inflate it.
+fn thread_cpu_time() -> Duration {
+    let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes into the timespec it is given and nothing else.
+    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
+    if ok { Duration::new(t.tv_sec as u64, t.tv_nsec as u32) } else { Duration::ZERO }
+}
 
 thread_local! {
     /// Largest single allocation (bytes) on this thread while it is watched, or `None`.
@@ -80,6 +91,7 @@ pub struct Findings {
     pub inputs: usize,
     /// Inputs (as written under `target/fuzz-failures/`) and what went wrong.
     pub failures: Vec<(PathBuf, String)>,
+    /// The most CPU time one input took.
     pub slowest: Duration,
     pub largest_alloc: usize,
 }
@@ -115,9 +127,9 @@ fn quiet_panics() {
 fn check(target: &Target, input: &[u8]) -> (Option<String>, Duration, usize) {
     WATCHED.with(|w| w.set(Some(0)));
     QUIET.with(|q| q.set(true));
-    let started = Instant::now();
+    let (started, cpu_started) = (Instant::now(), thread_cpu_time());
     let outcome = catch_unwind(AssertUnwindSafe(|| (target.read)(input)));
-    let elapsed = started.elapsed();
+    let (wall, elapsed) = (started.elapsed(), thread_cpu_time().saturating_sub(cpu_started));
     QUIET.with(|q| q.set(false));
     let peak = WATCHED.with(|w| w.replace(None)).unwrap_or(0);
     let failure = if let Err(payload) = outcome {
@@ -127,8 +139,8 @@ fn check(target: &Target, input: &[u8]) -> (Option<String>, Duration, usize) {
             .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
             .unwrap_or_default();
         Some(format!("panicked: {message}"))
-    } else if elapsed > SLOW {
-        Some(format!("took {:.2} s", elapsed.as_secs_f64()))
+    } else if elapsed > SLOW || wall > STUCK {
+        Some(format!("took {:.2} s of CPU, {:.2} s of wall time", elapsed.as_secs_f64(), wall.as_secs_f64()))
     } else if peak > alloc_limit(input.len()) {
         Some(format!("allocated {peak} bytes at once for {} input bytes", input.len()))
     } else {
