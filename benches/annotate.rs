@@ -1,6 +1,8 @@
 //! Ground-truth labels: one object's full grid (300 views x 12 angles x 4 depths per grasp
 //! point) and one scene's collision labels for a settled 10-object pile of seen objects
-//! (issue 3 budgets: the whole library under an hour on 2 cores, a scene under 10 s).
+//! (issue 3 budgets: the whole library under an hour on 2 cores, a scene under 10 s), the
+//! latter by the reference and the pruned search side by side (issue 14: pruned >= 3x faster),
+//! after checking that they give the same bits.
 
 mod common;
 
@@ -11,7 +13,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use binpick::assets::{ObjectLibrary, Split};
 use binpick::config::load_cell;
 use binpick::grasp::annotate::{
-    LabelParams, SceneLabelOptions, SceneLabels, SceneObject, annotate_object, load_or_annotate,
+    CollisionSearch, LabelParams, SceneLabelOptions, SceneLabels, SceneObject, annotate_object, load_or_annotate,
 };
 use binpick::sim::settle::generate;
 
@@ -51,18 +53,29 @@ fn annotate(c: &mut Criterion) {
         })
         .collect();
     let options = SceneLabelOptions::new(cell.grasping.evaluation_gripper);
-    let labels = SceneLabels::new(objects.clone(), Some(&cell.bin), options).expect("scene labels");
+    let label = |search| SceneLabels::with_search(objects.clone(), Some(&cell.bin), options, search).unwrap();
+    let labels = label(CollisionSearch::Pruned);
+    let reference = label(CollisionSearch::Reference);
     let points: usize = labels.objects.iter().map(|o| o.points.len()).sum();
+    let per_point = labels.params().per_point();
+    for (o, r) in labels.objects.iter().zip(&reference.objects) {
+        let same = (0..o.points.len()).all(|p| (0..per_point).all(|c| o.collides(p, c) == r.collides(p, c)));
+        assert!(same, "object {}: the pruned search's bits differ from the reference's", o.id);
+    }
     let (colliding, valid) =
         labels.objects.iter().map(|o| o.collision_counts()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
     println!(
-        "scene: {} objects, {points} grasp points, {valid} valid candidates, {colliding} colliding, {} model points",
+        "scene: {} objects, {points} grasp points, {valid} valid candidates, {colliding} colliding, {} model points; pruned bits = reference bits",
         objects.len(),
         labels.model.points.len()
     );
-    group.bench_function("scene_collision_10_objects", |b| {
-        b.iter(|| SceneLabels::new(objects.clone(), Some(&cell.bin), options).unwrap())
-    });
+    group.finish();
+
+    let mut group = c.benchmark_group("scene_collision_10_objects");
+    group.sample_size(10);
+    for (name, search) in [("reference", CollisionSearch::Reference), ("pruned", CollisionSearch::Pruned)] {
+        group.bench_function(name, |b| b.iter(|| label(search)));
+    }
     group.finish();
 }
 

@@ -152,6 +152,7 @@ impl EvaluationGripper {
     /// graspnetAPI's masks for a point `p` in the grasp frame of a grasp `width` wide and
     /// `depth` deep: fingers x in (-base_depth, depth), |y| in (w/2, w/2 + finger_width);
     /// bottom x in (-base_depth - finger_width, -base_depth); all |z| < height/2.
+    #[inline] // the collision labels' inner loop
     pub fn region(&self, p: &Vector3<f64>, width: f64, depth: f64) -> Region {
         let (w, fw) = (width / 2.0, self.finger_width);
         if p.z.abs() >= self.height / 2.0 || p.y.abs() >= w + fw {

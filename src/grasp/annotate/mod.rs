@@ -8,7 +8,8 @@
 //! - [`grid`]: the label grid of one object and its parameters.
 //! - [`object`]: annotating one object mesh.
 //! - [`cache`]: the on-disk cache (versioned, checksummed, lz4-compressed).
-//! - [`model`]: the scene model (points on every object and on the bin) and its radius grid.
+//! - [`scene_model`]: the scene model (points on every object and on the bin) and its radius grid.
+//! - [`search`]: which candidates of a grasp point collide with the scene model.
 //! - [`scene`]: collision labels of a scene.
 //! - [`cloud`]: per cloud point labels for training.
 //! - [`grasps`]: labels as [`crate::grasp::Grasp`]s.
@@ -22,6 +23,7 @@ pub mod grid;
 pub mod object;
 pub mod scene;
 pub mod scene_model;
+pub mod search;
 
 pub use cache::{CacheError, LoadedFrom, cache_path, load_or_annotate, read_labels, write_labels};
 pub use cloud::{CloudLabels, DOV_CLASSES};
@@ -29,6 +31,7 @@ pub use grasps::scene_grasps;
 pub use grid::{LabelParams, ObjectLabels, WIDTH_STEP};
 pub use object::annotate_object;
 pub use scene::{SceneLabelOptions, SceneLabels, SceneObject, SceneObjectLabels};
+pub use search::CollisionSearch;
 
 use std::path::PathBuf;
 

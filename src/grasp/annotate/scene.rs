@@ -3,11 +3,8 @@
 //! [`EvaluationGripper::region`]) holds a point of the scene model marked as colliding.
 //!
 //! # Speed
-//! Per grasp point the scene model points within the gripper's reach are found once (a
-//! uniform grid); per view each is projected once onto the view's frame (approach, y0, z0)
-//! and dropped when outside the approach range or the reachable y-z disc; only then is each
-//! angle a 2-D rotation, and only valid candidates not yet known to collide are tested. A
-//! view stops at the first point after which all its valid candidates collide (most do).
+//! [`search`](super::search) finds the colliding candidates: the pruned search by default,
+//! bit for bit the reference's (`cargo bench --bench annotate` times both on one pile).
 //!
 //! # Width
 //! The label width is the distance between the point contacts; the fingers are plates, so
@@ -25,11 +22,13 @@ use rayon::prelude::*;
 use super::AnnotateError;
 use super::grid::{ObjectLabels, WIDTH_STEP};
 use super::object::GridFrames;
-use super::scene_model::{PointGrid, SceneModel, offsets};
+use super::scene_model::SceneModel;
+use super::search::pruned::{self, PrunedSearch};
+use super::search::reference::{self, ReferenceSearch};
+use super::search::{CollisionSearch, GraspPointJob, Opening, SearchScene};
 use crate::config::{BinConfig, EvaluationGripper};
 use crate::geometry::TriMesh;
 use crate::grasp::Grasp;
-use crate::grasp::gripper::Region;
 use crate::grasp::views::{grasp_angle, grasp_rotation, grasp_views};
 
 /// How a scene is labelled.
@@ -132,6 +131,16 @@ impl SceneLabels {
         bin: Option<&BinConfig>,
         options: SceneLabelOptions,
     ) -> Result<Self, AnnotateError> {
+        Self::with_search(objects, bin, options, CollisionSearch::default())
+    }
+
+    /// [`SceneLabels::new`] with the collision bits found by `search` (the same bits either way).
+    pub fn with_search(
+        objects: Vec<SceneObject>,
+        bin: Option<&BinConfig>,
+        options: SceneLabelOptions,
+        search: CollisionSearch,
+    ) -> Result<Self, AnnotateError> {
         let Some(first) = objects.first() else {
             return Err(AnnotateError::SceneInput("no objects to label".into()));
         };
@@ -164,34 +173,32 @@ impl SceneLabels {
         if let Some(bin) = bin {
             model.add_bin(bin, options.model_spacing, options.seed);
         }
-        let g = options.gripper;
-        let max_depth = params.depths.iter().copied().fold(0.0, f64::max);
-        let y_reach = params.max_width / 2.0 + g.finger_width;
-        let x_range = (-g.base_depth - g.finger_width, max_depth);
-        let radius = (x_range.0.abs().max(x_range.1).powi(2) + y_reach.powi(2) + (g.height / 2.0).powi(2)).sqrt();
-        let grid = PointGrid::new(&model.points, radius);
         let frames = GridFrames::new(&params);
+        let opening = Opening { factor: options.width_factor, max: params.max_width };
+        let scene = SearchScene::new(&model, &frames, options.gripper, &params.depths, opening);
+        let searcher = match search {
+            CollisionSearch::Reference => Searcher::Reference(ReferenceSearch::new(&scene)),
+            CollisionSearch::Pruned => Searcher::Pruned(PrunedSearch::new(&scene)),
+        };
         let per_point = params.per_point();
         let words = per_point.div_ceil(64);
-        let opening = Opening { factor: options.width_factor, max: params.max_width };
-        let test = Tester {
-            model: &model,
-            grid: &grid,
-            frames: &frames,
-            options: &options,
-            radius,
-            x_range,
-            y_reach,
-            opening,
-        };
         let mut labelled = Vec::with_capacity(objects.len());
         for o in objects {
             let points: Vec<Point3<f64>> = o.labels.points.iter().map(|p| o.pose * p.cast::<f64>()).collect();
             let mut collision = vec![0u64; points.len() * words];
-            collision.par_chunks_mut(words).enumerate().for_each_init(Scratch::default, |scratch, (p, bits)| {
+            let job = |p: usize, bits| {
                 let (levels, widths) = o.labels.point(p);
-                test.point(&o.pose, &points[p], levels, widths, &o.labels.params.depths, bits, scratch);
-            });
+                GraspPointJob { pose: &o.pose, centre: points[p], levels, widths, bits }
+            };
+            let chunks = collision.par_chunks_mut(words).enumerate();
+            match &searcher {
+                Searcher::Reference(search) => chunks
+                    .for_each_init(reference::Scratch::default, |scratch, (p, bits)| {
+                        search.point(job(p, bits), scratch)
+                    }),
+                Searcher::Pruned(search) => chunks
+                    .for_each_init(pruned::Scratch::default, |scratch, (p, bits)| search.point(job(p, bits), scratch)),
+            }
             labelled.push(SceneObjectLabels {
                 label: o.label,
                 id: o.id,
@@ -268,112 +275,8 @@ impl SceneLabels {
     }
 }
 
-/// The opening a label width is tested and executed at.
-#[derive(Clone, Copy)]
-struct Opening {
-    factor: f64,
-    max: f64,
-}
-
-impl Opening {
-    fn of(self, width: f64) -> f64 {
-        (width * self.factor).min(self.max).max(width)
-    }
-}
-
-#[derive(Default)]
-struct Scratch {
-    ids: Vec<u32>,
-    offsets: Vec<Vector3<f64>>,
-    /// Per open angle: first candidate index, sin, cos, open candidates.
-    open: Vec<(usize, f64, f64, usize)>,
-}
-
-/// The per-scene constants of the collision test.
-struct Tester<'a> {
-    model: &'a SceneModel,
-    grid: &'a PointGrid,
-    frames: &'a GridFrames,
-    options: &'a SceneLabelOptions,
-    radius: f64,
-    x_range: (f64, f64),
-    y_reach: f64,
-    opening: Opening,
-}
-
-impl Tester<'_> {
-    /// Sets the collision bits of one grasp point's valid candidates.
-    #[allow(clippy::too_many_arguments)]
-    fn point(
-        &self,
-        pose: &Isometry3<f64>,
-        centre: &Point3<f64>,
-        levels: &[u8],
-        widths: &[u8],
-        depths: &[f64],
-        bits: &mut [u64],
-        s: &mut Scratch,
-    ) {
-        let g = &self.options.gripper;
-        let (angles, d) = (self.frames.angles.len(), depths.len());
-        let half_height = g.height / 2.0;
-        let disc = self.y_reach * self.y_reach + half_height * half_height;
-        self.grid.within(&self.model.points, centre, self.radius, &mut s.ids);
-        offsets(&self.model.points, &s.ids, centre, &mut s.offsets);
-        // Nearest first: the surface around the grasp point is what most fingers hit, so
-        // colliding views stop early.
-        s.offsets.sort_unstable_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()));
-        for (v, frame) in self.frames.views.iter().enumerate() {
-            let view_cells = v * angles * d..(v + 1) * angles * d;
-            if levels[view_cells].iter().all(|&l| l == 0) {
-                continue;
-            }
-            let [a, y0, z0] = frame.map(|axis| pose.rotation * axis);
-            // The view's angles with valid candidates not yet known to collide, and how many.
-            s.open.clear();
-            for (j, &(sin, cos)) in self.frames.angles.iter().enumerate() {
-                let base = (v * angles + j) * d;
-                let open = (base..base + d).filter(|&c| levels[c] > 0 && bits[c / 64] >> (c % 64) & 1 == 0).count();
-                if open > 0 {
-                    s.open.push((base, sin, cos, open));
-                }
-            }
-            let mut left: usize = s.open.iter().map(|o| o.3).sum();
-            // Most valid candidates collide: testing point by point stops as soon as all have.
-            for off in &s.offsets {
-                if left == 0 {
-                    break;
-                }
-                let x = off.dot(&a);
-                if x <= self.x_range.0 || x >= self.x_range.1 {
-                    continue;
-                }
-                let (u, w) = (off.dot(&y0), off.dot(&z0));
-                if u * u + w * w >= disc {
-                    continue;
-                }
-                for slot in s.open.iter_mut().filter(|slot| slot.3 > 0) {
-                    let (base, sin, cos, _) = *slot;
-                    // Grasp y = cos y0 + sin z0, z = cos z0 - sin y0 (R = [x y0 z0] Rx(angle)).
-                    let z = cos * w - sin * u;
-                    if z.abs() >= half_height {
-                        continue;
-                    }
-                    let p = Vector3::new(x, cos * u + sin * w, z);
-                    for (k, &depth) in depths.iter().enumerate() {
-                        let cell = base + k;
-                        if levels[cell] == 0 || bits[cell / 64] >> (cell % 64) & 1 == 1 {
-                            continue;
-                        }
-                        let width = self.opening.of(f64::from(widths[cell]) * WIDTH_STEP);
-                        if matches!(g.region(&p, width, depth), Region::Finger | Region::Bottom) {
-                            bits[cell / 64] |= 1 << (cell % 64);
-                            slot.3 -= 1;
-                            left -= 1;
-                        }
-                    }
-                }
-            }
-        }
-    }
+/// The search [`SceneLabels::with_search`] runs, with its per-scene structures.
+enum Searcher<'a> {
+    Reference(ReferenceSearch<'a>),
+    Pruned(PrunedSearch<'a>),
 }

@@ -3,13 +3,17 @@
 use std::sync::Arc;
 
 use binpick::config::EvaluationGripper;
+use binpick::geometry::sampling::sample_surface;
 use binpick::geometry::shapes::cuboid;
+use binpick::geometry::shapes::ellipsoid;
 use binpick::geometry::{PointCloud, TriMesh};
 use binpick::grasp::annotate::{
-    CacheError, CloudLabels, LabelParams, LoadedFrom, ObjectLabels, SceneLabelOptions, SceneLabels, SceneObject,
-    annotate_object, cache_path, load_or_annotate, read_labels, scene_grasps, write_labels,
+    CacheError, CloudLabels, CollisionSearch, LabelParams, LoadedFrom, ObjectLabels, SceneLabelOptions, SceneLabels,
+    SceneObject, annotate_object, cache_path, load_or_annotate, read_labels, scene_grasps, write_labels,
 };
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 const GRIPPER: EvaluationGripper = EvaluationGripper { finger_width: 0.01, height: 0.02, base_depth: 0.02 };
 
@@ -236,4 +240,91 @@ fn view_scores_and_grasp_targets_are_in_the_scene_frame_of_a_turned_object() {
     // Closing axes agree up to the jaws' symmetry and the view and angle grids' spacing.
     let closing = |r: &nalgebra::Rotation3<f64>| r * Vector3::y();
     assert!(closing(&truth).dot(&closing(&target)).abs() > 20f64.to_radians().cos(), "scene angle {angle}");
+}
+
+/// Labels of random candidates at `points`: about a third valid, at random levels and at
+/// random widths up to past `max_width` (so some tested openings are clipped).
+fn random_labels(params: &LabelParams, points: Vec<Point3<f32>>, seed: u64) -> Arc<ObjectLabels> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let n = points.len() * params.per_point();
+    let levels: Vec<u8> = (0..n)
+        .map(|_| if rng.random_bool(0.35) { rng.random_range(1..=params.friction.len() as u8) } else { 0 })
+        .collect();
+    let widths = levels.iter().map(|&l| if l > 0 { rng.random_range(1..=210) } else { 0 }).collect();
+    Arc::new(ObjectLabels { params: params.clone(), points, levels, widths })
+}
+
+/// Seeded poses inside the bin's cavity, near its floor, turned at random.
+fn poses_in_bin(bin: &binpick::config::BinConfig, count: usize, seed: u64) -> Vec<Isometry3<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (lo, hi) = bin.inner_box();
+    (0..count)
+        .map(|_| {
+            let at = Point3::new(
+                rng.random_range(lo.x + 0.03..hi.x - 0.03),
+                rng.random_range(lo.y + 0.03..hi.y - 0.03),
+                lo.z + rng.random_range(0.0..0.04),
+            );
+            let turn = UnitQuaternion::from_scaled_axis(Vector3::from_fn(|_, _| rng.random_range(-1.5..1.5)));
+            bin.isometry() * Isometry3::from_parts(Translation3::from(at.coords), turn)
+        })
+        .collect()
+}
+
+/// Collision bits of every candidate of every object.
+fn all_bits(scene: &SceneLabels) -> Vec<Vec<bool>> {
+    let n = scene.params().per_point();
+    scene.objects.iter().map(|o| (0..o.points.len() * n).map(|i| o.collides(i / n, i % n)).collect()).collect()
+}
+
+#[test]
+fn the_pruned_search_marks_exactly_the_reference_candidates_in_a_cluttered_bin() {
+    let cell = binpick::config::load_cell(None).unwrap();
+    let meshes = [
+        cuboid([0.03, 0.02, 0.015], [0.0; 3]),
+        ellipsoid([0.025, 0.018, 0.03], 16, 12),
+        cuboid([0.01, 0.04, 0.01], [0.0; 3]),
+        ellipsoid([0.012; 3], 12, 8),
+    ];
+    let poses = poses_in_bin(&cell.bin, meshes.len(), 7);
+    // The coarse grid annotated on the meshes, and the graspnet grid (300 x 12 x 4) at random.
+    let coarse = params();
+    let fine = LabelParams { views: 300, angles: 12, depths: vec![0.01, 0.02, 0.03, 0.04], ..params() };
+    for (grid, annotated) in [(&coarse, true), (&fine, false)] {
+        let mut labels: Vec<Arc<ObjectLabels>> = if annotated {
+            meshes.iter().map(|m| Arc::new(annotate_object("shape", m, grid, None).unwrap())).collect()
+        } else {
+            meshes.iter().map(|_| random_labels(grid, Vec::new(), 0)).collect()
+        };
+        // Random candidates on the shapes' surfaces (where they touch the others and the bin)
+        // and in the open cavity above them.
+        let mut points: Vec<Point3<f32>> = meshes
+            .iter()
+            .zip(&poses)
+            .flat_map(|(m, pose)| sample_surface(m, 6, 11).into_iter().map(move |p| (pose * p.cast::<f64>()).cast()))
+            .collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (lo, hi) = cell.bin.inner_box();
+        points.extend((0..6).map(|_| {
+            let at = Point3::from(Vector3::from_fn(|i, _| rng.random_range(lo[i]..hi[i])));
+            (cell.bin.isometry() * at).cast::<f32>()
+        }));
+        labels.push(random_labels(grid, points, 9));
+        let mut objects: Vec<SceneObject> = meshes
+            .iter()
+            .zip(&poses)
+            .zip(&labels)
+            .enumerate()
+            .map(|(i, ((m, p), l))| object(i as u32 + 1, m, *p, l))
+            .collect();
+        let tiny = cuboid([0.0005; 3], [0.0; 3]);
+        objects.push(object(9, &tiny, Isometry3::identity(), &labels[meshes.len()]));
+        let label = |search| SceneLabels::with_search(objects.clone(), Some(&cell.bin), options(), search).unwrap();
+        let (pruned, reference) = (label(CollisionSearch::Pruned), label(CollisionSearch::Reference));
+        assert_eq!(all_bits(&pruned), all_bits(&reference), "annotated grid: {annotated}");
+        let (colliding, valid) =
+            pruned.objects.iter().map(|o| o.collision_counts()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        // Not a vacuous agreement: both outcomes are common.
+        assert!(colliding > valid / 10 && colliding < valid * 99 / 100, "{colliding} of {valid} valid collide");
+    }
 }
