@@ -9,7 +9,8 @@ use binpick::geometry::shapes::ellipsoid;
 use binpick::geometry::{PointCloud, TriMesh};
 use binpick::grasp::annotate::{
     CacheError, CloudLabels, CollisionSearch, LabelParams, LoadedFrom, ObjectLabels, SceneLabelOptions, SceneLabels,
-    SceneObject, annotate_object, cache_path, load_or_annotate, read_labels, scene_grasps, write_labels,
+    SceneObject, SceneObjectLabels, annotate_object, cache_path, load_or_annotate, read_labels, scene_grasps,
+    write_labels,
 };
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -271,10 +272,13 @@ fn poses_in_bin(bin: &binpick::config::BinConfig, count: usize, seed: u64) -> Ve
         .collect()
 }
 
-/// Collision bits of every candidate of every object.
-fn all_bits(scene: &SceneLabels) -> Vec<Vec<bool>> {
-    let n = scene.params().per_point();
-    scene.objects.iter().map(|o| (0..o.points.len() * n).map(|i| o.collides(i / n, i % n)).collect()).collect()
+/// Candidates (of every object) whose collision bit differs between `a` and `b`.
+fn differing_bits(a: &SceneLabels, b: &SceneLabels) -> usize {
+    let n = a.params().per_point();
+    let differ = |(x, y): (&SceneObjectLabels, &SceneObjectLabels)| {
+        (0..x.points.len() * n).filter(|&i| x.collides(i / n, i % n) != y.collides(i / n, i % n)).count()
+    };
+    a.objects.iter().zip(&b.objects).map(differ).sum()
 }
 
 #[test]
@@ -321,10 +325,10 @@ fn the_pruned_search_marks_exactly_the_reference_candidates_in_a_cluttered_bin()
         objects.push(object(9, &tiny, Isometry3::identity(), &labels[meshes.len()]));
         let label = |search| SceneLabels::with_search(objects.clone(), Some(&cell.bin), options(), search).unwrap();
         let (pruned, reference) = (label(CollisionSearch::Pruned), label(CollisionSearch::Reference));
-        assert_eq!(all_bits(&pruned), all_bits(&reference), "annotated grid: {annotated}");
+        assert_eq!(differing_bits(&pruned, &reference), 0, "annotated grid: {annotated}");
         let (colliding, valid) =
             pruned.objects.iter().map(|o| o.collision_counts()).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-        // Not a vacuous agreement: both outcomes are common.
+        // Not a vacuous agreement: thousands of each outcome (about 90 % collide).
         assert!(colliding > valid / 10 && colliding < valid * 99 / 100, "{colliding} of {valid} valid collide");
     }
 }
