@@ -7,6 +7,7 @@
 mod common;
 
 use std::sync::Arc;
+use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -70,6 +71,7 @@ fn annotate(c: &mut Criterion) {
         labels.model.points.len()
     );
     group.finish();
+    interleaved_ratio(|| drop(label(CollisionSearch::Reference)), || drop(label(CollisionSearch::Pruned)));
 
     let mut group = c.benchmark_group("scene_collision_10_objects");
     group.sample_size(10);
@@ -77,6 +79,48 @@ fn annotate(c: &mut Criterion) {
         group.bench_function(name, |b| b.iter(|| label(search)));
     }
     group.finish();
+}
+
+/// Times `reference` and `pruned` alternately (so both see the same load on a shared
+/// machine) and prints the medians of wall and process CPU time and their ratios.
+fn interleaved_ratio(reference: impl Fn(), pruned: impl Fn()) {
+    const ROUNDS: usize = 3;
+    let time = |f: &dyn Fn()| {
+        let (wall, cpu) = (Instant::now(), cpu_seconds());
+        f();
+        (wall.elapsed().as_secs_f64(), cpu_seconds() - cpu)
+    };
+    let (mut slow, mut fast) = (Vec::new(), Vec::new());
+    for _ in 0..ROUNDS {
+        slow.push(time(&reference));
+        fast.push(time(&pruned));
+    }
+    let median = |runs: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
+        let mut v: Vec<f64> = runs.iter().map(pick).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (wall, cpu): (fn(&(f64, f64)) -> f64, fn(&(f64, f64)) -> f64) = (|r| r.0, |r| r.1);
+    println!(
+        "interleaved x{ROUNDS}, medians: reference {:.2} s wall / {:.2} s CPU, pruned {:.2} s wall / {:.2} s CPU: {:.1}x wall, {:.1}x CPU",
+        median(&slow, wall),
+        median(&slow, cpu),
+        median(&fast, wall),
+        median(&fast, cpu),
+        median(&slow, wall) / median(&fast, wall),
+        median(&slow, cpu) / median(&fast, cpu),
+    );
+}
+
+/// User + system CPU seconds of this process, all threads (`/proc/self/stat`, 100 ticks a
+/// second; 0 where there is no procfs).
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    // Fields after the command name's closing parenthesis start at field 3 (state); utime and stime are 14 and 15.
+    let fields: Vec<&str> =
+        stat.rsplit_once(')').map(|(_, rest)| rest.split_whitespace().collect()).unwrap_or_default();
+    let ticks = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
 }
 
 criterion_group!(benches, annotate);
