@@ -52,6 +52,9 @@ fn every_shipped_yaml_file_loads_with_the_loader_for_its_kind() {
                     .map_err(|e| e.to_string()),
                 "config/ur5_cell.yaml" => RealCell::load(&path).map(drop).map_err(|e| e.to_string()),
                 "config/granet.yaml" => config::load::<GraNetConfig>(&path).map(drop).map_err(|e| e.to_string()),
+                "config/dataset-train.yaml" => {
+                    config::load::<binpick::app::dataset::DatasetSpecFile>(&path).map(drop).map_err(|e| e.to_string())
+                }
                 "config/calibration.yaml" => {
                     config::load::<binpick::calib::CalibrationConfig>(&path).map(drop).map_err(|e| e.to_string())
                 }

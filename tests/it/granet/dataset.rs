@@ -397,3 +397,102 @@ fn generate_writes_labelled_samples_resumes_and_shards() {
         "other views move"
     );
 }
+
+/// The sample files and `dataset.json` of `dir`, by name, with their bytes.
+fn dataset_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "bpds" || x == "json"))
+        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn a_dataset_regenerates_byte_for_byte_from_its_dataset_json_on_one_thread_after_an_interruption() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenes = dir.path().join("scenes.yaml");
+    std::fs::write(&scenes, SCENES).unwrap();
+    let (first, again) = (dir.path().join("first"), dir.path().join("again"));
+    let (ok, report, err) = binpick(&[
+        "dataset",
+        "generate",
+        "--scenes-file",
+        scenes.to_str().unwrap(),
+        "--scenes",
+        "2",
+        "--views",
+        "3",
+        "--out",
+        first.to_str().unwrap(),
+    ]);
+    assert!(ok && report.contains("6 samples written"), "{report}{err}");
+    // The scene set file may change or go: dataset.json holds the set itself.
+    std::fs::remove_file(&scenes).unwrap();
+    let from = first.join("dataset.json");
+    let args = ["dataset", "generate", "--from", from.to_str().unwrap(), "--out", again.to_str().unwrap()];
+    // One thread, killed once its first sample is written...
+    let mut child = Command::new(env!("CARGO_BIN_EXE_binpick"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", "1")
+        .env("RUST_LOG", "warn")
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    let written = || {
+        std::fs::read_dir(&again)
+            .map(|d| d.flatten().filter(|e| e.path().extension().is_some_and(|x| x == "bpds")).count())
+            .unwrap_or(0)
+    };
+    while written() == 0 && child.try_wait().unwrap().is_none() && started.elapsed().as_secs() < 300 {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let _ = child.kill();
+    child.wait().unwrap();
+    let interrupted = written();
+    assert!(interrupted >= 1, "the first run wrote no sample");
+    // ...then resumed on all threads: the same bytes as the uninterrupted run.
+    let (ok, report, err) = binpick(&args);
+    assert!(
+        ok && report.contains(&format!("{} samples written, {interrupted} kept", 6 - interrupted)),
+        "{report}{err}"
+    );
+    let (a, b) = (dataset_files(&first), dataset_files(&again));
+    assert_eq!(a.len(), 7, "6 samples and dataset.json");
+    assert_eq!(a.iter().map(|f| &f.0).collect::<Vec<_>>(), b.iter().map(|f| &f.0).collect::<Vec<_>>());
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name} differs");
+    }
+
+    // Bad spec files and dataset.json files are errors naming them.
+    let spec = dir.path().join("spec.yaml");
+    std::fs::write(&spec, "scene_set: nowhere.yaml\nscenes: 2\nviews: 0\n").unwrap();
+    let (ok, _, err) = binpick(&["dataset", "generate", "--spec", spec.to_str().unwrap(), "--out", "unused"]);
+    assert!(!ok && err.contains("spec.yaml") && err.contains("views"), "{err}");
+    let junk = dir.path().join("junk.json");
+    for text in ["not json", "{\"format_version\": 1}"] {
+        std::fs::write(&junk, text).unwrap();
+        let (ok, _, err) = binpick(&["dataset", "generate", "--from", junk.to_str().unwrap(), "--out", "unused"]);
+        assert!(!ok && err.contains("junk.json") && err.contains("corrupt"), "{text}: {err}");
+    }
+}
+
+#[test]
+fn the_shipped_training_spec_asks_for_5000_samples_of_1000_pile_and_packed_scenes() {
+    let spec: binpick::app::dataset::DatasetSpecFile =
+        binpick::config::load(&binpick::config::project_file("config/dataset-train.yaml")).unwrap();
+    let set = binpick::scene::SceneSet::load(&spec.scene_set).unwrap();
+    let cell = binpick::config::load_cell(None).unwrap();
+    let scenes: Vec<_> = set.expand(cell.seeds.scenes).into_iter().take(spec.scenes).collect();
+    assert!(scenes.len() >= 1000 && scenes.len() * spec.views >= 5000 && spec.views >= 3, "{spec:?}");
+    let packed = scenes.iter().filter(|s| s.layout == binpick::scene::Layout::Packed).count();
+    assert!(packed >= 100 && packed < scenes.len() - 100, "{packed} packed of {}", scenes.len());
+    assert!(scenes.iter().all(|s| s.sample.is_some_and(|r| r.split == binpick::assets::Split::Seen)));
+    let mut seeds: Vec<_> = scenes.iter().map(|s| s.seed).collect();
+    seeds.sort();
+    seeds.dedup();
+    assert_eq!(seeds.len(), scenes.len(), "distinct scenes: one seed each");
+}
