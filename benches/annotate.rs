@@ -95,20 +95,19 @@ fn interleaved_ratio(reference: impl Fn(), pruned: impl Fn()) {
         slow.push(time(&reference));
         fast.push(time(&pruned));
     }
-    let median = |runs: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
-        let mut v: Vec<f64> = runs.iter().map(pick).collect();
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
+    // Medians of wall and CPU seconds.
+    let median = |runs: &[(f64, f64)]| {
+        let mut wall: Vec<f64> = runs.iter().map(|r| r.0).collect();
+        let mut cpu: Vec<f64> = runs.iter().map(|r| r.1).collect();
+        wall.sort_by(f64::total_cmp);
+        cpu.sort_by(f64::total_cmp);
+        (wall[runs.len() / 2], cpu[runs.len() / 2])
     };
-    let (wall, cpu): (fn(&(f64, f64)) -> f64, fn(&(f64, f64)) -> f64) = (|r| r.0, |r| r.1);
+    let ((slow_wall, slow_cpu), (fast_wall, fast_cpu)) = (median(&slow), median(&fast));
     println!(
-        "interleaved x{ROUNDS}, medians: reference {:.2} s wall / {:.2} s CPU, pruned {:.2} s wall / {:.2} s CPU: {:.1}x wall, {:.1}x CPU",
-        median(&slow, wall),
-        median(&slow, cpu),
-        median(&fast, wall),
-        median(&fast, cpu),
-        median(&slow, wall) / median(&fast, wall),
-        median(&slow, cpu) / median(&fast, cpu),
+        "interleaved x{ROUNDS}, medians: reference {slow_wall:.2} s wall / {slow_cpu:.2} s CPU, pruned {fast_wall:.2} s wall / {fast_cpu:.2} s CPU: {:.1}x wall, {:.1}x CPU",
+        slow_wall / fast_wall,
+        slow_cpu / fast_cpu,
     );
 }
 

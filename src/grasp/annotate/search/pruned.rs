@@ -37,10 +37,11 @@ use super::{GraspPointJob, SearchScene, set};
 use crate::grasp::annotate::WIDTH_STEP;
 use crate::grasp::gripper::Region;
 
-/// Edge of the neighbourhood cells, metres (of 7, 10, 15 and 20 mm, 10 was fastest on the
-/// benchmark's pile; the bits do not depend on it).
+/// Edge of the neighbourhood cells, metres (on the benchmark's pile 10 and 15 mm were about
+/// equally fast, 7 and 20 mm slower; the bits do not depend on it).
 pub const CELL_EDGE: f64 = 0.01;
-/// Witnesses carried from view to view, at least (all of the last view's are kept).
+/// The witness list is topped up to this many with older witnesses (all of the last view's
+/// are kept, however many).
 pub const WITNESSES: usize = 24;
 
 /// A valid candidate of the view being searched.
