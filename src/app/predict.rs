@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Point3;
 
+use crate::cell::pictures::{GraspPicture, PictureSetup, Verdict};
 use crate::geometry::ply::read_cloud;
 use crate::grasp::baseline::SamplingStats;
 use crate::grasp::collision::CollisionFilter;
@@ -17,7 +18,7 @@ use crate::grasp::predictor::Observation;
 use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 use crate::render::granet::write_stage_pngs;
-use crate::render::grasps::render_grasps_png;
+use crate::render::grasps::{PICTURE_SIZE, write_grasp_picture};
 
 /// Which predictor `binpick predict` runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -39,7 +40,8 @@ pub struct PredictOptions {
     /// (default: the cloud's path with `.grasps.json`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Picture of the cloud with the kept grasps (default: the output's path with `.png`).
+    /// Picture of the cloud with the best grasp as the 2F-85 and the other kept ones faint
+    /// (default: the output's path with `.png`).
     #[arg(long)]
     pub picture: Option<PathBuf>,
     /// Grasps kept after filtering and NMS, best first.
@@ -143,8 +145,9 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, super::Error> {
         return Err(super::Error::ZeroTop);
     }
     let cell = crate::config::load_cell(options.config.as_deref())?;
-    let mut cloud = read_cloud(&options.cloud, options.unit.into())?;
-    let points = cloud.len();
+    let full = read_cloud(&options.cloud, options.unit.into())?;
+    let points = full.len();
+    let mut cloud = full.clone();
     if !options.no_crop {
         // The bin's cavity and 0.1 m above its rim, every point kept.
         cloud = Workspace { margin: 0.0, above_rim: 0.1, points: usize::MAX }.crop(&cloud, &cell.bin, 0);
@@ -219,7 +222,28 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, super::Error> {
     } else {
         crate::grasp::write_json(&out, &kept)?;
     }
-    render_grasps_png(&picture, &cloud, &kept, [1600, 700])?;
+    // The picture shows the whole cloud around the bin; the predictor saw the crop.
+    let setup = PictureSetup::from_cell(&cell)?;
+    let drawn = if options.no_crop { full } else { setup.region(&full) };
+    let best = kept.first().copied();
+    let mut caption = vec![format!("{} · {name}", options.cloud.display())];
+    caption.push(match &best {
+        Some(g) => format!(
+            "best of {} grasps kept: score {:.3}, drawn as the 2F-85 (open); the others faint",
+            kept.len(),
+            g.score
+        ),
+        None => "no grasp kept".into(),
+    });
+    let free = collision_free.map_or_else(|| "collision filter skipped".to_string(), |n| format!("{n} collision-free"));
+    caption.push(format!(
+        "{points} points, {} to the predictor; {predicted} grasps predicted, {free}, {after_nms} after NMS",
+        cloud.len()
+    ));
+    let faint = kept.iter().skip(1).copied().collect();
+    let gripper = best.map(|g| setup.gripper_boxes(&g)).unwrap_or_default();
+    let grasp_picture = GraspPicture { cloud: drawn, gripper, grasp: best, faint, caption, verdict: Verdict::NotRun };
+    write_grasp_picture(&picture, None, &grasp_picture, PICTURE_SIZE)?;
     let mut written = vec![out, picture.clone()];
     if let Some(run) = &granet_run {
         // GraNet's stages beside the grasps picture: objectness and value per node.

@@ -5,7 +5,7 @@
 use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::execute::{ExecuteError, PickExecution, execute_pick};
 use super::ports::{Arm, Gripper, Scanner};
@@ -103,7 +103,7 @@ pub enum GripperAccount {
 }
 
 /// Wall time per stage, seconds.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageTimes {
     pub scan: f64,
     pub predict: f64,
@@ -136,10 +136,18 @@ pub struct AttemptReport {
     pub best_candidate: Option<Grasp>,
     pub counts: GraspCounts,
     pub times: StageTimes,
-    /// The cropped cloud the predictor saw (for pictures; not logged).
+    /// The scanner's whole capture, at full resolution (for pictures; not logged).
     #[serde(skip)]
-    pub cloud: Option<PointCloud>,
+    pub capture: Option<PointCloud>,
+    /// Candidates turned down, for pictures (not logged): those the planner rejected before
+    /// the chosen one (all it tried when none worked), or, when the collision filter left
+    /// none, the best [`REJECTED_KEPT`] of those it rejected.
+    #[serde(skip)]
+    pub rejected: Vec<Grasp>,
 }
+
+/// Collision-rejected grasps an attempt keeps for its picture at most.
+pub const REJECTED_KEPT: usize = 20;
 
 fn seconds(since: Instant) -> f64 {
     Duration::as_secs_f64(&since.elapsed())
@@ -159,7 +167,8 @@ pub fn run_attempt(
         best_candidate: None,
         counts: GraspCounts::default(),
         times: StageTimes::default(),
-        cloud: None,
+        capture: None,
+        rejected: Vec::new(),
     };
     report.end = match attempt(setup, ports, seed, earlier_failures, &mut report) {
         Ok(end) | Err(end) => end,
@@ -179,9 +188,11 @@ fn attempt(
     let cloud = setup.workspace.crop(&capture.cloud, &setup.cell.bin, seed);
     report.counts.cloud_points = cloud.len();
     report.times.scan = seconds(started);
+    let viewpoint = capture.viewpoint;
+    report.capture = Some(capture.cloud);
 
     let started = Instant::now();
-    let observation = Observation::new(&cloud, capture.viewpoint);
+    let observation = Observation::new(&cloud, viewpoint);
     let predicted =
         ports.predictor.predict(&observation).map_err(|e| AttemptEnd::PredictorFailed { reason: e.to_string() })?;
     report.counts.predicted = predicted.len();
@@ -202,8 +213,11 @@ fn attempt(
     report.counts.after_nms = candidates.len();
     report.best_candidate = candidates.first().copied();
     report.times.filter = seconds(started);
-    report.cloud = Some(cloud.clone());
     if candidates.is_empty() {
+        let mut turned_down: Vec<Grasp> = filtered.rejected.iter().map(|(g, _)| *g).collect();
+        turned_down.sort_by(|a, b| b.score.total_cmp(&a.score));
+        turned_down.truncate(REJECTED_KEPT);
+        report.rejected = turned_down;
         let reason = no_grasp_reason(report.counts, filtered.rejected.first().map(|(_, why)| why));
         return Err(AttemptEnd::NoGrasp { predicted: predicted.len(), reason });
     }
@@ -213,11 +227,16 @@ fn attempt(
     let tcp_poses: Vec<_> = candidates.iter().map(|g| g.tcp_pose(setup.fingertip_past_tcp)).collect();
     let picked = setup.planner.plan_first(&tcp_poses, &current);
     report.times.plan = seconds(started);
-    let picked = picked.map_err(|rejected| AttemptEnd::NoPlan {
-        tried: rejected.len(),
-        reason: rejected.first().map_or_else(|| "no grasp tried".into(), |(_, why)| why.to_string()),
+    let tried = |rejected: &[(usize, _)]| rejected.iter().filter_map(|(i, _)| candidates.get(*i).copied()).collect();
+    let picked = picked.map_err(|rejected| {
+        report.rejected = tried(&rejected);
+        AttemptEnd::NoPlan {
+            tried: rejected.len(),
+            reason: rejected.first().map_or_else(|| "no grasp tried".into(), |(_, why)| why.to_string()),
+        }
     })?;
     report.counts.plan_rejected = picked.rejected.len();
+    report.rejected = tried(&picked.rejected);
     report.chosen = Some(candidates[picked.index]);
 
     let started = Instant::now();
@@ -368,8 +387,8 @@ mod tests {
             Some(seen.cloud.len()),
             "the scanner's normals go through"
         );
-        let drawn = report.cloud.expect("the attempt keeps its cloud for pictures");
-        assert_eq!(drawn.labels.map(|l| l.len()), Some(seen.cloud.len()), "pictures keep the labels");
+        let drawn = report.capture.expect("the attempt keeps its capture for pictures");
+        assert_eq!(drawn.labels.map(|l| l.len()), Some(n), "pictures get the whole capture with its labels");
     }
 
     #[test]
@@ -422,6 +441,12 @@ mod tests {
         };
         let far = run(Ok(f.capture()), &RecordingPredictor::answering(vec![far]), &mut holding());
         assert!(matches!(&far.end, AttemptEnd::NoPlan { tried: 1, .. }), "{far:?}");
+        assert_eq!(far.rejected.len(), 1, "the grasp the planner turned down is kept for the picture");
+        // Every grasp into the bin floor: the filter's rejections are kept for the picture.
+        let floor = RecordingPredictor::answering(vec![f.grasp(0.01, 0.9), f.grasp(0.005, 0.7)]);
+        let floor = run(Ok(f.capture()), &floor, &mut holding());
+        assert!(matches!(&floor.end, AttemptEnd::NoGrasp { .. }), "{floor:?}");
+        assert_eq!(floor.rejected.iter().map(|g| g.score).collect::<Vec<_>>(), [0.9, 0.7], "best first");
         let mut empty = RecordingGripper::closing_on(GripperState { opening: 0.0, object: ObjectStatus::AtPosition });
         let closed_on_nothing =
             run(Ok(f.capture()), &RecordingPredictor::answering(vec![f.grasp(0.04, 0.5)]), &mut empty);

@@ -16,14 +16,14 @@ use serde::Serialize;
 
 use super::attempt::{AttemptEnd, AttemptPorts, AttemptSetup, GraspCounts, StageTimes, run_attempt};
 use super::doubles::{ArmCall, RecordingArm, RecordingGripper};
-use super::pictures::Pictures;
+use super::pictures::{PictureSetup, Pictures, Verdict};
 use super::ports::{GripperState, ObjectStatus, Scanner};
 use super::safety::{SafetyError, SafetyLimits};
 use super::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
-use super::trial_report::{draw_attempt, write_tables};
+use super::trial_report::{attempt_picture, draw_attempt, write_tables};
 use super::trials::{RunKey, SceneResult, TrialEnd, TrialPorts, attempt_seed, run_scene};
 use crate::atomic_file::write_bytes;
-use crate::config::TrialsConfig;
+use crate::config::{ConfigError, TrialsConfig};
 use crate::grasp::Grasp;
 use crate::grasp::predictor::GraspPredictor;
 use crate::robot::model::RobotModel;
@@ -44,6 +44,8 @@ pub enum CellRunError {
     Io { path: PathBuf, error: std::io::Error },
     #[error("drawing {path}: {message}")]
     Picture { path: PathBuf, message: String },
+    #[error(transparent)]
+    Config(#[from] ConfigError),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> CellRunError + '_ {
@@ -116,12 +118,12 @@ pub fn run_cell_scene(
         .open(&runs)
         .and_then(|mut f| f.write_all(format!("{line}\n").as_bytes()))
         .map_err(io(&runs))?;
-    let picture_dir = dir.join("pictures");
+    let picture_setup = PictureSetup::from_cell(setup.cell)?;
     let mut last_end = None;
     let result = run_scene(setup, protocol, &key, ports, &|label| format!("object-{label}"), |record| {
         log.attempt(record)?;
         last_end = Some(record.report.end.clone());
-        draw_attempt(&picture_dir, record, pictures);
+        draw_attempt(dir, record, &picture_setup, pictures);
         Ok::<(), TrialLogError>(())
     })?;
     let fault = match (&result.ended_by, last_end) {
@@ -132,7 +134,7 @@ pub fn run_cell_scene(
     };
     log.scene(result.clone())?;
     let all: Vec<SceneResult> = log.finished.values().cloned().collect();
-    let summary = write_tables(dir, &all)?;
+    let summary = write_tables(dir, &all, pictures)?;
     Ok(CellOutcome { result, fault, summary })
 }
 
@@ -194,7 +196,7 @@ impl DryPlan {
 /// `start`), over an arm and a gripper that move nothing; the safety limits are checked on the
 /// plan. It takes the seed of the first attempt of the next scene run `scene` in `dir`, so a
 /// real run started next from the same cloud plans the same pick. Writes `dry-run.json` (the
-/// report and the plan), `dry-run.png` (the cloud with the chosen grasp, or the best rejected
+/// report and the plan), `dry-run.png` (the attempt's picture, as `trials --pictures` draws
 /// one) and, with a plan, `dry-run-trajectory.csv` (125 Hz) and `.png` into `dir`; the log
 /// files are left alone.
 #[allow(clippy::too_many_arguments)]
@@ -231,11 +233,16 @@ pub fn dry_run(
             .map_err(|e| CellRunError::Picture { path: png.clone(), message: e.to_string() })?;
         files.extend([csv, png]);
     }
-    if let Some(cloud) = &report.cloud {
+    let what = match (&report.chosen, &report.end) {
+        (Some(_), _) => "would pick the grasp drawn (nothing moved)".to_string(),
+        (None, end) => format!("would not move: {end:?}"),
+    };
+    let title = format!("dry run · {scene} · {}", predictor.name());
+    if let Some(picture) = attempt_picture(&PictureSetup::from_cell(setup.cell)?, &report, title, what, Verdict::NotRun)
+    {
         let path = dir.join("dry-run.png");
-        let grasps: Vec<_> = report.chosen.or(report.best_candidate).into_iter().collect();
         pictures
-            .grasps(&path, cloud, &grasps, [1200, 600])
+            .attempt(&path, None, &picture)
             .map_err(|e| CellRunError::Picture { path: path.clone(), message: e.to_string() })?;
         files.push(path);
     }

@@ -1,13 +1,15 @@
 //! The campaign's tables: per scene run (the paper's Table II: scene, objects, attempts, SR,
 //! CR, with the counts behind the rates), per scene set, and overall; as Markdown and CSV,
-//! written into a run directory; and the picture of one attempt.
+//! written into a run directory with the campaign report (`report.html` and its charts, drawn
+//! through the `Pictures` port from [`CampaignReport`]); and the picture of one attempt.
 
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use super::pictures::Pictures;
-use super::trial_log::TrialLogError;
-use super::trials::{AttemptRecord, SceneResult};
+use super::attempt::{AttemptEnd, AttemptReport, GripperAccount, StageTimes};
+use super::pictures::{GraspPicture, PictureSetup, Pictures, Verdict};
+use super::trial_log::{ATTEMPTS_FILE, TrialLogError, read_raw_lines};
+use super::trials::{AttemptRecord, Outcome, RunKey, SceneResult};
 
 /// Counts summed over scene runs, and their rates.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -129,9 +131,29 @@ pub fn csv(results: &[SceneResult]) -> String {
     out
 }
 
-/// Writes `scenes.csv` and `summary.md` into `dir`; returns the summary with the mean rates.
-pub fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, TrialLogError> {
-    let summary = markdown(results);
+/// The folders of the attempt pictures in a run directory, and of their thumbnails.
+pub const PICTURES_DIR: &str = "pictures";
+pub const THUMBNAILS_DIR: &str = "thumbnails";
+/// The campaign report beside `summary.md`.
+pub const REPORT_FILE: &str = "report.html";
+
+/// Writes `scenes.csv`, `summary.md` and the campaign report (`report.html` and the charts as
+/// PNGs, linked from `summary.md`) into `dir`, reading the attempts from its `attempts.jsonl`;
+/// returns the summary with the mean rates. A report that cannot be drawn is logged, not
+/// fatal: the tables are the log's.
+pub fn write_tables(dir: &Path, results: &[SceneResult], pictures: &dyn Pictures) -> Result<String, TrialLogError> {
+    let report = CampaignReport::read(dir, results)?;
+    let charts = pictures.report(dir, &report).unwrap_or_else(|e| {
+        tracing::warn!(dir = %dir.display(), error = %e, "could not write the campaign report");
+        Vec::new()
+    });
+    let mut summary = markdown(results);
+    if !charts.is_empty() {
+        let _ = writeln!(summary, "\n## Charts\n\nEvery attempt with its picture: [{REPORT_FILE}]({REPORT_FILE}).\n");
+        for (title, path) in &charts {
+            let _ = writeln!(summary, "![{title}]({})\n", path.display());
+        }
+    }
     for (name, text) in [("scenes.csv", csv(results)), ("summary.md", summary.clone())] {
         let path = dir.join(name);
         crate::atomic_file::write_bytes(&path, text.as_bytes())
@@ -141,17 +163,267 @@ pub fn write_tables(dir: &Path, results: &[SceneResult]) -> Result<String, Trial
     Ok(format!("{summary}\nmean SR {:.1} %, mean CR {:.1} %", t.mean_sr * 100.0, t.mean_cr * 100.0))
 }
 
-/// `dir/<scene>-r<round>-a<attempt>-<outcome>.png`: the cloud the predictor saw with the chosen
-/// grasp (or the best one the planner rejected). A failure to draw is logged, not fatal: the
-/// run goes on.
-pub fn draw_attempt(dir: &Path, record: &AttemptRecord, pictures: &dyn Pictures) {
+/// How an attempt ended, as the report counts them: each attempt is exactly one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EndKind {
+    /// An object reached the drop zone.
+    Carried,
+    /// The gripper closed on something, and nothing reached the drop zone.
+    Dropped,
+    /// The gripper closed on nothing.
+    Empty,
+    NoGrasp,
+    NoPlan,
+    /// The scanner, the predictor, the arm or the gripper failed.
+    Fault,
+}
+
+impl EndKind {
+    pub const ALL: [EndKind; 6] =
+        [EndKind::Carried, EndKind::Dropped, EndKind::Empty, EndKind::NoGrasp, EndKind::NoPlan, EndKind::Fault];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            EndKind::Carried => "carried",
+            EndKind::Dropped => "dropped",
+            EndKind::Empty => "empty",
+            EndKind::NoGrasp => "no grasp",
+            EndKind::NoPlan => "no plan",
+            EndKind::Fault => "fault",
+        }
+    }
+
+    /// The kind of an attempt that ended at the ports as `end` (`end`'s tag and, for an
+    /// executed pick, the gripper's account) with the referee's `outcome`.
+    fn of(end: &str, gripper: Option<&str>, outcome: Outcome) -> Self {
+        match (outcome, end, gripper) {
+            (Outcome::Delivered, ..) => EndKind::Carried,
+            (_, "executed", Some("closed_on_nothing")) => EndKind::Empty,
+            (_, "executed", _) => EndKind::Dropped,
+            (_, "no_grasp", _) => EndKind::NoGrasp,
+            (_, "no_plan", _) => EndKind::NoPlan,
+            _ => EndKind::Fault,
+        }
+    }
+}
+
+/// One attempt as the report shows it, read back from `attempts.jsonl`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AttemptSummary {
+    pub run: RunKey,
+    pub attempt: u32,
+    pub predictor: String,
+    pub outcome: Outcome,
+    pub kind: EndKind,
+    /// Why it ended so, when the ports said (no grasp, no plan, a fault).
+    pub reason: Option<String>,
+    /// The executed grasp's score, else the best candidate's.
+    pub score: Option<f64>,
+    pub times: StageTimes,
+    /// The picture, relative to the run directory, when one was drawn.
+    pub picture: Option<PathBuf>,
+    /// The thumbnail's PNG, when one was drawn.
+    pub thumbnail: Option<Vec<u8>>,
+}
+
+/// What the campaign report draws: the scene runs and every attempt of them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignReport {
+    pub results: Vec<SceneResult>,
+    pub attempts: Vec<AttemptSummary>,
+}
+
+/// `<scene>-r<round>-a<attempt>-<outcome>.png`: an attempt's picture (and thumbnail) name.
+pub fn picture_name(run: &RunKey, attempt: u32, outcome: Outcome) -> String {
+    format!("{}-r{}-a{}-{}.png", run.scene, run.round, attempt, outcome.name())
+}
+
+impl CampaignReport {
+    /// The attempts of `results` from `dir`'s `attempts.jsonl`, with their pictures where drawn.
+    pub fn read(dir: &Path, results: &[SceneResult]) -> Result<Self, TrialLogError> {
+        let path = dir.join(ATTEMPTS_FILE);
+        let mut attempts = Vec::new();
+        for (i, line) in read_raw_lines(&path)?.iter().enumerate() {
+            let parse = |message: String| TrialLogError::Parse { path: path.clone(), line: i + 1, message };
+            let value: serde_json::Value = serde_json::from_str(line).map_err(|e| parse(e.to_string()))?;
+            let run: RunKey = serde_json::from_value(value.clone()).map_err(|e| parse(e.to_string()))?;
+            if !results.iter().any(|r| r.run == run) {
+                continue;
+            }
+            let field = |name: &str| value.get(name).cloned().unwrap_or_default();
+            let outcome: Outcome =
+                serde_json::from_value(field("outcome")).map_err(|e| parse(format!("outcome: {e}")))?;
+            let times: StageTimes = serde_json::from_value(field("times")).map_err(|e| parse(format!("times: {e}")))?;
+            let attempt = field("attempt").as_u64().ok_or_else(|| parse("no attempt number".into()))? as u32;
+            let end = field("end");
+            let text = |v: &serde_json::Value, name: &str| v.get(name).and_then(|t| t.as_str()).map(str::to_string);
+            let tag = text(&end, "end").unwrap_or_default();
+            let score =
+                ["chosen", "best_candidate"].iter().find_map(|k| field(k).get("score").and_then(|s| s.as_f64()));
+            let name = picture_name(&run, attempt, outcome);
+            let picture = Path::new(PICTURES_DIR).join(&name);
+            let thumbnail = std::fs::read(dir.join(THUMBNAILS_DIR).join(&name)).ok();
+            attempts.push(AttemptSummary {
+                kind: EndKind::of(&tag, text(&end, "gripper").as_deref(), outcome),
+                reason: text(&end, "reason"),
+                predictor: text(&value, "predictor").unwrap_or_default(),
+                picture: dir.join(&picture).is_file().then_some(picture),
+                run,
+                attempt,
+                outcome,
+                score,
+                times,
+                thumbnail,
+            });
+        }
+        Ok(Self { results: results.to_vec(), attempts })
+    }
+
+    /// The predictors in the campaign, in order of first appearance.
+    pub fn predictors(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for r in &self.results {
+            if !names.contains(&r.predictor) {
+                names.push(r.predictor.clone());
+            }
+        }
+        names
+    }
+
+    /// Mean SR and CR over the rounds of every (set, scene, predictor), in campaign order.
+    pub fn per_scene(&self) -> Vec<(String, Totals)> {
+        let mut keys: Vec<(&str, &str, &str)> = Vec::new();
+        for r in &self.results {
+            let key = (r.run.set.as_str(), r.run.scene.as_str(), r.predictor.as_str());
+            if !keys.contains(&key) {
+                keys.push(key);
+            }
+        }
+        let many = self.predictors().len() > 1;
+        keys.into_iter()
+            .map(|(set, scene, predictor)| {
+                let runs = self.results.iter().filter(|r| {
+                    (r.run.set.as_str(), r.run.scene.as_str(), r.predictor.as_str()) == (set, scene, predictor)
+                });
+                let name = if many { format!("{scene} ({predictor})") } else { scene.to_string() };
+                (name, Totals::of(runs))
+            })
+            .collect()
+    }
+
+    /// Attempts per [`EndKind`] (in [`EndKind::ALL`]'s order) for every predictor.
+    pub fn end_counts(&self) -> Vec<(String, [u32; 6])> {
+        self.predictors()
+            .into_iter()
+            .map(|p| {
+                let mut counts = [0; 6];
+                for a in self.attempts.iter().filter(|a| a.predictor == p) {
+                    counts[EndKind::ALL.iter().position(|k| *k == a.kind).unwrap_or(5)] += 1;
+                }
+                (p, counts)
+            })
+            .collect()
+    }
+}
+
+/// The picture of an attempt: the capture in and around the bin, the gripper where the grasp
+/// was executed, the candidates turned down, and a caption of `title` and `what_happened`
+/// with the attempt's score, counts and stage times. `None` without a capture (the scanner failed).
+pub fn attempt_picture(
+    setup: &PictureSetup,
+    report: &AttemptReport,
+    title: String,
+    what_happened: String,
+    verdict: Verdict,
+) -> Option<GraspPicture> {
+    let capture = report.capture.as_ref()?;
+    let cloud = setup.region(capture);
+    let c = &report.counts;
+    let mut caption = vec![title, what_happened];
+    let grasp = report.chosen.or(report.best_candidate);
+    let mut counts = match grasp {
+        Some(g) if report.chosen.is_some() => format!("executed grasp's score {:.3}; ", g.score),
+        Some(g) => format!("best candidate's score {:.3}; ", g.score),
+        None => String::new(),
+    };
+    counts += &format!(
+        "{} grasps predicted, {} collision-free, {} after NMS, {} turned down by the planner",
+        c.predicted, c.collision_free, c.after_nms, c.plan_rejected
+    );
+    if !report.rejected.is_empty() {
+        counts += &format!(" ({} drawn faintly)", report.rejected.len());
+    }
+    caption.push(counts);
+    let t = &report.times;
+    let ms = |s: f64| format!("{:.0} ms", s * 1e3);
+    caption.push(format!(
+        "scan {} · predict {} · filter {} · plan {} · execute {:.1} s · the predictor saw {} points, {} drawn",
+        ms(t.scan),
+        ms(t.predict),
+        ms(t.filter),
+        ms(t.plan),
+        t.execute,
+        c.cloud_points,
+        cloud.len()
+    ));
+    Some(GraspPicture {
+        gripper: report.chosen.map(|g| setup.gripper_boxes(&g)).unwrap_or_default(),
+        grasp: report.chosen,
+        faint: report.rejected.clone(),
+        cloud,
+        caption,
+        verdict,
+    })
+}
+
+/// What an attempt did, for its caption: the referee's outcome, and how it ended at the ports.
+fn what_happened(record: &AttemptRecord) -> String {
+    let outcome = match record.outcome {
+        Outcome::Delivered => format!("DELIVERED {} to the drop zone", record.removed.join(", ")),
+        Outcome::KnockedOut => {
+            format!("KNOCKED OUT {}: off the bin, not in the drop zone", record.knocked_out.join(", "))
+        }
+        Outcome::NothingRemoved => "NOTHING REMOVED".to_string(),
+    };
+    let end = match &record.report.end {
+        AttemptEnd::Executed { gripper } => format!(
+            "the gripper {}",
+            match gripper {
+                GripperAccount::HeldToDrop => "held an object to the drop zone",
+                GripperAccount::ClosedOnNothing => "closed on nothing",
+                GripperAccount::LostOnTheWay => "lost its object on the way",
+            }
+        ),
+        AttemptEnd::NoGrasp { reason, .. } => format!("no grasp: {reason}"),
+        AttemptEnd::NoPlan { tried, reason } => format!("no plan for any of {tried} grasps; the best: {reason}"),
+        AttemptEnd::ScannerFailed { reason } => format!("the scanner failed: {reason}"),
+        AttemptEnd::PredictorFailed { reason } => format!("the predictor failed: {reason}"),
+        AttemptEnd::ExecutionFailed { reason } => format!("the pick faulted: {reason}"),
+    };
+    format!("{outcome} · {end}")
+}
+
+/// `pictures/<scene>-r<round>-a<attempt>-<outcome>.png` in the run directory `dir`, and its
+/// thumbnail in `thumbnails/`: the attempt's picture. A failure to draw is logged, not fatal:
+/// the run goes on.
+pub fn draw_attempt(dir: &Path, record: &AttemptRecord, setup: &PictureSetup, pictures: &dyn Pictures) {
     let report = record.report;
-    let Some(cloud) = &report.cloud else { return };
-    let name = format!("{}-r{}-a{}-{}.png", record.run.scene, record.run.round, record.attempt, record.outcome.name());
-    let grasps: Vec<_> = report.chosen.or(report.best_candidate).into_iter().collect();
-    let drawn = std::fs::create_dir_all(dir)
-        .map_err(|e| e.to_string())
-        .and_then(|()| pictures.grasps(&dir.join(&name), cloud, &grasps, [1200, 600]).map_err(|e| e.to_string()));
+    let title = format!(
+        "{} · round {} · attempt {} · {}",
+        record.run.scene, record.run.round, record.attempt, record.predictor
+    );
+    let verdict = match (record.outcome, &report.end) {
+        (Outcome::Delivered, _) => Verdict::Success,
+        (_, AttemptEnd::Executed { .. }) => Verdict::Failure,
+        _ => Verdict::NotRun,
+    };
+    let Some(picture) = attempt_picture(setup, report, title, what_happened(record), verdict) else { return };
+    let name = picture_name(record.run, record.attempt, record.outcome);
+    let (full, small) = (dir.join(PICTURES_DIR), dir.join(THUMBNAILS_DIR));
+    let drawn =
+        [&full, &small].iter().try_for_each(std::fs::create_dir_all).map_err(|e| e.to_string()).and_then(|()| {
+            pictures.attempt(&full.join(&name), Some(&small.join(&name)), &picture).map_err(|e| e.to_string())
+        });
     if let Err(e) = drawn {
         tracing::warn!(picture = %name, error = %e, "could not draw the attempt");
     }

@@ -1,9 +1,10 @@
 //! Pictures of point clouds: per-point colours (by object label or height) and PNG views;
-//! grasps drawn over clouds ([`grasps`]), GraNet's stages ([`granet`]), and the pick loop's
-//! pictures ([`CellPictures`]).
+//! grasps drawn over clouds ([`grasps`]), GraNet's stages ([`granet`]), the campaign report
+//! ([`report`]), and the pick loop's pictures ([`CellPictures`]).
 
 pub mod granet;
 pub mod grasps;
+pub mod report;
 
 use std::path::{Path, PathBuf};
 
@@ -43,14 +44,13 @@ pub enum ColourBy {
 pub struct CellPictures;
 
 impl crate::cell::Pictures for CellPictures {
-    fn grasps(
+    fn attempt(
         &self,
         path: &Path,
-        cloud: &PointCloud,
-        grasps: &[crate::grasp::Grasp],
-        size: [u32; 2],
+        thumbnail: Option<&Path>,
+        picture: &crate::cell::pictures::GraspPicture,
     ) -> Result<(), crate::cell::pictures::PictureError> {
-        Ok(grasps::render_grasps_png(path, cloud, grasps, size)?)
+        Ok(grasps::write_grasp_picture(path, thumbnail, picture, grasps::PICTURE_SIZE)?)
     }
 
     fn trajectory(
@@ -60,6 +60,14 @@ impl crate::cell::Pictures for CellPictures {
     ) -> Result<(), crate::cell::pictures::PictureError> {
         use crate::plot::TrajectoryPlot;
         Ok(trajectory.write_plot_png(path)?)
+    }
+
+    fn report(
+        &self,
+        dir: &Path,
+        report: &crate::cell::trial_report::CampaignReport,
+    ) -> Result<Vec<(String, PathBuf)>, crate::cell::pictures::PictureError> {
+        Ok(report::write_report(dir, report)?)
     }
 }
 

@@ -18,11 +18,12 @@ use super::settle::generate;
 use super::truth::{CapturedPoses, PoseRecordingScanner, TruthKind, TruthPredictor};
 use crate::assets::ObjectLibrary;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
+use crate::cell::pictures::PictureSetup;
 pub use crate::cell::predictors::PredictorKind;
 use crate::cell::predictors::{PredictorFactory, check_options};
 use crate::cell::safety::{SafeArm, SafetyConfig, SafetyLimits};
 use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
-use crate::cell::trial_report::{draw_attempt, write_tables};
+use crate::cell::trial_report::{PICTURES_DIR, THUMBNAILS_DIR, draw_attempt, write_tables};
 use crate::cell::trials::{RunKey, SceneResult, TrialPorts, run_scene};
 use crate::cell::{Pictures, Scanner};
 use crate::config::{CellConfig, ConfigError, project_file};
@@ -121,7 +122,7 @@ pub fn run(
     predictors: &dyn PredictorFactory,
 ) -> Result<String, CampaignError> {
     match &options.merge {
-        Some(TrialsCommand::Merge { dirs, out }) => merge(dirs, out),
+        Some(TrialsCommand::Merge { dirs, out }) => merge(dirs, out, pictures),
         None => run_campaign(&options.run, pictures, predictors),
     }
 }
@@ -246,6 +247,7 @@ fn run_campaign(
     let mut log = TrialLog::open(&options.out)?;
     let planner = PickPlanner::new(&cell).map_err(|e| CampaignError::Setup(e.to_string()))?;
     let setup = AttemptSetup::from_cell(&cell, &planner)?;
+    let picture_setup = PictureSetup::from_cell(&cell)?;
     let todo: Vec<&Planned> = planned.iter().filter(|p| !log.finished.contains_key(&p.key.index)).collect();
     let bar = indicatif::ProgressBar::new(todo.len() as u64).with_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scene runs {elapsed} (eta {eta}) {msg}")
@@ -254,14 +256,15 @@ fn run_campaign(
     let started = Instant::now();
     for p in todo {
         bar.set_message(format!("{} round {}", p.key.scene, p.key.round));
-        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options, pictures)?;
+        let drawing = (&picture_setup, pictures);
+        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options, drawing)?;
         tracing::info!(scene = %p.key.scene, round = p.key.round, sr = result.success_rate(), cr = result.completion_rate(), "scene done");
         log.scene(result)?;
         bar.inc(1);
     }
     bar.finish_and_clear();
     let mine: Vec<SceneResult> = planned.iter().filter_map(|p| log.finished.get(&p.key.index).cloned()).collect();
-    let summary = write_tables(&options.out, &mine)?;
+    let summary = write_tables(&options.out, &mine, pictures)?;
     Ok(format!(
         "{summary}\npredictor: {}; {} scene runs in {:.1} s; run directory {}\n",
         predictor.name(),
@@ -279,7 +282,7 @@ fn run_one(
     p: &Planned,
     log: &mut TrialLog,
     options: &RunOptions,
-    pictures: &dyn Pictures,
+    (picture_setup, pictures): (&PictureSetup, &dyn Pictures),
 ) -> Result<SceneResult, CampaignError> {
     let setup_error = |e: &dyn std::fmt::Display| CampaignError::Setup(format!("scene `{}`: {e}", p.key.scene));
     let scene = generate(cell, library, &p.spec).map_err(|e| setup_error(&e))?;
@@ -311,12 +314,12 @@ fn run_one(
     let id_of = |label: u32| ids.get(&label).cloned().unwrap_or_else(|| format!("label {label}"));
     let attempt = AttemptPorts { scanner: scanner.as_mut(), predictor, arm: &mut arm, gripper: &mut gripper };
     let ports = TrialPorts { attempt, referee: &mut referee };
-    let picture_dir = options.pictures.then(|| log.dir().join("pictures"));
+    let run_dir = log.dir().to_path_buf();
     let traces = log.dir().join("traces");
     Ok(run_scene(setup, &cell.trials, &p.key, ports, &id_of, |record| {
         log.attempt(record)?;
-        if let Some(dir) = &picture_dir {
-            draw_attempt(dir, record, pictures);
+        if options.pictures {
+            draw_attempt(&run_dir, record, picture_setup, pictures);
         }
         if let Some(trace) = traced.borrow_mut().take_trace() {
             let name =
@@ -330,8 +333,29 @@ fn run_one(
     })?)
 }
 
-/// `binpick trials merge`: the union of the shards' finished scene runs and attempts.
-fn merge(dirs: &[PathBuf], out: &Path) -> Result<String, CampaignError> {
+/// Copies the files of `from` into `to` (creating it) with its folders: the attempt pictures,
+/// their thumbnails.
+fn copy_pictures(from: &Path, to: &Path) -> Result<usize, CampaignError> {
+    let failed = |path: &Path, e: std::io::Error| CampaignError::Merge(format!("{}: {e}", path.display()));
+    let Ok(entries) = std::fs::read_dir(from) else { return Ok(0) };
+    std::fs::create_dir_all(to).map_err(|e| failed(to, e))?;
+    let mut copied = 0;
+    for entry in entries {
+        let path = entry.map_err(|e| failed(from, e))?.path();
+        let target = to.join(path.file_name().unwrap_or_default());
+        if path.is_dir() {
+            copied += copy_pictures(&path, &target)?;
+        } else {
+            std::fs::copy(&path, &target).map_err(|e| failed(&path, e))?;
+            copied += 1;
+        }
+    }
+    Ok(copied)
+}
+
+/// `binpick trials merge`: the union of the shards' finished scene runs and attempts, with
+/// their pictures, tables and report.
+fn merge(dirs: &[PathBuf], out: &Path, pictures: &dyn Pictures) -> Result<String, CampaignError> {
     let mut campaigns = Vec::new();
     let mut results: std::collections::BTreeMap<usize, SceneResult> = Default::default();
     let mut attempts: Vec<(usize, String)> = Vec::new();
@@ -371,8 +395,14 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<String, CampaignError> {
         SCENES_FILE,
         results.values().map(|r| format!("{}\n", serde_json::to_string(r).unwrap_or_default())).collect(),
     )?;
+    for dir in dirs {
+        for folder in [PICTURES_DIR, THUMBNAILS_DIR] {
+            copy_pictures(&dir.join(folder), &out.join(folder))?;
+        }
+    }
     let results: Vec<SceneResult> = results.into_values().collect();
-    Ok(format!("{}\nmerged {} shards into {}\n", write_tables(out, &results)?, dirs.len(), out.display()))
+    let summary = write_tables(out, &results, pictures)?;
+    Ok(format!("{summary}\nmerged {} shards into {}\n", dirs.len(), out.display()))
 }
 
 #[cfg(test)]

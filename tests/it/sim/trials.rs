@@ -58,6 +58,18 @@ fn the_loop_clears_a_one_object_bin() {
     assert_eq!((r.objects, r.removed, r.ended_by), (1, 1, TrialEnd::BinEmpty), "{r:?}");
     let last = format!("can-r0-a{}-delivered.png", r.attempts - 1);
     assert!(dir.path().join("run/pictures").join(&last).exists(), "{last}");
+    assert!(dir.path().join("run/thumbnails").join(&last).exists(), "{last}");
+    // The report beside summary.md: self-contained, every attempt's thumbnail linking to its
+    // picture; the charts as PNGs, linked from summary.md.
+    let report = std::fs::read_to_string(dir.path().join("run/report.html")).unwrap();
+    assert!(!report.contains("<script"), "no scripts in the report");
+    assert_eq!(report.matches("<img src=\"data:image/png;base64,").count() as u32, r.attempts);
+    assert!(report.contains(&format!("href=\"pictures/{last}\"")), "the thumbnail links to the picture");
+    let summary = std::fs::read_to_string(dir.path().join("run/summary.md")).unwrap();
+    for chart in ["sr-cr", "outcomes", "stage-times"] {
+        assert!(dir.path().join(format!("run/charts/{chart}.png")).is_file(), "{chart}");
+        assert!(summary.contains(&format!("(charts/{chart}.png)")), "{summary}");
+    }
     // The delivering attempt's physics trace: every phase of the pick, the can held in the carry.
     let trace = std::fs::read_to_string(dir.path().join("run/traces").join(last.replace(".png", ".csv"))).unwrap();
     for phase in ["approach", "close", "carry", "open", "return"] {
@@ -251,7 +263,7 @@ fn a_killed_run_resumes_to_the_same_result_and_shards_merge_to_it() {
 
     let shards: Vec<PathBuf> = (0..2).map(|i| dir.path().join(format!("shard-{i}"))).collect();
     for (i, shard) in shards.iter().enumerate() {
-        trials(RunOptions { shard: Some(format!("{i}/2")), ..limited(shard) });
+        trials(RunOptions { shard: Some(format!("{i}/2")), pictures: true, ..limited(shard) });
         assert_eq!(results(shard).len(), 1);
     }
     let merged = dir.path().join("merged");
@@ -265,6 +277,12 @@ fn a_killed_run_resumes_to_the_same_result_and_shards_merge_to_it() {
         std::fs::read_to_string(merged.join("summary.md")).unwrap(),
         std::fs::read_to_string(whole.join("summary.md")).unwrap()
     );
+    // The merged report shows every attempt of both shards, with the pictures copied over.
+    let report = std::fs::read_to_string(merged.join("report.html")).unwrap();
+    let attempts = attempts(&merged).len();
+    assert_eq!(std::fs::read_dir(merged.join("pictures")).unwrap().count(), attempts);
+    assert_eq!(report.matches("<img src=\"data:image/png;base64,").count(), attempts);
+    assert!(report.contains("novel-a") && report.contains("novel-b"), "both shards' scenes");
 }
 
 #[test]
