@@ -1,7 +1,12 @@
 //! GraNet's burn modules on the flex CPU device: EdgeConv forward (projection-before-gather
 //! form, batch norm + ReLU included) on the kNN graph of seeded random points, at the CPU
 //! size (N = 4096, k = 16, 64 -> 128, also forward + backward) and the paper's GFE EdgeConv
-//! (N = 7000, k = 32, 192 -> 256); GFE forward at the CPU and paper sizes.
+//! (N = 7000, k = 32, 192 -> 256); GFE forward at the CPU and paper sizes; the operation head
+//! (crop MLP, max over the samples, head) on crops of a scanned bin at the CPU size, in both
+//! formulations, and its parts: the scene norm of the crop MLP's 65536 x 128 pre-activations
+//! and the elementwise max.
+
+mod common;
 
 use std::time::Duration;
 
@@ -10,10 +15,16 @@ use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use binpick::geometry::knn::knn_graph;
-use binpick::granet::modules::{EdgeConvConfig, GfeConfig};
-use binpick::granet::tensor::{Neighbours, cpu_device, matrix};
-use binpick::granet::{Adjacency, GraNetConfig, Normalisation, hop_features};
+use binpick::config::load_cell;
+use binpick::geometry::knn::{KnnIndex, knn_graph};
+use binpick::granet::modules::mlp::{scene_norm, scene_norm_reference};
+use binpick::granet::modules::{EdgeConvConfig, Formulation, GfeConfig, GpgConfig};
+use binpick::granet::tensor::{Neighbours, cpu_device, matrix, max_pair};
+use binpick::granet::{
+    Adjacency, GraNetConfig, Normalisation, cylinder_crop, farthest_point_sample, gather_points, hop_features,
+};
+use binpick::grasp::views::grasp_views;
+use burn::nn::BatchNormConfig;
 use burn::prelude::*;
 use burn::tensor::activation::relu;
 
@@ -45,7 +56,7 @@ fn edge_conv(c: &mut Criterion) {
         let h = matrix(&data.h, n, ci, &device).unwrap();
         group.bench_function(format!("edge_conv_fwd_{name}"), |b| {
             b.iter(|| {
-                let out = conv.forward(h.clone(), &knn).unwrap();
+                let out = conv.forward(h.clone(), &knn, Formulation::Fast).unwrap();
                 device.sync().unwrap();
                 out
             })
@@ -84,7 +95,7 @@ fn edge_conv(c: &mut Criterion) {
             let h = matrix(&data.h, n, ci, &ad).unwrap();
             group.bench_function(format!("edge_conv_fwd_bwd_{name}"), |b| {
                 b.iter(|| {
-                    let grads = conv.forward(h.clone(), &knn).unwrap().sum().backward();
+                    let grads = conv.forward(h.clone(), &knn, Formulation::Fast).unwrap().sum().backward();
                     ad.sync().unwrap();
                     grads
                 })
@@ -117,7 +128,7 @@ fn gfe(c: &mut Criterion) {
         let module = GfeConfig::granet(&config).init(&device).unwrap();
         group.bench_function(format!("gfe_fwd_{name}"), |b| {
             b.iter(|| {
-                let out = module.forward(x.clone(), &hops).unwrap();
+                let out = module.forward(x.clone(), &hops, Formulation::Fast).unwrap();
                 device.sync().unwrap();
                 out
             })
@@ -129,10 +140,63 @@ fn gfe(c: &mut Criterion) {
 /// The layer's batch norm, as `EdgeConv::forward` applies it after the max.
 fn conv_norm(conv: &binpick::granet::modules::EdgeConv, x: Tensor<2>) -> Tensor<2> {
     match conv.norm() {
-        Some(norm) => binpick::granet::modules::mlp::scene_norm(norm, x),
+        Some(norm) => scene_norm(norm, x),
         None => x,
     }
 }
 
-criterion_group!(benches, edge_conv, gfe);
+/// The operation head on the crops of 256 grasp points of a scanned bin (4096 points, each
+/// grasp point along a random view), fast and reference; then the scene norm of 65536 x 128
+/// values both ways, and `max_pair` against burn's on 1024 x 128.
+fn operation(c: &mut Criterion) {
+    println!("{}", common::cpu_line());
+    let mut group = c.benchmark_group("granet_operation");
+    group.sample_size(10).measurement_time(Duration::from_secs(4)).warm_up_time(Duration::from_secs(1));
+    let config = GraNetConfig::cpu().expect("config/granet.yaml");
+    let points = common::scanned_bin_points(&load_cell(None).expect("embedded cell config"), config.points);
+    let grasp = gather_points(&points, &farthest_point_sample(&points, config.grasp_nodes).unwrap()).unwrap();
+    let views = grasp_views(config.views);
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let approaches: Vec<_> = grasp.iter().map(|_| -views[rng.random_range(0..views.len())].cast::<f32>()).collect();
+    let index = KnnIndex::new(&points).unwrap();
+    let crops = cylinder_crop(&points, &index, &grasp, &approaches, &config.cylinder_crop()).unwrap();
+    let device = cpu_device();
+    device.seed(5);
+    let gpg = GpgConfig::granet(&config).init(&device).unwrap();
+    for (name, formulation) in
+        [("operation_cpu", Formulation::Fast), ("operation_cpu_reference", Formulation::Reference)]
+    {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let out = gpg.operation(&crops, formulation, &device).unwrap();
+                device.sync().unwrap();
+                out
+            })
+        });
+    }
+    let x = Tensor::<2>::random([65536, 128], burn::tensor::Distribution::Normal(0.5, 2.0), &device);
+    let norm = BatchNormConfig::new(128).init(&device);
+    group.bench_function("scene_norm_65536x128", |b| b.iter(|| run(&device, || scene_norm(&norm, x.clone() * 1.0))));
+    group.bench_function("scene_norm_reference_65536x128", |b| {
+        b.iter(|| run(&device, || scene_norm_reference(&norm, x.clone() * 1.0)))
+    });
+    let (a, b) = (x.clone().narrow(0, 0, 1024), x.narrow(0, 1024, 1024));
+    group.bench_function("max_pair_1024x128", |bench| {
+        bench.iter(|| run(&device, || max_pair(a.clone() + 0.0, b.clone() + 0.0)))
+    });
+    group.bench_function("burn_max_pair_1024x128", |bench| {
+        bench.iter(|| run(&device, || (a.clone() + 0.0).max_pair(b.clone() + 0.0)))
+    });
+    group.finish();
+}
+
+/// `f`'s tensor, the device synchronised (the inputs are copied inside `f`, as a layer's
+/// output is a fresh tensor, so that in-place paths are taken as in the network).
+fn run(device: &Device, f: impl Fn() -> Tensor<2>) -> Tensor<2> {
+    let out = f();
+    device.sync().unwrap();
+    out
+}
+
+criterion_group!(benches, edge_conv, gfe, operation);
 criterion_main!(benches);

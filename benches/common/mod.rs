@@ -38,3 +38,33 @@ pub fn scanned_bin_points(cell: &CellConfig, count: usize) -> Vec<Point3<f32>> {
     assert_eq!(points.len(), count, "the scan holds fewer than {count} bin points");
     points
 }
+
+/// The CPU the figures come from: its model name and whether it has AVX2, FMA and AVX-512
+/// (from /proc/cpuinfo; "unknown" elsewhere), printed beside the timings.
+pub fn cpu_line() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let field = |name: &str| {
+        info.lines().find(|l| l.starts_with(name)).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string())
+    };
+    let flags = field("flags").unwrap_or_default();
+    let has = |flag: &str| if flags.split_whitespace().any(|f| f == flag) { "yes" } else { "no" };
+    format!(
+        "CPU: {} ({} logical CPUs), avx2 {}, fma {}, avx512f {}",
+        field("model name").unwrap_or_else(|| "unknown".into()),
+        info.lines().filter(|l| l.starts_with("processor")).count(),
+        has("avx2"),
+        has("fma"),
+        has("avx512f")
+    )
+}
+
+/// CPU time this process has used, all threads, user and system, in seconds (from
+/// /proc/self/stat, in 1/100 s; `None` elsewhere). On a loaded machine it is a steadier
+/// measure of the work than the wall time, which includes the time other processes take.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i)?.parse::<f64>().ok();
+    // utime and stime are fields 14 and 15; the list starts at field 3.
+    Some((ticks(11)? + ticks(12)?) / 100.0)
+}

@@ -71,6 +71,46 @@ pub struct Crops {
     pub counts: Vec<u32>,
 }
 
+/// The crops' distinct contents: per grasp, each point its crops hold once (a point's local
+/// coordinates are the same in all of a grasp's depths, and slots past a crop's count repeat
+/// its first point), and which of these rows every slot holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CropRows {
+    /// Local coordinates, 3 per row; a grasp's rows together, in input order.
+    pub points: Vec<f32>,
+    /// Per slot, its row, sample-major: slot `(g, d, s)` at `s * grasps * depths + g * depths + d`
+    /// (g counted from the first grasp of the range).
+    pub slot_rows: Vec<u32>,
+}
+
+impl Crops {
+    /// The distinct points of the crops of grasps `grasps` (a range of `0..self.grasps`) and
+    /// the row of each of their slots, groups numbered from the range's start.
+    pub fn distinct_rows(&self, grasps: std::ops::Range<usize>) -> CropRows {
+        let per_grasp = self.depths * self.samples;
+        let groups = grasps.len() * self.depths;
+        let mut out = CropRows { points: Vec::new(), slot_rows: vec![0; grasps.len() * per_grasp] };
+        let mut order: Vec<(u32, u32)> = Vec::with_capacity(per_grasp);
+        for (local, g) in grasps.enumerate() {
+            order.clear();
+            order.extend((0..per_grasp as u32).map(|slot| (self.indices[g * per_grasp + slot as usize], slot)));
+            order.sort_unstable();
+            let mut last = None;
+            for &(index, slot) in &order {
+                let slot = slot as usize;
+                if last != Some(index) {
+                    last = Some(index);
+                    let at = (g * per_grasp + slot) * 3;
+                    out.points.extend_from_slice(&self.points[at..at + 3]);
+                }
+                let (group, sample) = (local * self.depths + slot / self.samples, slot % self.samples);
+                out.slot_rows[sample * groups + group] = (out.points.len() / 3 - 1) as u32;
+            }
+        }
+        out
+    }
+}
+
 /// Crops `cloud` (indexed by `index`, built on the same slice) around each of `centres`
 /// along the matching `approaches` (directions the gripper moves in; need not be unit).
 pub fn cylinder_crop(

@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 use super::crop::cylinder_crop;
 use super::input::SceneInput;
 use super::modules::{
-    EdgeConv, EdgeConvConfig, Gfe, GfeConfig, Gpg, GpgConfig, Operation, Ops, OpsConfig, Vps, VpsConfig,
+    EdgeConv, EdgeConvConfig, Formulation, Gfe, GfeConfig, Gpg, GpgConfig, Operation, Ops, OpsConfig, Vps, VpsConfig,
 };
 use super::sampling::{farthest_point_sample, gather_points, masked_farthest_point_sample, top_k};
 use super::targets::{SceneTargets, argmax};
@@ -129,6 +129,18 @@ impl GraNet {
         input: &SceneInput,
         guide: Guide,
     ) -> Result<GraNetOutput, GranetError> {
+        self.forward_as(config, input, guide, Formulation::Fast)
+    }
+
+    /// `forward` in the given formulation (`Formulation::Reference`: the straightforward one,
+    /// for tests and benchmarks).
+    pub fn forward_as(
+        &self,
+        config: &GraNetConfig,
+        input: &SceneInput,
+        guide: Guide,
+        formulation: Formulation,
+    ) -> Result<GraNetOutput, GranetError> {
         let device = self.device();
         if let Guide::Labels(t) = guide {
             t.check(input.len())?;
@@ -139,17 +151,19 @@ impl GraNet {
         // GFE on the scene graph, then FPS and the EdgeConv on the GFE nodes' graph.
         let x = matrix(&super::graph::positions_matrix(&input.points), input.len(), 3, &device)?;
         let hops = input.hops.iter().map(|h| matrix(h, input.len(), 3, &device)).collect::<Result<Vec<_>, _>>()?;
-        let h = self.gfe.forward(x, &hops)?;
+        let h = self.gfe.forward(x, &hops, formulation)?;
         clock.lap()?;
         let gfe_rows = farthest_point_sample(&input.points, config.gfe_nodes)?;
         let gfe_points = gather_points(&input.points, &gfe_rows)?;
-        let f1 = self
-            .embed
-            .forward(h.select(0, rows_tensor(&gfe_rows, &device)), &neighbours(&gfe_points, config.k, &device)?)?;
+        let f1 = self.embed.forward(
+            h.select(0, rows_tensor(&gfe_rows, &device)),
+            &neighbours(&gfe_points, config.k, &device)?,
+            formulation,
+        )?;
         clock.lap()?;
 
         // OPS: objectness, then FPS among the object points.
-        let objectness = self.ops.forward(f1.clone())?;
+        let objectness = self.ops.forward(f1.clone(), formulation)?;
         let object_mask: Vec<bool> = match guide {
             Guide::Labels(t) => gfe_rows.iter().map(|&r| t.objectness[label(r)]).collect(),
             Guide::Predicted => to_vec(objectness.clone())?.chunks_exact(2).map(|l| l[1] > l[0]).collect(),
@@ -163,6 +177,7 @@ impl GraNet {
         let (g2, value_logits) = self.vps.forward(
             f1.select(0, rows_tensor(&object_index, &device)),
             &neighbours(&object_points, config.k, &device)?,
+            formulation,
         )?;
         let grasp_index = match config.grasp_points {
             GraspPointSelection::Fps => farthest_point_sample(&object_points, config.grasp_nodes)?,
@@ -183,8 +198,9 @@ impl GraNet {
         let f3 = self.gpg.features(
             g2.select(0, rows_tensor(&grasp_index, &device)),
             &neighbours(&grasp_points, config.k, &device)?,
+            formulation,
         )?;
-        let view_scores = self.gpg.view_scores(f3)?;
+        let view_scores = self.gpg.view_scores(f3, formulation)?;
         let predicted_views: Vec<usize> = to_vec(view_scores.clone())?.chunks_exact(config.views).map(argmax).collect();
         let grasp_views: Vec<u32> = grasp_rows
             .iter()
@@ -200,8 +216,7 @@ impl GraNet {
         let approaches: Vec<Vector3<f32>> =
             grasp_views.iter().map(|&v| -directions[v as usize].cast::<f32>()).collect();
         let crops = cylinder_crop(&input.points, &input.index, &grasp_points, &approaches, &config.cylinder_crop())?;
-        let crops = matrix(&crops.points, crops.points.len() / 3, 3, &device)?;
-        let operation = self.gpg.operation(crops, grasp_rows.len())?;
+        let operation = self.gpg.operation(&crops, formulation, &device)?;
         clock.lap()?;
         Ok(GraNetOutput {
             objectness,

@@ -147,7 +147,7 @@ impl Neighbours {
         let mut columns = self.columns.iter();
         // `new` guarantees k >= 1.
         let first = columns.next().map_or_else(|| values.clone(), |c| values.clone().select(0, c.clone()));
-        columns.fold(first, |acc, c| acc.max_pair(values.clone().select(0, c.clone())))
+        columns.fold(first, |acc, c| max_pair(acc, values.clone().select(0, c.clone())))
     }
 
     /// An error unless `features` has one row per node and `width` columns.
@@ -158,6 +158,127 @@ impl Neighbours {
         }
         Ok(())
     }
+}
+
+/// Max pooling over slots that repeat rows: `groups` groups of `slots` slots, each slot holding
+/// one of `rows` rows, and each row's weight, the share of the slots that hold it (what a batch
+/// norm over the slots counts it as). Validated once, as `Neighbours`.
+#[derive(Debug, Clone)]
+pub struct SlotPooling {
+    /// Slot s of group g at `s * groups + g` (sample-major: each sample's slots are a block).
+    slot_rows: Tensor<1, Int>,
+    /// `[1, rows]`: the slots holding each row over `total_slots`.
+    weights: Tensor<2>,
+    rows: usize,
+    groups: usize,
+    slots: usize,
+}
+
+/// Values `SlotPooling::max` gathers at once (1 MiB of f32), so that no pooled tensor is large
+/// enough to come fresh from the OS.
+const CHUNK_VALUES: usize = 1 << 18;
+
+impl SlotPooling {
+    /// From the row of every slot, sample-major (`slot_rows.len() == groups * slots`), each
+    /// `< rows`; the weights count slots out of `total_slots` (these and other poolings' slots).
+    pub fn new(
+        slot_rows: &[u32],
+        groups: usize,
+        rows: usize,
+        total_slots: f32,
+        device: &Device,
+    ) -> Result<Self, GranetError> {
+        if groups == 0 || rows == 0 || slot_rows.is_empty() {
+            return Err(GranetError::Empty { what: "slot pooling" });
+        }
+        if !slot_rows.len().is_multiple_of(groups) {
+            return Err(GranetError::Shape { what: "slot pooling", rows: groups, width: 1, got: slot_rows.len() });
+        }
+        if !(total_slots >= slot_rows.len() as f32) {
+            return Err(GranetError::Invalid {
+                what: "slot pooling",
+                reason: format!("{total_slots} slots in all, fewer than this pooling's {}", slot_rows.len()),
+            });
+        }
+        let mut counts = vec![0u32; rows];
+        for &r in slot_rows {
+            *counts.get_mut(r as usize).ok_or(GranetError::IndexOutOfRange {
+                what: "slot pooling",
+                index: r as usize,
+                len: rows,
+            })? += 1;
+        }
+        let weights: Vec<f32> = counts.iter().map(|&c| c as f32 / total_slots).collect();
+        let slot_rows: Vec<i64> = slot_rows.iter().map(|&r| i64::from(r)).collect();
+        let slots = slot_rows.len() / groups;
+        Ok(Self {
+            slot_rows: Tensor::from_data(TensorData::new(slot_rows, [groups * slots]), device),
+            weights: Tensor::from_data(TensorData::new(weights, [1, rows]), device),
+            rows,
+            groups,
+            slots,
+        })
+    }
+
+    /// Each row's share of all slots, `[1, rows]`.
+    pub fn weights(&self) -> &Tensor<2> {
+        &self.weights
+    }
+
+    /// An error unless `x` has one row per pooled row.
+    pub fn check_rows(&self, x: &Tensor<2>) -> Result<(), GranetError> {
+        let [rows, width] = x.dims();
+        if rows != self.rows {
+            return Err(GranetError::Shape { what: "pooled rows", rows: self.rows, width, got: rows * width });
+        }
+        Ok(())
+    }
+
+    /// The max over each group's slots of `x`'s rows: `[rows, c]` -> `[groups, c]`. A few whole
+    /// samples' slots are gathered at a time, reduced by `block_max`, then across the chunks.
+    pub fn max(&self, x: Tensor<2>) -> Tensor<2> {
+        let width = x.dims()[1];
+        let step = (CHUNK_VALUES / (self.groups * width)).clamp(1, self.slots);
+        (0..self.slots)
+            .step_by(step)
+            .map(|start| {
+                let len = step.min(self.slots - start);
+                let rows = self.slot_rows.clone().narrow(0, start * self.groups, len * self.groups);
+                block_max(x.clone().select(0, rows), self.groups)
+            })
+            .reduce(max_pair)
+            .unwrap_or_else(|| unreachable!("new checks slots >= 1"))
+    }
+}
+
+/// The elementwise max of `a` and `b`, as `Tensor::max_pair`, on the CPU backend's SIMD path.
+///
+/// `max_pair` is a comparison and a `mask_where`; flex runs `mask_where` as a scalar loop when
+/// it may overwrite one of its inputs (one not shared) and as a SIMD pass into a new tensor
+/// otherwise. Holding a second handle on both inputs takes the SIMD pass: 6 x faster on
+/// 1024 x 128 values (`cargo bench --bench granet_modules`), the same numbers.
+pub fn max_pair(a: Tensor<2>, b: Tensor<2>) -> Tensor<2> {
+    let _shared = (a.clone(), b.clone());
+    a.max_pair(b)
+}
+
+/// The max over the blocks of `groups` rows of `x` (`[blocks * groups, c]` -> `[groups, c]`):
+/// a tree of elementwise maxima of contiguous halves, which the CPU backend runs as SIMD
+/// passes (`max_dim` over a leading or middle axis is a strided scalar loop there, 3 x slower).
+fn block_max(mut x: Tensor<2>, groups: usize) -> Tensor<2> {
+    let mut odd = Vec::new();
+    loop {
+        let blocks = x.dims()[0] / groups;
+        if blocks <= 1 {
+            break;
+        }
+        let half = blocks / 2 * groups;
+        if blocks % 2 == 1 {
+            odd.push(x.clone().narrow(0, 2 * half, groups));
+        }
+        x = max_pair(x.clone().narrow(0, 0, half), x.narrow(0, half, half));
+    }
+    odd.into_iter().fold(x, max_pair)
 }
 
 #[cfg(test)]
@@ -217,5 +338,37 @@ mod tests {
         assert_eq!(to_vec(g).unwrap(), vec![30.0, 31.0, 20.0, 21.0, 10.0, 11.0, 10.0, 11.0, 20.0, 21.0, 30.0, 31.0]);
         let values = matrix(&[1.0, 6.0, 5.0, 2.0, 3.0, 4.0], 3, 2, &device).unwrap();
         assert_eq!(to_vec(n.max_gather(values)).unwrap(), vec![5.0, 4.0, 1.0, 6.0, 5.0, 4.0]);
+    }
+
+    #[test]
+    fn slot_pooling_takes_the_max_over_each_groups_slots() {
+        let device = cpu_device();
+        // 2 groups x 3 slots over 3 rows, sample-major: group 0 holds rows 0, 2, 2; group 1 rows 1, 1, 0.
+        let pooling = SlotPooling::new(&[0, 1, 2, 1, 2, 0], 2, 3, 6.0, &device).unwrap();
+        assert_eq!(to_vec(pooling.weights().clone()).unwrap(), vec![2.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0]);
+        let x = matrix(&[1.0, -5.0, 4.0, 0.0, 2.0, 3.0], 3, 2, &device).unwrap();
+        assert_eq!(to_vec(pooling.max(x)).unwrap(), vec![2.0, 3.0, 4.0, 0.0]);
+        let x = matrix(&[1.0, 2.0], 1, 2, &device).unwrap();
+        assert!(matches!(pooling.check_rows(&x), Err(GranetError::Shape { .. })));
+        assert!(matches!(
+            SlotPooling::new(&[0, 3], 1, 3, 2.0, &device),
+            Err(GranetError::IndexOutOfRange { index: 3, .. })
+        ));
+        assert!(matches!(SlotPooling::new(&[0, 1, 2], 2, 3, 3.0, &device), Err(GranetError::Shape { .. })));
+        assert!(matches!(SlotPooling::new(&[0, 1], 1, 2, 1.0, &device), Err(GranetError::Invalid { .. })));
+        assert!(matches!(SlotPooling::new(&[], 1, 2, 1.0, &device), Err(GranetError::Empty { .. })));
+    }
+
+    #[test]
+    fn block_max_reduces_odd_and_even_block_counts() {
+        let device = cpu_device();
+        for blocks in 1..8usize {
+            let values: Vec<f32> = (0..blocks * 4).map(|i| ((i * 7) % 11) as f32).collect();
+            let want: Vec<f32> =
+                (0..4).map(|g| (0..blocks).map(|b| values[b * 4 + g]).fold(f32::MIN, f32::max)).collect();
+            let x = matrix(&values, blocks * 2, 2, &device).unwrap();
+            let got = to_vec(block_max(x, 2)).unwrap();
+            assert_eq!(got, want, "{blocks} blocks");
+        }
     }
 }

@@ -22,7 +22,7 @@ use burn::nn::{BatchNorm, BatchNormConfig, Linear, LinearConfig};
 use burn::prelude::*;
 use burn::tensor::activation::relu;
 
-use super::mlp::scene_norm;
+use super::mlp::{Formulation, batch_norm_of};
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 use crate::granet::tensor::Neighbours;
@@ -109,10 +109,15 @@ impl EdgeConv {
     }
 
     /// The full layer: ReLU(norm(aggregate)).
-    pub fn forward(&self, h: Tensor<2>, neighbours: &Neighbours) -> Result<Tensor<2>, GranetError> {
+    pub fn forward(
+        &self,
+        h: Tensor<2>,
+        neighbours: &Neighbours,
+        formulation: Formulation,
+    ) -> Result<Tensor<2>, GranetError> {
         let x = self.aggregate(h, neighbours)?;
         let x = match &self.norm {
-            Some(norm) => scene_norm(norm, x),
+            Some(norm) => batch_norm_of(formulation)(norm, x),
             None => x,
         };
         Ok(relu(x))
@@ -154,7 +159,12 @@ impl ResidualEdgeConv {
         &self.conv
     }
 
-    pub fn forward(&self, g: Tensor<2>, neighbours: &Neighbours) -> Result<Tensor<2>, GranetError> {
-        Ok(self.conv.forward(g.clone(), neighbours)? + g)
+    pub fn forward(
+        &self,
+        g: Tensor<2>,
+        neighbours: &Neighbours,
+        formulation: Formulation,
+    ) -> Result<Tensor<2>, GranetError> {
+        Ok(self.conv.forward(g.clone(), neighbours, formulation)? + g)
     }
 }

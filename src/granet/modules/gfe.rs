@@ -20,7 +20,7 @@ use burn::nn::{Linear, LinearConfig};
 use burn::prelude::*;
 use burn::tensor::activation::softmax;
 
-use super::mlp::{Mlp, MlpConfig};
+use super::mlp::{Formulation, Mlp, MlpConfig};
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 
@@ -86,7 +86,12 @@ impl Gfe {
     }
 
     /// H = [H_local, h_global, H_pos]: `[n, 3]` and P x `[n, 3]` -> `[n, 3 * hop]`.
-    pub fn forward(&self, x: Tensor<2>, hops: &[Tensor<2>]) -> Result<Tensor<2>, GranetError> {
+    pub fn forward(
+        &self,
+        x: Tensor<2>,
+        hops: &[Tensor<2>],
+        formulation: Formulation,
+    ) -> Result<Tensor<2>, GranetError> {
         let [n, width] = x.dims();
         if n == 0 {
             return Err(GranetError::Empty { what: "gfe points" });
@@ -110,7 +115,7 @@ impl Gfe {
             .phi
             .iter()
             .zip(hops)
-            .map(|(phi, a)| phi.forward(a.clone().detach()).map(|h| h.unsqueeze_dim::<3>(1)))
+            .map(|(phi, a)| phi.forward(a.clone().detach(), formulation).map(|h| h.unsqueeze_dim::<3>(1)))
             .collect::<Result<_, _>>()?;
         let h = Tensor::cat(h, 1); // [n, P, hop]
         let max = h.clone().max_dim(2).reshape([n, p]);
@@ -122,7 +127,7 @@ impl Gfe {
         let global = (gate * self.theta_feature.forward(local.clone())).sum_dim(0); // [1, hop]
         let global = global.expand([n, self.hop]);
 
-        let position = self.sigma.forward(x)?;
+        let position = self.sigma.forward(x, formulation)?;
         Ok(Tensor::cat(vec![local, global, position], 1))
     }
 }

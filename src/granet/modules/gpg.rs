@@ -10,16 +10,22 @@
 //!
 //! - `features`: `[n, features]`, `neighbours`: `[n, k]` -> `[n, features]`
 //! - `view_scores`: `[n, features]` -> `[n, views]`
-//! - `operation`: crops `[n * depths * samples, 3]` (slot order grasp, depth, sample) ->
-//!   `Operation` with scores, angle logits and widths, each `[n, depths, angles]`
+//! - `operation`: the `Crops` of n grasp points (depths x samples slots each) -> `Operation`
+//!   with scores, angle logits and widths, each `[n, depths, angles]`
 
 use burn::prelude::*;
 
 use super::edge_conv::{ResidualEdgeConv, ResidualEdgeConvConfig};
-use super::mlp::{Mlp, MlpConfig};
+use super::mlp::{Formulation, Mlp, MlpConfig};
 use crate::granet::GraNetConfig;
+use crate::granet::crop::Crops;
 use crate::granet::error::GranetError;
-use crate::granet::tensor::Neighbours;
+use crate::granet::tensor::{Neighbours, SlotPooling, matrix};
+
+/// Grasp points whose crops the crop MLP takes as one chunk (`Mlp::forward_pooled`): about 1500
+/// distinct rows, 0.75 MiB at the CPU model's 128 features (8 to 64 measured alike; all 256 at
+/// once took 30 % more CPU time, most of it page faults).
+const GRASPS_PER_CHUNK: usize = 16;
 
 #[derive(Config, Debug)]
 pub struct GpgConfig {
@@ -118,30 +124,70 @@ impl Gpg {
     }
 
     /// Grasp-point features: the residual EdgeConvs, then the MLP.
-    pub fn features(&self, g: Tensor<2>, neighbours: &Neighbours) -> Result<Tensor<2>, GranetError> {
-        let g = self.convs.iter().try_fold(g, |g, conv| conv.forward(g, neighbours))?;
-        self.mlp.forward(g)
+    pub fn features(
+        &self,
+        g: Tensor<2>,
+        neighbours: &Neighbours,
+        formulation: Formulation,
+    ) -> Result<Tensor<2>, GranetError> {
+        let g = self.convs.iter().try_fold(g, |g, conv| conv.forward(g, neighbours, formulation))?;
+        self.mlp.forward(g, formulation)
     }
 
     /// The approach head: one score per view and grasp point.
-    pub fn view_scores(&self, features: Tensor<2>) -> Result<Tensor<2>, GranetError> {
-        self.approach.forward(features)
+    pub fn view_scores(&self, features: Tensor<2>, formulation: Formulation) -> Result<Tensor<2>, GranetError> {
+        self.approach.forward(features, formulation)
     }
 
-    /// The operation head on the crops of `grasps` grasp points.
-    pub fn operation(&self, crops: Tensor<2>, grasps: usize) -> Result<Operation, GranetError> {
-        let (d, s, a) = (self.depths, self.samples, self.angles);
-        let [rows, width] = crops.dims();
-        if grasps == 0 || rows != grasps * d * s || width != 3 {
-            return Err(GranetError::Shape { what: "gpg crops", rows: grasps * d * s, width: 3, got: rows * width });
+    /// The operation head on the crops of `crops.grasps` grasp points.
+    pub fn operation(
+        &self,
+        crops: &Crops,
+        formulation: Formulation,
+        device: &Device,
+    ) -> Result<Operation, GranetError> {
+        let (g, d, s, a) = (crops.grasps, self.depths, self.samples, self.angles);
+        let slots = g * d * s;
+        if g == 0
+            || (crops.depths, crops.samples) != (d, s)
+            || crops.points.len() != slots * 3
+            || crops.indices.len() != slots
+        {
+            return Err(GranetError::Shape { what: "gpg crops", rows: slots, width: 3, got: crops.points.len() / 3 });
         }
-        let c = self.crop.d_output();
-        let pooled = self.crop.forward(crops)?.reshape([grasps * d, s, c]).max_dim(1).reshape([grasps * d, c]);
-        let out = self.operation.forward(pooled)?.reshape([grasps, d, 3 * a]);
+        let pooled = match formulation {
+            Formulation::Fast => {
+                let (chunks, pooling) = crop_chunks(crops, device)?;
+                self.crop.forward_pooled(chunks, &pooling)?
+            }
+            Formulation::Reference => {
+                let c = self.crop.d_output();
+                let slots = matrix(&crops.points, slots, 3, device)?;
+                self.crop.forward(slots, formulation)?.reshape([g * d, s, c]).max_dim(1).reshape([g * d, c])
+            }
+        };
+        let out = self.operation.forward(pooled, formulation)?.reshape([g, d, 3 * a]);
         Ok(Operation {
             scores: out.clone().narrow(2, 0, a),
             angle_logits: out.clone().narrow(2, a, a),
             widths: out.narrow(2, 2 * a, a),
         })
     }
+}
+
+/// The crop MLP's input in `Formulation::Fast` (`Mlp::forward_pooled`): per chunk of
+/// `GRASPS_PER_CHUNK` grasp points, their crops' distinct points (`[rows, 3]`) and the
+/// `SlotPooling` of their slots.
+pub fn crop_chunks(crops: &Crops, device: &Device) -> Result<(Vec<Tensor<2>>, Vec<SlotPooling>), GranetError> {
+    let all_slots = crops.indices.len() as f32;
+    let (mut chunks, mut pooling) = (Vec::new(), Vec::new());
+    for start in (0..crops.grasps).step_by(GRASPS_PER_CHUNK) {
+        let grasps = start..(start + GRASPS_PER_CHUNK).min(crops.grasps);
+        let groups = grasps.len() * crops.depths;
+        let rows = crops.distinct_rows(grasps);
+        let n = rows.points.len() / 3;
+        pooling.push(SlotPooling::new(&rows.slot_rows, groups, n, all_slots, device)?);
+        chunks.push(matrix(&rows.points, n, 3, device)?);
+    }
+    Ok((chunks, pooling))
 }

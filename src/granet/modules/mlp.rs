@@ -14,6 +14,7 @@ use burn::tensor::module::batch_norm_train;
 
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
+use crate::granet::tensor::SlotPooling;
 
 /// Which normalisation follows each hidden Linear.
 #[derive(Config, Debug, PartialEq)]
@@ -143,6 +144,20 @@ impl MlpConfig {
     }
 }
 
+/// How a forward pass computes its batch norms and the crop MLP's max: two formulations of
+/// the same function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Formulation {
+    /// `scene_norm` (statistics along the first axis), and the crop MLP once per distinct
+    /// crop point with the max taken before its last norm (`Mlp::forward_pooled`).
+    #[default]
+    Fast,
+    /// `scene_norm_reference` (burn's `batch_norm_train`), and the crop MLP over every crop
+    /// slot with the max after it: the straightforward form, which the tests and benchmarks
+    /// compare the fast one with.
+    Reference,
+}
+
 /// Batch norm over the rows it is given — one scene's nodes — in training and at inference
 /// alike, with the layer's gamma and beta.
 ///
@@ -152,8 +167,48 @@ impl MlpConfig {
 /// model's objectness loss was 0.27-0.36, with each scene's 0.06-0.08 (8 training and 8
 /// held-out samples alike). Every norm therefore uses the statistics of the scene in front of
 /// it; training is unchanged (it always did), and the running statistics, still kept, go unused.
-pub fn scene_norm<const D: usize>(norm: &BatchNorm, x: Tensor<D>) -> Tensor<D> {
+///
+/// The statistics are reductions along the first axis (`mean_dim(0)`), which the CPU backend
+/// runs as contiguous SIMD passes, and `x - mean` is done in place where `x` is not shared.
+/// burn's `batch_norm_train` (`scene_norm_reference`) transposes its input to reduce along the
+/// last axis: on 65536 x 128 values it took 3 x as long (`cargo bench --bench granet_modules`).
+pub fn scene_norm(norm: &BatchNorm, x: Tensor<2>) -> Tensor<2> {
+    let mean = x.clone().mean_dim(0);
+    let centred = x - mean;
+    let variance = centred.clone().square().mean_dim(0);
+    centred * norm_scale(norm, variance) + norm.beta.val().unsqueeze_dim(0)
+}
+
+/// gamma / sqrt(variance + epsilon), `[1, c]`.
+fn norm_scale(norm: &BatchNorm, variance: Tensor<2>) -> Tensor<2> {
+    norm.gamma.val().unsqueeze_dim(0) / (variance + norm.epsilon).sqrt()
+}
+
+/// `scene_norm`'s statistics of rows held in chunks, each row counted by its weight in
+/// `pooling` (its share of the slots, as if it were repeated that often; the weighted means
+/// are `[1, rows]` matmuls): every chunk minus the mean, and the per-channel scale
+/// gamma / sqrt(variance + epsilon), so that `centred * scale + beta` is the norm.
+fn chunk_statistics(norm: &BatchNorm, xs: Vec<Tensor<2>>, pooling: &[SlotPooling]) -> (Vec<Tensor<2>>, Tensor<2>) {
+    let weighted_sum = |xs: &[Tensor<2>], f: fn(Tensor<2>) -> Tensor<2>| {
+        xs.iter().zip(pooling).map(|(x, p)| p.weights().clone().matmul(f(x.clone()))).reduce(|a, b| a + b)
+    };
+    let mean = weighted_sum(&xs, |x| x).unwrap_or_else(|| unreachable!("forward_pooled passes chunks"));
+    let centred: Vec<Tensor<2>> = xs.into_iter().map(|x| x - mean.clone()).collect();
+    let variance = weighted_sum(&centred, |c| c.square()).unwrap_or(mean);
+    (centred, norm_scale(norm, variance))
+}
+
+/// `scene_norm` as burn's `batch_norm_train` computes it: the reference formulation.
+pub fn scene_norm_reference(norm: &BatchNorm, x: Tensor<2>) -> Tensor<2> {
     batch_norm_train(x, norm.gamma.val(), norm.beta.val(), norm.epsilon).output
+}
+
+/// The batch norm of `formulation`.
+pub fn batch_norm_of(formulation: Formulation) -> fn(&BatchNorm, Tensor<2>) -> Tensor<2> {
+    match formulation {
+        Formulation::Fast => scene_norm,
+        Formulation::Reference => scene_norm_reference,
+    }
 }
 
 fn chain(input: usize, hidden: &[usize], output: usize) -> Vec<usize> {
@@ -170,7 +225,53 @@ impl Mlp {
     }
 
     /// `[n, d_input]` -> `[n, d_output]`; an error for the wrong width or no rows.
-    pub fn forward(&self, x: Tensor<2>) -> Result<Tensor<2>, GranetError> {
+    pub fn forward(&self, x: Tensor<2>, formulation: Formulation) -> Result<Tensor<2>, GranetError> {
+        self.check_input(&x)?;
+        let norm = batch_norm_of(formulation);
+        Ok(self.layers.iter().fold(x, |x, layer| layer.activation(layer.linear.forward(x), &norm)))
+    }
+
+    /// The MLP over the slots of crops, then the max over each group's slots. The rows come in
+    /// chunks, each with its `SlotPooling` (`chunks[i]`: `[rows_i, d_input]`, one row per
+    /// distinct slot content); the result is `[groups, d_output]`, the chunks' groups in order.
+    /// The same numbers, up to rounding, as `forward` over all slots and a max over each
+    /// group's slots, computed with less work:
+    ///
+    /// - each distinct row runs once, and counts in the batch statistics by the slots holding it;
+    /// - in the last layer, adding the norm's beta and the ReLU are monotone, so they commute
+    ///   with the max (rounding is monotone too: the same numbers) and run on the groups' rows
+    ///   only. A last layer with layer norm or dropout takes the max after it;
+    /// - chunks of a few thousand rows stay in the cache and come from the heap. The CPU
+    ///   backend allocates each matmul's output twice (a zeroed buffer, then an aligned copy),
+    ///   and buffers of several MiB come fresh from the OS each time: on the 24k distinct rows
+    ///   of the CPU model's crops, the page faults and the copy took longer than the matmuls.
+    pub fn forward_pooled(&self, chunks: Vec<Tensor<2>>, pooling: &[SlotPooling]) -> Result<Tensor<2>, GranetError> {
+        if chunks.is_empty() || chunks.len() != pooling.len() {
+            return Err(GranetError::Shape { what: "mlp chunks", rows: pooling.len(), width: 1, got: chunks.len() });
+        }
+        for (x, p) in chunks.iter().zip(pooling) {
+            self.check_input(x)?;
+            p.check_rows(x)?;
+        }
+        let (last, hidden) = self.layers.split_last().ok_or(GranetError::Empty { what: "mlp layers" })?;
+        let linear = |layer: &MlpLayer, xs: Vec<Tensor<2>>| -> Vec<Tensor<2>> {
+            xs.into_iter().map(|x| layer.linear.forward(x)).collect()
+        };
+        let h = hidden.iter().fold(chunks, |xs, layer| layer.activate_chunks(linear(layer, xs), pooling));
+        let xs = linear(last, h);
+        let pooled: Vec<Tensor<2>> = match (last.activate, &last.norm, &last.dropout) {
+            (true, Some(NormLayer::Batch(n)), None) => {
+                let (centred, scale) = chunk_statistics(n, xs, pooling);
+                let beta = n.beta.val().unsqueeze_dim(0);
+                (centred.into_iter().zip(pooling)).map(|(c, p)| relu(p.max(c * scale.clone()) + beta.clone())).collect()
+            }
+            (true, None, None) => xs.into_iter().zip(pooling).map(|(x, p)| relu(p.max(x))).collect(),
+            _ => last.activate_chunks(xs, pooling).into_iter().zip(pooling).map(|(x, p)| p.max(x)).collect(),
+        };
+        Ok(Tensor::cat(pooled, 0))
+    }
+
+    fn check_input(&self, x: &Tensor<2>) -> Result<(), GranetError> {
         let [rows, width] = x.dims();
         if rows == 0 {
             return Err(GranetError::Empty { what: "mlp input" });
@@ -178,21 +279,39 @@ impl Mlp {
         if width != self.d_input {
             return Err(GranetError::Shape { what: "mlp input", rows, width: self.d_input, got: rows * width });
         }
-        Ok(self.layers.iter().fold(x, |x, layer| layer.forward(x)))
+        Ok(())
     }
 }
 
 impl MlpLayer {
-    fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        let x = self.linear.forward(x);
+    /// Norm, ReLU and dropout after the Linear (none of them on a last layer without
+    /// `activate_last`), with `batch_norm` for a batch norm.
+    fn activation(&self, x: Tensor<2>, batch_norm: &dyn Fn(&BatchNorm, Tensor<2>) -> Tensor<2>) -> Tensor<2> {
         if !self.activate {
             return x;
         }
         let x = match &self.norm {
-            Some(NormLayer::Batch(n)) => scene_norm(n, x),
+            Some(NormLayer::Batch(n)) => batch_norm(n, x),
             Some(NormLayer::Layer(n)) => n.forward(x),
             None => x,
         };
+        self.relu_dropout(x)
+    }
+
+    /// `activation` of rows held in chunks, a batch norm's statistics from all of them
+    /// (`chunk_statistics`).
+    fn activate_chunks(&self, xs: Vec<Tensor<2>>, pooling: &[SlotPooling]) -> Vec<Tensor<2>> {
+        match (&self.norm, self.activate) {
+            (Some(NormLayer::Batch(n)), true) => {
+                let (centred, scale) = chunk_statistics(n, xs, pooling);
+                let beta = n.beta.val().unsqueeze_dim(0);
+                centred.into_iter().map(|c| self.relu_dropout(c * scale.clone() + beta.clone())).collect()
+            }
+            _ => xs.into_iter().map(|x| self.activation(x, &scene_norm)).collect(),
+        }
+    }
+
+    fn relu_dropout(&self, x: Tensor<2>) -> Tensor<2> {
         let x = relu(x);
         match &self.dropout {
             Some(d) => d.forward(x),

@@ -12,6 +12,6 @@ pub mod vps;
 pub use edge_conv::{EdgeConv, EdgeConvConfig, ResidualEdgeConv, ResidualEdgeConvConfig};
 pub use gfe::{Gfe, GfeConfig};
 pub use gpg::{Gpg, GpgConfig, Operation};
-pub use mlp::{Mlp, MlpConfig, Norm};
+pub use mlp::{Formulation, Mlp, MlpConfig, Norm};
 pub use ops::{Ops, OpsConfig};
 pub use vps::{Vps, VpsConfig};

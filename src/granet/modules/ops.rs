@@ -10,7 +10,7 @@
 
 use burn::prelude::*;
 
-use super::mlp::{Mlp, MlpConfig};
+use super::mlp::{Formulation, Mlp, MlpConfig};
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 
@@ -44,7 +44,7 @@ impl OpsConfig {
 
 impl Ops {
     /// Objectness logits: `[n, features]` -> `[n, 2]`.
-    pub fn forward(&self, features: Tensor<2>) -> Result<Tensor<2>, GranetError> {
-        self.mlp.forward(features)
+    pub fn forward(&self, features: Tensor<2>, formulation: Formulation) -> Result<Tensor<2>, GranetError> {
+        self.mlp.forward(features, formulation)
     }
 }

@@ -12,7 +12,7 @@
 use burn::prelude::*;
 
 use super::edge_conv::{ResidualEdgeConv, ResidualEdgeConvConfig};
-use super::mlp::{Mlp, MlpConfig};
+use super::mlp::{Formulation, Mlp, MlpConfig};
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 use crate::granet::tensor::Neighbours;
@@ -54,9 +54,14 @@ impl VpsConfig {
 
 impl Vps {
     /// `(features, value logits)`: `[n, features]` -> `[n, features]`, `[n, value_classes]`.
-    pub fn forward(&self, h: Tensor<2>, neighbours: &Neighbours) -> Result<(Tensor<2>, Tensor<2>), GranetError> {
-        let g = self.conv.forward(h, neighbours)?;
-        let logits = self.classifier.forward(g.clone())?;
+    pub fn forward(
+        &self,
+        h: Tensor<2>,
+        neighbours: &Neighbours,
+        formulation: Formulation,
+    ) -> Result<(Tensor<2>, Tensor<2>), GranetError> {
+        let g = self.conv.forward(h, neighbours, formulation)?;
+        let logits = self.classifier.forward(g.clone(), formulation)?;
         Ok((g, logits))
     }
 }

@@ -279,6 +279,26 @@ fn crops_hold_only_cylinder_points_with_repetition() {
         }
     }
     assert!(some_partial, "the test covers partly filled crops");
+    // Distinct rows, over all grasps and over a range: every slot's row holds its point, and
+    // a grasp's rows are distinct points.
+    for grasps in [0..42, 5..17] {
+        let rows = crops.distinct_rows(grasps.clone());
+        let groups = grasps.len() * 4;
+        assert_eq!(rows.slot_rows.len(), groups * 64);
+        for (local, g) in grasps.enumerate() {
+            let mut held = BTreeSet::new();
+            for slot in 0..4 * 64 {
+                let row = rows.slot_rows[(slot % 64) * groups + local * 4 + slot / 64] as usize;
+                let at = (g * 4 * 64 + slot) * 3;
+                assert_eq!(&rows.points[row * 3..row * 3 + 3], &crops.points[at..at + 3]);
+                held.insert(row);
+            }
+            let points: BTreeSet<[u32; 3]> =
+                held.iter().map(|&r| [0, 1, 2].map(|i| rows.points[r * 3 + i].to_bits())).collect();
+            assert_eq!(points.len(), held.len(), "grasp {g}: a point held by two rows");
+        }
+        assert!(rows.points.len() / 3 < groups * 64 / 2, "repeats and overlapping depths share rows");
+    }
     assert!(crops.counts[40 * 4..41 * 4].iter().all(|&c| c == 0));
     assert!(crops.counts.contains(&64), "and full ones");
     // Bad input.

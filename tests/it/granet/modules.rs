@@ -1,17 +1,24 @@
 //! GraNet's burn modules: output shapes at the CPU config, EdgeConv's projection form against
-//! a per-edge reference, determinism under a seed, permutation equivariance, and gradients
-//! reaching every parameter.
+//! a per-edge reference, determinism under a seed, permutation equivariance, gradients
+//! reaching every parameter, and the fast formulation (`Formulation::Fast`: the scene norm, the
+//! pooled crop MLP) against the straightforward one.
 
 use std::sync::Mutex;
 
-use binpick::granet::GraNetConfig;
-use binpick::granet::modules::{EdgeConv, EdgeConvConfig, GfeConfig, MlpConfig, Norm, ResidualEdgeConvConfig};
+use binpick::geometry::knn::KnnIndex;
+use binpick::granet::modules::gpg::crop_chunks;
+use binpick::granet::modules::mlp::{scene_norm, scene_norm_reference};
+use binpick::granet::modules::{
+    EdgeConv, EdgeConvConfig, Formulation, GfeConfig, GpgConfig, MlpConfig, Norm, ResidualEdgeConvConfig,
+};
+use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{Neighbours, cpu_device, matrix, to_vec};
-use binpick::granet::{Adjacency, Normalisation, hop_features};
-use burn::module::{Module, ModuleVisitor, Param};
+use binpick::granet::{Adjacency, Crops, GraNetConfig, Normalisation, cylinder_crop, hop_features};
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::nn::BatchNormConfig;
 use burn::prelude::*;
 use burn::tensor::Gradients;
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -58,17 +65,17 @@ fn every_module_has_the_configured_shapes_at_the_cpu_config() {
         let mlp = config.init(&device).unwrap();
         assert_eq!((mlp.d_input(), mlp.d_output()), (d_in, d_out), "{config:?}");
         let x = matrix(&random_rows(&mut rng, n, d_in), n, d_in, &device).unwrap();
-        assert_eq!(mlp.forward(x).unwrap().dims(), [n, d_out], "{config:?}");
+        assert_eq!(mlp.forward(x, Formulation::Fast).unwrap().dims(), [n, d_out], "{config:?}");
     }
 
     let knn = Neighbours::new(&random_knn(&mut rng, n, c.k), c.k, &device).unwrap();
     let gfe = EdgeConvConfig::gfe(&c).init(&device).unwrap();
     assert_eq!((gfe.d_input(), gfe.d_output()), (3 * w.hop, w.features));
     let h = matrix(&random_rows(&mut rng, n, 3 * w.hop), n, 3 * w.hop, &device).unwrap();
-    let g = gfe.forward(h, &knn).unwrap();
+    let g = gfe.forward(h, &knn, Formulation::Fast).unwrap();
     assert_eq!(g.dims(), [n, w.features]);
     let res = ResidualEdgeConvConfig::granet(&c).init(&device).unwrap();
-    assert_eq!(res.forward(g, &knn).unwrap().dims(), [n, w.features]);
+    assert_eq!(res.forward(g, &knn, Formulation::Fast).unwrap().dims(), [n, w.features]);
 }
 
 #[test]
@@ -78,12 +85,12 @@ fn bad_shapes_are_errors_not_panics() {
     let conv = EdgeConvConfig::new(4, 8).init(&device).unwrap();
     let knn = Neighbours::new(&[1, 0, 2, 1, 0, 2], 2, &device).unwrap();
     // Wrong width, and a row count that is not the graph's.
-    assert!(conv.forward(Tensor::zeros([3, 5], &device), &knn).is_err());
-    assert!(conv.forward(Tensor::zeros([4, 4], &device), &knn).is_err());
-    assert!(conv.forward(Tensor::zeros([3, 4], &device), &knn).is_ok());
+    assert!(conv.forward(Tensor::zeros([3, 5], &device), &knn, Formulation::Fast).is_err());
+    assert!(conv.forward(Tensor::zeros([4, 4], &device), &knn, Formulation::Fast).is_err());
+    assert!(conv.forward(Tensor::zeros([3, 4], &device), &knn, Formulation::Fast).is_ok());
     let mlp = MlpConfig::new(vec![4, 8]).init(&device).unwrap();
-    assert!(mlp.forward(Tensor::zeros([3, 5], &device)).is_err());
-    assert!(mlp.forward(Tensor::zeros([0, 4], &device)).is_err());
+    assert!(mlp.forward(Tensor::zeros([3, 5], &device), Formulation::Fast).is_err());
+    assert!(mlp.forward(Tensor::zeros([0, 4], &device), Formulation::Fast).is_err());
     assert!(MlpConfig::new(vec![4]).init(&device).is_err());
     assert!(MlpConfig::new(vec![4, 0, 2]).init(&device).is_err());
     assert!(MlpConfig::new(vec![4, 2]).with_dropout(1.0).init(&device).is_err());
@@ -128,7 +135,7 @@ fn projection_form_equals_the_per_edge_reference() {
     let aggregated = to_vec(conv.aggregate(ht.clone(), &knn).unwrap()).unwrap();
     assert!(max_abs_diff(&aggregated, &reference) < 1e-4, "{}", max_abs_diff(&aggregated, &reference));
     // Without norm the layer is ReLU of the aggregate.
-    let forward = to_vec(conv.forward(ht, &knn).unwrap()).unwrap();
+    let forward = to_vec(conv.forward(ht, &knn, Formulation::Fast).unwrap()).unwrap();
     let relu: Vec<f32> = reference.iter().map(|v| v.max(0.0)).collect();
     assert!(max_abs_diff(&forward, &relu) < 1e-4);
     assert!(relu.iter().any(|&v| v > 0.0) && relu.contains(&0.0), "the test should exercise both ReLU sides");
@@ -144,7 +151,7 @@ fn seeded_output(seed: u64, training: bool) -> Vec<f32> {
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     let knn = Neighbours::new(&random_knn(&mut rng, 40, 5), 5, &device).unwrap();
     let h = matrix(&random_rows(&mut rng, 40, 16), 40, 16, &device).unwrap();
-    to_vec(mlp.forward(conv.forward(h, &knn).unwrap()).unwrap()).unwrap()
+    to_vec(mlp.forward(conv.forward(h, &knn, Formulation::Fast).unwrap(), Formulation::Fast).unwrap()).unwrap()
 }
 
 #[test]
@@ -182,7 +189,7 @@ fn permuting_nodes_permutes_edge_conv_rows() {
 
     let run = |h: &[f32], idx: &[u32]| {
         let knn = Neighbours::new(idx, k, &device).unwrap();
-        to_vec(conv.forward(matrix(h, n, ci, &device).unwrap(), &knn).unwrap()).unwrap()
+        to_vec(conv.forward(matrix(h, n, ci, &device).unwrap(), &knn, Formulation::Fast).unwrap()).unwrap()
     };
     let out = run(&h, &idx);
     let out2 = run(&h2, &idx2);
@@ -222,14 +229,14 @@ fn gradients_reach_every_edge_conv_parameter() {
         let h = matrix(&random_rows(&mut rng, n, c), n, c, &device).unwrap();
         let (loss, sums) = if residual {
             let m = ResidualEdgeConvConfig::new(c).init(&device).unwrap();
-            let loss = m.forward(h, &knn).unwrap().sum();
+            let loss = m.forward(h, &knn, Formulation::Fast).unwrap().sum();
             let grads = loss.backward();
             let mut v = GradSums { grads: &grads, sums: vec![] };
             m.visit(&mut v);
             (loss, v.sums)
         } else {
             let m = EdgeConvConfig::new(c, 2 * c).init(&device).unwrap();
-            let loss = m.forward(h, &knn).unwrap().sum();
+            let loss = m.forward(h, &knn, Formulation::Fast).unwrap().sum();
             let grads = loss.backward();
             let mut v = GradSums { grads: &grads, sums: vec![] };
             m.visit(&mut v);
@@ -263,8 +270,8 @@ fn gfe_gives_local_global_and_position_features() {
     let n = 80;
     let gfe = GfeConfig::granet(&c).init(&device).unwrap();
     let (x, hops) = gfe_input(&mut rng, n, &c, &device);
-    assert!(gfe.forward(x.clone(), &hops[1..]).is_err(), "one hop short");
-    let h = gfe.forward(x, &hops).unwrap();
+    assert!(gfe.forward(x.clone(), &hops[1..], Formulation::Fast).is_err(), "one hop short");
+    let h = gfe.forward(x, &hops, Formulation::Fast).unwrap();
     let hop = c.widths.hop;
     assert_eq!(h.dims(), [n, 3 * hop]);
     assert_eq!(GfeConfig::granet(&GraNetConfig::paper()).init(&device).unwrap().d_output(), 192);
@@ -290,7 +297,7 @@ fn gradients_reach_every_gfe_parameter() {
     let config = GfeConfig { hop_mlp: config.hop_mlp.clone().with_dropout(0.0), ..config };
     let gfe = config.init(&device).unwrap();
     let (x, hops) = gfe_input(&mut rng, 64, &c, &device);
-    let grads = gfe.forward(x, &hops).unwrap().sum().backward();
+    let grads = gfe.forward(x, &hops, Formulation::Fast).unwrap().sum().backward();
     let mut v = GradSums { grads: &grads, sums: vec![] };
     gfe.visit(&mut v);
     // phi_p: 2 weights + 2 x (gamma, beta) per hop; psi, theta_f: weight + bias; theta_g: weight;
@@ -310,11 +317,126 @@ fn layer_norm_mlp_treats_rows_alone_and_batch_norm_does_not_in_training() {
     let x = random_rows(&mut rng, 8, 4);
     let first_row = |norm: Norm| {
         let mlp = MlpConfig::new(vec![4, 16, 3]).with_norm(norm).init(&device).unwrap();
-        let all = to_vec(mlp.forward(matrix(&x, 8, 4, &device).unwrap()).unwrap()).unwrap();
-        let alone = to_vec(mlp.forward(matrix(&x[..4], 1, 4, &device).unwrap()).unwrap()).unwrap();
+        let all = to_vec(mlp.forward(matrix(&x, 8, 4, &device).unwrap(), Formulation::Fast).unwrap()).unwrap();
+        let alone = to_vec(mlp.forward(matrix(&x[..4], 1, 4, &device).unwrap(), Formulation::Fast).unwrap()).unwrap();
         max_abs_diff(&all[..3], &alone)
     };
     assert!(first_row(Norm::Layer) < 1e-5);
     assert!(first_row(Norm::None) < 1e-5);
     assert!(first_row(Norm::Batch) > 1e-3, "training batch norm uses the batch's statistics");
+}
+
+/// Replaces every vector parameter (the norms' gamma and beta, biases) by a draw from [-1, 1],
+/// so that some channels have a negative scale.
+struct RandomVectors(ChaCha8Rng);
+
+impl ModuleMapper for RandomVectors {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        if D != 1 {
+            return param;
+        }
+        let rng = &mut self.0;
+        param.map(|t| {
+            let shape = t.shape();
+            let values: Vec<f32> = (0..shape.num_elements()).map(|_| rng.random_range(-1.0f32..1.0)).collect();
+            let new = Tensor::from_data(TensorData::new(values, shape), &t.device());
+            if t.is_require_grad() { new.require_grad() } else { new }
+        })
+    }
+}
+
+/// Crops of a synthetic pile at 40 of its points (more than one chunk of the fast path), along
+/// random approaches; some crops partly filled.
+fn pile_crops(config: &GraNetConfig) -> Crops {
+    let (cloud, _) = synthetic_scene(config, 2000, 6, 21);
+    let index = KnnIndex::new(&cloud).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    let centres: Vec<_> = (0..40).map(|_| cloud[rng.random_range(0..cloud.len())]).collect();
+    let approaches: Vec<_> =
+        (0..40).map(|_| Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), -1.0)).collect();
+    let crops = cylinder_crop(&cloud, &index, &centres, &approaches, &config.cylinder_crop()).unwrap();
+    assert!(crops.counts.iter().any(|&c| c < 64) && crops.counts.contains(&64));
+    crops
+}
+
+#[test]
+fn scene_norm_matches_burns_batch_norm_train() {
+    let device = cpu_device();
+    let mut rng = ChaCha8Rng::seed_from_u64(20);
+    let (n, c) = (3000, 24);
+    // Channels far from zero mean and of different spreads, as pre-activations are.
+    let x: Vec<f32> = (0..n * c)
+        .map(|i| (i % c) as f32 - 10.0 + (0.05 + 0.1 * (i % c) as f32) * rng.random_range(-1.0..1.0))
+        .collect();
+    let norm = BatchNormConfig::new(c).init(&device).map(&mut RandomVectors(ChaCha8Rng::seed_from_u64(21)));
+    let x = matrix(&x, n, c, &device).unwrap();
+    let fast = to_vec(scene_norm(&norm, x.clone())).unwrap();
+    let reference = to_vec(scene_norm_reference(&norm, x)).unwrap();
+    assert!(max_abs_diff(&fast, &reference) < 1e-4, "{}", max_abs_diff(&fast, &reference));
+}
+
+/// The operation head on crops (crop MLP, max over the samples, head) computed once per
+/// distinct crop point with the max before the last norm, against the MLP over every slot
+/// with burn's batch norm: the same outputs, and on the autodiff device the same gradients.
+#[test]
+fn the_pooled_crop_mlp_matches_the_mlp_over_every_slot() {
+    let _g = lock();
+    let config = GraNetConfig::cpu().unwrap();
+    let crops = pile_crops(&config);
+    let operation = |gpg: &binpick::granet::modules::Gpg, f: Formulation, device: &Device| {
+        let out = gpg.operation(&crops, f, device).unwrap();
+        out.scores + out.angle_logits.mul_scalar(0.5) + out.widths.mul_scalar(0.25)
+    };
+    // On the autodiff device, for the gradients (the two MLPs have no dropout).
+    let device = cpu_device().autodiff();
+    device.seed(23);
+    let gpg = GpgConfig::granet(&config).init(&device).unwrap().map(&mut RandomVectors(ChaCha8Rng::seed_from_u64(24)));
+    let fast = to_vec(operation(&gpg, Formulation::Fast, &device)).unwrap();
+    let reference = to_vec(operation(&gpg, Formulation::Reference, &device)).unwrap();
+    assert_eq!(fast.len(), 40 * 4 * config.angles);
+    assert!(max_abs_diff(&fast, &reference) < 1e-4, "{}", max_abs_diff(&fast, &reference));
+    let grads = |f: Formulation| {
+        let grads = (operation(&gpg, f, &device).powi_scalar(2)).sum().backward();
+        let mut v = GradSums { grads: &grads, sums: vec![] };
+        gpg.visit(&mut v);
+        v.sums.into_iter().map(|s| s.unwrap_or(0.0)).collect::<Vec<f32>>()
+    };
+    let (fast, reference) = (grads(Formulation::Fast), grads(Formulation::Reference));
+    // The crop MLP's 3 weights, 3 gammas and 3 betas; the head's 3 weights, last bias, 2 gammas, 2 betas.
+    assert_eq!(fast.iter().filter(|&&s| s > 0.0).count(), 17, "{fast:?}");
+    for (a, b) in fast.iter().zip(&reference) {
+        assert!((a - b).abs() <= 1e-3 * b.abs().max(1.0), "gradient sums {fast:?} vs {reference:?}");
+    }
+}
+
+/// `forward_pooled` for every kind of last layer (a norm with a shortcut, none, layer norm, no
+/// activation) against `forward` over every slot and the max.
+#[test]
+fn pooled_mlps_of_every_last_layer_match_the_max_after_forward() {
+    let _g = lock();
+    let config = GraNetConfig::cpu().unwrap();
+    let crops = pile_crops(&config);
+    let device = cpu_device();
+    device.seed(25);
+    let (chunks, pooling) = crop_chunks(&crops, &device).unwrap();
+    assert!(chunks.len() > 1, "the test covers more than one chunk");
+    let distinct: usize = chunks.iter().map(|c| c.dims()[0]).sum();
+    assert!(distinct < crops.indices.len() / 2, "{distinct} distinct rows of {}", crops.indices.len());
+    let groups = crops.grasps * crops.depths;
+    let slots = matrix(&crops.points, crops.indices.len(), 3, &device).unwrap();
+    for (norm, activate_last) in [(Norm::Batch, true), (Norm::None, true), (Norm::Layer, true), (Norm::Batch, false)] {
+        let mlp = MlpConfig::new(vec![3, 16, 8])
+            .with_norm(norm.clone())
+            .with_activate_last(activate_last)
+            .init(&device)
+            .unwrap()
+            .map(&mut RandomVectors(ChaCha8Rng::seed_from_u64(26)));
+        let pooled = to_vec(mlp.forward_pooled(chunks.clone(), &pooling).unwrap()).unwrap();
+        let all = mlp.forward(slots.clone(), Formulation::Reference).unwrap();
+        let reference = to_vec(all.reshape([groups, crops.samples, 8]).max_dim(1)).unwrap();
+        let what = format!("{norm:?}, activate_last {activate_last}");
+        assert_eq!(pooled.len(), reference.len(), "{what}");
+        assert!(max_abs_diff(&pooled, &reference) < 1e-4, "{what}: {}", max_abs_diff(&pooled, &reference));
+    }
+    assert!(MlpConfig::new(vec![3, 8]).init(&device).unwrap().forward_pooled(chunks[..1].to_vec(), &pooling).is_err());
 }

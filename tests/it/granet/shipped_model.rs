@@ -1,12 +1,15 @@
-//! The shipped GraNet model (`models/granet-cpu`): it loads with the CPU-sized config, and
-//! its AP on the first three `seen` scenes stays above a floor recorded when it was trained
-//! (a regression guard for the network, the decoding and the evaluation around it).
+//! The shipped GraNet model (`models/granet-cpu`): it loads with the CPU-sized config, its
+//! fast forward pass gives the outputs of the straightforward one, and its AP on the first
+//! three `seen` scenes stays above a floor recorded when it was trained (a regression guard
+//! for the network, the decoding and the evaluation around it).
 
 use binpick::app::eval::{EvalOptions, PredictorChoice, run_with_predictor};
 use binpick::assets::ObjectLibrary;
 use binpick::config::{load_cell, project_file};
-use binpick::granet::tensor::cpu_device;
-use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor};
+use binpick::granet::modules::Formulation;
+use binpick::granet::synthetic::synthetic_scene;
+use binpick::granet::tensor::{cpu_device, to_vec};
+use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor, Guide, SceneInput};
 use binpick::grasp::workspace::Workspace;
 
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml
@@ -41,4 +44,35 @@ fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {
     assert_eq!(seen.scenes, 3);
     let ap = 100.0 * seen.summary.as_ref().unwrap().ap;
     assert!(ap >= AP_FLOOR, "AP {ap:.2} fell below the recorded floor {AP_FLOOR}");
+}
+
+/// `Formulation::Fast` (first-axis norm statistics, the crop MLP once per distinct crop point
+/// with the max before its last norm) against `Formulation::Reference` (burn's batch norm, the
+/// crop MLP over every slot): on a synthetic pile the shipped model selects the same nodes,
+/// grasp points and views, and its outputs agree to float rounding.
+#[test]
+fn the_shipped_model_gives_the_same_outputs_in_both_formulations() {
+    let model = GranetModel::load(&project_file("models/granet-cpu"), &cpu_device()).unwrap();
+    let (points, _) = synthetic_scene(&model.config, model.config.points, 10, 2);
+    let input = SceneInput::new(&points, &model.config, 0).unwrap();
+    let run = |f: Formulation| model.network.forward_as(&model.config, &input, Guide::Predicted, f).unwrap();
+    let (fast, reference) = (run(Formulation::Fast), run(Formulation::Reference));
+    assert_eq!(fast.gfe_rows, reference.gfe_rows);
+    assert_eq!(fast.object_mask, reference.object_mask);
+    assert_eq!(fast.grasp_rows, reference.grasp_rows);
+    assert_eq!(fast.grasp_views, reference.grasp_views);
+    let pairs = [
+        ("objectness", to_vec(fast.objectness).unwrap(), to_vec(reference.objectness).unwrap()),
+        ("value", to_vec(fast.value_logits).unwrap(), to_vec(reference.value_logits).unwrap()),
+        ("views", to_vec(fast.view_scores).unwrap(), to_vec(reference.view_scores).unwrap()),
+        ("scores", to_vec(fast.operation.scores).unwrap(), to_vec(reference.operation.scores).unwrap()),
+        ("angles", to_vec(fast.operation.angle_logits).unwrap(), to_vec(reference.operation.angle_logits).unwrap()),
+        ("widths", to_vec(fast.operation.widths).unwrap(), to_vec(reference.operation.widths).unwrap()),
+    ];
+    for (what, a, b) in pairs {
+        assert_eq!(a.len(), b.len(), "{what}");
+        let scale = b.iter().fold(0.0f32, |m, v| m.max(v.abs())).max(1.0);
+        let diff = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+        assert!(diff <= 1e-4 * scale, "{what}: differs by {diff} (largest value {scale})");
+    }
 }
