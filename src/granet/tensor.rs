@@ -9,6 +9,7 @@
 //! - `Neighbours`: `[nodes, k]` indices into the same `nodes` rows, held flat as `[nodes * k]`
 
 use burn::prelude::*;
+use burn::tensor::activation::relu;
 
 use super::error::GranetError;
 use crate::geometry::knn::KnnGraph;
@@ -143,11 +144,12 @@ impl Neighbours {
     /// max over each node's neighbours of their rows of `values` (`[nodes, c]` -> `[nodes, c]`):
     /// `gather(values).max_dim(1)` as a running max over k column gathers, which never holds
     /// the `[nodes, k, c]` tensor (half the time of gather-then-max on the CPU: memory traffic).
-    pub fn max_gather(&self, values: Tensor<2>) -> Tensor<2> {
+    /// `pair` is the elementwise max (`max_pair`, or burn's `Tensor::max_pair`).
+    pub fn max_gather(&self, values: Tensor<2>, pair: fn(Tensor<2>, Tensor<2>) -> Tensor<2>) -> Tensor<2> {
         let mut columns = self.columns.iter();
         // `new` guarantees k >= 1.
         let first = columns.next().map_or_else(|| values.clone(), |c| values.clone().select(0, c.clone()));
-        columns.fold(first, |acc, c| max_pair(acc, values.clone().select(0, c.clone())))
+        columns.fold(first, |acc, c| pair(acc, values.clone().select(0, c.clone())))
     }
 
     /// An error unless `features` has one row per node and `width` columns.
@@ -251,15 +253,14 @@ impl SlotPooling {
     }
 }
 
-/// The elementwise max of `a` and `b`, as `Tensor::max_pair`, on the CPU backend's SIMD path.
-///
-/// `max_pair` is a comparison and a `mask_where`; flex runs `mask_where` as a scalar loop when
-/// it may overwrite one of its inputs (one not shared) and as a SIMD pass into a new tensor
-/// otherwise. Holding a second handle on both inputs takes the SIMD pass: 6 x faster on
-/// 1024 x 128 values (`cargo bench --bench granet_modules`), the same numbers.
+/// The elementwise max of `a` and `b` as `b + relu(a - b)` (equal to `Tensor::max_pair` up to
+/// one rounding): three SIMD passes on the CPU backend, and a backward pass of elementwise
+/// ops. burn's `max_pair` is a comparison and a `mask_where`, which flex runs as a scalar loop
+/// on a tensor it may overwrite, and whose backward allocates two zeroed tensors and runs that
+/// loop twice more. On 1024 x 128 values this is 6 x faster forward (`cargo bench --bench
+/// granet_modules`); in a training step it saved a quarter of the CPU time.
 pub fn max_pair(a: Tensor<2>, b: Tensor<2>) -> Tensor<2> {
-    let _shared = (a.clone(), b.clone());
-    a.max_pair(b)
+    relu(a - b.clone()) + b
 }
 
 /// The max over the blocks of `groups` rows of `x` (`[blocks * groups, c]` -> `[groups, c]`):
@@ -337,7 +338,7 @@ mod tests {
         assert_eq!(g.dims(), [3, 2, 2]);
         assert_eq!(to_vec(g).unwrap(), vec![30.0, 31.0, 20.0, 21.0, 10.0, 11.0, 10.0, 11.0, 20.0, 21.0, 30.0, 31.0]);
         let values = matrix(&[1.0, 6.0, 5.0, 2.0, 3.0, 4.0], 3, 2, &device).unwrap();
-        assert_eq!(to_vec(n.max_gather(values)).unwrap(), vec![5.0, 4.0, 1.0, 6.0, 5.0, 4.0]);
+        assert_eq!(to_vec(n.max_gather(values, max_pair)).unwrap(), vec![5.0, 4.0, 1.0, 6.0, 5.0, 4.0]);
     }
 
     #[test]

@@ -25,7 +25,7 @@ use burn::tensor::activation::relu;
 use super::mlp::{Formulation, batch_norm_of};
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
-use crate::granet::tensor::Neighbours;
+use crate::granet::tensor::{Neighbours, max_pair};
 
 #[derive(Config, Debug)]
 pub struct EdgeConvConfig {
@@ -101,11 +101,20 @@ impl EdgeConv {
     }
 
     /// max_j ( W_r (h_j - h_i) + W_c h_i + b ), before norm and ReLU: `[n, d_input]` -> `[n, d_output]`.
-    pub fn aggregate(&self, h: Tensor<2>, neighbours: &Neighbours) -> Result<Tensor<2>, GranetError> {
+    pub fn aggregate(
+        &self,
+        h: Tensor<2>,
+        neighbours: &Neighbours,
+        formulation: Formulation,
+    ) -> Result<Tensor<2>, GranetError> {
         neighbours.check_features("edge conv input", &h, self.d_input)?;
         let p = self.theta.forward(h.clone());
         let centre = self.phi.forward(h) - p.clone();
-        Ok(neighbours.max_gather(p) + centre)
+        let pair = match formulation {
+            Formulation::Fast => max_pair,
+            Formulation::Reference => Tensor::max_pair,
+        };
+        Ok(neighbours.max_gather(p, pair) + centre)
     }
 
     /// The full layer: ReLU(norm(aggregate)).
@@ -115,7 +124,7 @@ impl EdgeConv {
         neighbours: &Neighbours,
         formulation: Formulation,
     ) -> Result<Tensor<2>, GranetError> {
-        let x = self.aggregate(h, neighbours)?;
+        let x = self.aggregate(h, neighbours, formulation)?;
         let x = match &self.norm {
             Some(norm) => batch_norm_of(formulation)(norm, x),
             None => x,

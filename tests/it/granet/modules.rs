@@ -132,7 +132,7 @@ fn projection_form_equals_the_per_edge_reference() {
     let knn = Neighbours::new(&idx, k, &device).unwrap();
     let reference = per_edge_reference(&conv, &h, &idx, n, k);
     let ht = matrix(&h, n, ci, &device).unwrap();
-    let aggregated = to_vec(conv.aggregate(ht.clone(), &knn).unwrap()).unwrap();
+    let aggregated = to_vec(conv.aggregate(ht.clone(), &knn, Formulation::Fast).unwrap()).unwrap();
     assert!(max_abs_diff(&aggregated, &reference) < 1e-4, "{}", max_abs_diff(&aggregated, &reference));
     // Without norm the layer is ReLU of the aggregate.
     let forward = to_vec(conv.forward(ht, &knn, Formulation::Fast).unwrap()).unwrap();

@@ -6,8 +6,10 @@ use std::sync::Mutex;
 
 use binpick::geometry::PointCloud;
 use binpick::granet::model_folder::{GranetModel, ModelError};
+use binpick::granet::modules::Formulation;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
+use binpick::granet::train::prepare;
 use binpick::granet::{
     GraNetConfig, GraNetOutput, GranetError, GranetPredictor, Guide, SceneInput, SceneTargets, granet_loss,
 };
@@ -187,6 +189,51 @@ fn every_parameter_gets_a_gradient_from_the_full_loss() {
     for (i, s) in v.sums.iter().enumerate() {
         // 1e-6 sits above float noise; a parameter cut off from the loss gets none at all.
         assert!(s.is_some_and(|s| s > 1e-6), "parameter {i} ({}) has gradient {s:?}", v.names[i]);
+    }
+}
+
+/// A training step's loss and gradients are the same in `Formulation::Fast` (what `binpick
+/// train` runs) and `Formulation::Reference` (burn's batch norm, the crop MLP over every slot,
+/// burn's max): CPU sizes, teacher forcing, dropout on (the same seed draws the same masks).
+#[test]
+fn the_fast_formulation_trains_on_the_loss_and_gradients_of_the_reference() {
+    let _g = lock();
+    let config = GraNetConfig::cpu().unwrap();
+    let device = cpu_device().autodiff();
+    let (points, targets) = synthetic_scene(&config, 6000, 8, 42);
+    let (input, targets) = prepare(&points, &targets, &config, 43).unwrap();
+    let run = |formulation: Formulation| {
+        // A fresh model each time: parameters initialise lazily, on the seeded generator that
+        // dropout draws from next.
+        let model = GranetModel::new(config.clone(), &device, 41).unwrap();
+        let out = model.network.forward_as(&config, &input, Guide::Labels(&targets), formulation).unwrap();
+        let loss = granet_loss(&out, &input, &targets, &config).unwrap();
+        let terms = loss.values().unwrap();
+        let grads = loss.total.backward();
+        let mut v = GradSums { grads: &grads, sums: vec![], names: vec![], path: vec![] };
+        model.network.visit(&mut v);
+        (terms, v.sums.into_iter().map(|s| s.unwrap_or(0.0)).collect::<Vec<f32>>(), v.names)
+    };
+    let (fast, fast_grads, names) = run(Formulation::Fast);
+    let (reference, reference_grads, _) = run(Formulation::Reference);
+    let close = |a: f32, b: f32, tolerance: f32| (a - b).abs() <= tolerance * b.abs().max(1e-3);
+    assert!(fast.score > 0.0 && fast.angle > 0.0, "the operation head is trained: {fast:?}");
+    for (name, a, b) in [
+        ("total", fast.total, reference.total),
+        ("objectness", fast.objectness, reference.objectness),
+        ("value", fast.value, reference.value),
+        ("view", fast.view, reference.view),
+        ("score", fast.score, reference.score),
+        ("angle", fast.angle, reference.angle),
+        ("width", fast.width, reference.width),
+    ] {
+        assert!(close(a, b, 1e-4), "{name}: {a} fast, {b} reference");
+    }
+    assert!(fast_grads.iter().filter(|&&g| g > 0.0).count() > 40);
+    // Relative, with a floor for the float noise of parameters the loss barely sees.
+    let floor = 1e-5 * reference_grads.iter().fold(0.0f32, |m, &g| m.max(g));
+    for ((a, b), name) in fast_grads.iter().zip(&reference_grads).zip(&names) {
+        assert!((a - b).abs() <= 1e-3 * b + floor, "{name}: sum |gradient| {a} fast, {b} reference");
     }
 }
 
