@@ -43,6 +43,7 @@ fn case(n: usize, k: usize, width: usize) -> Case {
 }
 
 fn edge_conv(c: &mut Criterion) {
+    println!("{}", common::cpu_line());
     let mut group = c.benchmark_group("granet_modules");
     group.sample_size(10).measurement_time(Duration::from_secs(4)).warm_up_time(Duration::from_secs(1));
     for (name, n, k, ci, co) in
@@ -149,7 +150,6 @@ fn conv_norm(conv: &binpick::granet::modules::EdgeConv, x: Tensor<2>) -> Tensor<
 /// grasp point along a random view), fast and reference; then the scene norm of 65536 x 128
 /// values both ways, and `max_pair` against burn's on 1024 x 128.
 fn operation(c: &mut Criterion) {
-    println!("{}", common::cpu_line());
     let mut group = c.benchmark_group("granet_operation");
     group.sample_size(10).measurement_time(Duration::from_secs(4)).warm_up_time(Duration::from_secs(1));
     let config = GraNetConfig::cpu().expect("config/granet.yaml");
