@@ -144,17 +144,18 @@ impl MlpConfig {
     }
 }
 
-/// How a forward pass computes its batch norms and the crop MLP's max: two formulations of
-/// the same function.
+/// How a forward pass computes its batch norms and maxima: two formulations of the same
+/// function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Formulation {
-    /// `scene_norm` (statistics along the first axis), and the crop MLP once per distinct
-    /// crop point with the max taken before its last norm (`Mlp::forward_pooled`).
+    /// `scene_norm` (statistics along the first axis), the crop MLP once per distinct crop
+    /// point with the max taken before its last beta and ReLU (`Mlp::forward_pooled`), and
+    /// `tensor::max_pair`.
     #[default]
     Fast,
-    /// `scene_norm_reference` (burn's `batch_norm_train`), and the crop MLP over every crop
-    /// slot with the max after it: the straightforward form, which the tests and benchmarks
-    /// compare the fast one with.
+    /// `scene_norm_reference` (burn's `batch_norm_train`), the crop MLP over every crop slot
+    /// with the max after it, and burn's `max_pair`: the straightforward form, which the tests
+    /// and benchmarks compare the fast one with.
     Reference,
 }
 
@@ -194,7 +195,7 @@ fn chunk_statistics(norm: &BatchNorm, xs: Vec<Tensor<2>>, pooling: &[SlotPooling
     };
     let mean = weighted_sum(&xs, |x| x).unwrap_or_else(|| unreachable!("forward_pooled passes chunks"));
     let centred: Vec<Tensor<2>> = xs.into_iter().map(|x| x - mean.clone()).collect();
-    let variance = weighted_sum(&centred, |c| c.square()).unwrap_or(mean);
+    let variance = weighted_sum(&centred, |c| c.square()).unwrap_or_else(|| unreachable!("as the mean"));
     (centred, norm_scale(norm, variance))
 }
 
@@ -239,8 +240,8 @@ impl Mlp {
     ///
     /// - each distinct row runs once, and counts in the batch statistics by the slots holding it;
     /// - in the last layer, adding the norm's beta and the ReLU are monotone, so they commute
-    ///   with the max (rounding is monotone too: the same numbers) and run on the groups' rows
-    ///   only. A last layer with layer norm or dropout takes the max after it;
+    ///   with the max and run on the groups' rows only. A last layer with layer norm or dropout
+    ///   takes the max after it;
     /// - chunks of a few thousand rows stay in the cache and come from the heap. The CPU
     ///   backend allocates each matmul's output twice (a zeroed buffer, then an aligned copy),
     ///   and buffers of several MiB come fresh from the OS each time: on the 24k distinct rows
