@@ -147,14 +147,16 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, super::Error> {
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let full = read_cloud(&options.cloud, options.unit.into())?;
     let points = full.len();
-    let mut cloud = full.clone();
-    if !options.no_crop {
+    let cloud = if options.no_crop {
+        full.clone()
+    } else {
         // The bin's cavity and 0.1 m above its rim, every point kept.
-        cloud = Workspace { margin: 0.0, above_rim: 0.1, points: usize::MAX }.crop(&cloud, &cell.bin, 0);
-        if cloud.is_empty() && points > 0 {
+        let cropped = Workspace { margin: 0.0, above_rim: 0.1, points: usize::MAX }.crop(&full, &cell.bin, 0);
+        if cropped.is_empty() && points > 0 {
             return Err(super::Error::EmptyCrop { path: options.cloud.clone(), points });
         }
-    }
+        cropped
+    };
     let viewpoint = match &options.viewpoint {
         Some(v) => Point3::new(v[0], v[1], v[2]),
         None => Point3::from(cell.scanner.isometry().translation.vector),
@@ -226,7 +228,9 @@ pub fn run(options: &PredictOptions) -> Result<PredictSummary, super::Error> {
     let setup = PictureSetup::from_cell(&cell)?;
     let drawn = if options.no_crop { full } else { setup.region(&full) };
     let best = kept.first().copied();
-    let mut caption = vec![format!("{} · {name}", options.cloud.display())];
+    let file =
+        options.cloud.file_name().map_or_else(|| options.cloud.display().to_string(), |f| f.to_string_lossy().into());
+    let mut caption = vec![format!("{file} · {name}")];
     caption.push(match &best {
         Some(g) => format!(
             "best of {} grasps kept: score {:.3}, drawn as the 2F-85 (open); the others faint",

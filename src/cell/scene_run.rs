@@ -20,7 +20,7 @@ use super::pictures::{PictureSetup, Pictures, Verdict};
 use super::ports::{GripperState, ObjectStatus, Scanner};
 use super::safety::{SafetyError, SafetyLimits};
 use super::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
-use super::trial_report::{attempt_picture, draw_attempt, write_tables};
+use super::trial_report::{attempt_picture, draw_attempt, end_text, write_tables};
 use super::trials::{RunKey, SceneResult, TrialEnd, TrialPorts, attempt_seed, run_scene};
 use crate::atomic_file::write_bytes;
 use crate::config::{ConfigError, TrialsConfig};
@@ -233,9 +233,9 @@ pub fn dry_run(
             .map_err(|e| CellRunError::Picture { path: png.clone(), message: e.to_string() })?;
         files.extend([csv, png]);
     }
-    let what = match (&report.chosen, &report.end) {
-        (Some(_), _) => "would pick the grasp drawn (nothing moved)".to_string(),
-        (None, end) => format!("would not move: {end:?}"),
+    let what = match &report.chosen {
+        Some(_) => "would pick the grasp drawn (nothing moved)".to_string(),
+        None => format!("would not move: {}", end_text(&report.end)),
     };
     let title = format!("dry run · {scene} · {}", predictor.name());
     if let Some(picture) = attempt_picture(&PictureSetup::from_cell(setup.cell)?, &report, title, what, Verdict::NotRun)

@@ -355,17 +355,12 @@ pub fn attempt_picture(
     }
     caption.push(counts);
     let t = &report.times;
-    let ms = |s: f64| format!("{:.0} ms", s * 1e3);
-    caption.push(format!(
-        "scan {} · predict {} · filter {} · plan {} · execute {:.1} s · the predictor saw {} points, {} drawn",
-        ms(t.scan),
-        ms(t.predict),
-        ms(t.filter),
-        ms(t.plan),
-        t.execute,
-        c.cloud_points,
-        cloud.len()
-    ));
+    let stages =
+        [("scan", t.scan), ("predict", t.predict), ("filter", t.filter), ("plan", t.plan), ("execute", t.execute)];
+    let mut times: Vec<String> =
+        stages.iter().filter(|(_, s)| *s > 0.0).map(|(name, s)| format!("{name} {:.0} ms", s * 1e3)).collect();
+    times.push(format!("{} points to the predictor, {} drawn", c.cloud_points, cloud.len()));
+    caption.push(times.join(" · "));
     Some(GraspPicture {
         gripper: report.chosen.map(|g| setup.gripper_boxes(&g)).unwrap_or_default(),
         grasp: report.chosen,
@@ -376,16 +371,9 @@ pub fn attempt_picture(
     })
 }
 
-/// What an attempt did, for its caption: the referee's outcome, and how it ended at the ports.
-fn what_happened(record: &AttemptRecord) -> String {
-    let outcome = match record.outcome {
-        Outcome::Delivered => format!("DELIVERED {} to the drop zone", record.removed.join(", ")),
-        Outcome::KnockedOut => {
-            format!("KNOCKED OUT {}: off the bin, not in the drop zone", record.knocked_out.join(", "))
-        }
-        Outcome::NothingRemoved => "NOTHING REMOVED".to_string(),
-    };
-    let end = match &record.report.end {
+/// How an attempt ended at the ports, in words: the gripper's account, or why nothing ran.
+pub fn end_text(end: &AttemptEnd) -> String {
+    match end {
         AttemptEnd::Executed { gripper } => format!(
             "the gripper {}",
             match gripper {
@@ -399,7 +387,19 @@ fn what_happened(record: &AttemptRecord) -> String {
         AttemptEnd::ScannerFailed { reason } => format!("the scanner failed: {reason}"),
         AttemptEnd::PredictorFailed { reason } => format!("the predictor failed: {reason}"),
         AttemptEnd::ExecutionFailed { reason } => format!("the pick faulted: {reason}"),
+    }
+}
+
+/// What an attempt did, for its caption: the referee's outcome, and how it ended at the ports.
+fn what_happened(record: &AttemptRecord) -> String {
+    let outcome = match record.outcome {
+        Outcome::Delivered => format!("DELIVERED {} to the drop zone", record.removed.join(", ")),
+        Outcome::KnockedOut => {
+            format!("KNOCKED OUT {}: off the bin, not in the drop zone", record.knocked_out.join(", "))
+        }
+        Outcome::NothingRemoved => "NOTHING REMOVED".to_string(),
     };
+    let end = end_text(&record.report.end);
     format!("{outcome} · {end}")
 }
 
@@ -445,6 +445,45 @@ mod tests {
             knocked_out: 0,
             ended_by: TrialEnd::AttemptBudget,
         }
+    }
+
+    #[test]
+    fn the_report_reads_the_attempts_of_its_runs_and_counts_how_each_ended() {
+        use serde_json::json;
+        let dir = tempfile::tempdir().unwrap();
+        let results = [run(0, "a", 2, 3, 1, 1), run(1, "a", 1, 1, 0, 0)];
+        let line = |index: usize, attempt: u32, end: serde_json::Value, outcome: &str| {
+            let times = json!({"scan": 0.1, "predict": 0.2, "filter": 0.0, "plan": 0.0, "execute": 0.0});
+            json!({"index": index, "set": "a", "scene": format!("a-{index}"), "round": 0, "seed": 1,
+                "attempt": attempt, "predictor": "baseline", "end": end, "chosen": null,
+                "best_candidate": {"score": 0.5}, "times": times, "outcome": outcome})
+            .to_string()
+        };
+        let lines = [
+            line(0, 0, json!({"end": "executed", "gripper": "held_to_drop"}), "delivered"),
+            line(0, 1, json!({"end": "executed", "gripper": "closed_on_nothing"}), "nothing_removed"),
+            line(0, 2, json!({"end": "no_grasp", "predicted": 0, "reason": "none left"}), "nothing_removed"),
+            line(1, 0, json!({"end": "executed", "gripper": "lost_on_the_way"}), "knocked_out"),
+            line(7, 0, json!({"end": "no_plan", "tried": 1, "reason": "x"}), "nothing_removed"),
+        ];
+        std::fs::write(dir.path().join(ATTEMPTS_FILE), lines.join("\n") + "\n").unwrap();
+        for folder in [PICTURES_DIR, THUMBNAILS_DIR] {
+            std::fs::create_dir_all(dir.path().join(folder)).unwrap();
+            std::fs::write(dir.path().join(folder).join("a-0-r0-a0-delivered.png"), b"png").unwrap();
+        }
+        let report = CampaignReport::read(dir.path(), &results).unwrap();
+        let kinds: Vec<EndKind> = report.attempts.iter().map(|a| a.kind).collect();
+        assert_eq!(kinds, [EndKind::Carried, EndKind::Empty, EndKind::NoGrasp, EndKind::Dropped], "run 7 is not ours");
+        assert_eq!(report.end_counts(), [("baseline".to_string(), [1, 1, 1, 1, 0, 0])]);
+        let first = &report.attempts[0];
+        assert_eq!(first.picture.as_deref(), Some(Path::new("pictures/a-0-r0-a0-delivered.png")));
+        assert_eq!(first.thumbnail.as_deref(), Some(&b"png"[..]));
+        assert_eq!((report.attempts[1].picture.as_ref(), report.attempts[1].thumbnail.as_ref()), (None, None));
+        assert_eq!((report.attempts[2].reason.as_deref(), report.attempts[2].score), (Some("none left"), Some(0.5)));
+        assert_eq!(report.per_scene().len(), 2);
+        std::fs::write(dir.path().join(ATTEMPTS_FILE), "{\"index\": 0}\n").unwrap();
+        let err = CampaignReport::read(dir.path(), &results).unwrap_err().to_string();
+        assert!(err.contains("attempts.jsonl:1"), "{err}");
     }
 
     #[test]

@@ -117,6 +117,9 @@ struct RateLayout {
 }
 
 impl RateBars {
+    /// The plot's top: below the legend, with room for the value labels over full bars.
+    const TOP: f64 = TOP + 24.0;
+
     fn layout(&self) -> RateLayout {
         let n = self.series.len().max(1) as f64;
         let value_labels = self.groups.len() <= 16;
@@ -130,7 +133,7 @@ impl RateBars {
         let width = (left + plot_width + PAD).max(640.0);
         let plot_height = 300.0;
         let below = if vertical_labels { longest + 16.0 } else { 2.0 * text_height() + 10.0 };
-        let height = TOP + plot_height + below + PAD;
+        let height = Self::TOP + plot_height + below + PAD;
         RateLayout {
             size: [width.ceil() as u32, height.ceil() as u32],
             left,
@@ -145,7 +148,7 @@ impl RateBars {
     fn draw(&self, s: &mut dyn Surface) {
         let l = self.layout();
         heading(s, &self.title, &self.series, l.size[0] as f64);
-        let (x0, y0) = (l.left, TOP);
+        let (x0, y0) = (l.left, Self::TOP);
         let (x1, y1) = (x0 + l.plot[0], y0 + l.plot[1]);
         let to_y = |v: f64| y1 - v.clamp(0.0, 1.0) * l.plot[1];
         for tick in 0..=5 {

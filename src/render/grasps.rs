@@ -461,7 +461,7 @@ fn draw(path: &Path, picture: &GraspPicture, size: [u32; 2]) -> Result<(Image, [
         draw_points(&mut image, view, &cloud, &colours);
         for g in &picture.faint {
             for [a, b] in gripper_segments(g) {
-                image.line(view.xy(&a), view.xy(&b), FAINT, 1, 0.45, view.rect);
+                image.line(view.xy(&a), view.xy(&b), FAINT, 2, 0.45, view.rect);
             }
         }
         draw_gripper(&mut image, view, &picture.gripper);

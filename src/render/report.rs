@@ -7,6 +7,7 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use crate::cell::trial_report::{AttemptSummary, CampaignReport, EndKind, REPORT_FILE, Totals};
+use crate::cell::trials::TrialEnd;
 use crate::plot::charts::{Chart, RateBars, Spreads, StackedCounts};
 use crate::plot::palette;
 use crate::plot::surface::escape_xml as escape;
@@ -102,7 +103,7 @@ const STYLE: &str = "body{font-family:system-ui,-apple-system,'Segoe UI',sans-se
 h1{margin:0 0 4px}h2{margin:28px 0 8px;border-bottom:1px solid #ddd;padding-bottom:4px}h3{font-size:1rem;margin:18px 0 6px}\
 .lead{color:#444;margin:4px 0}.chart{overflow-x:auto;margin:8px 0}.note{color:#666;font-size:.9rem}\
 table{border-collapse:collapse;font-size:.9rem}th,td{padding:3px 10px;border-bottom:1px solid #e4e4e4;text-align:right}\
-th:nth-child(-n+2),td:nth-child(-n+2){text-align:left}.key{display:inline-block;width:12px;height:12px;margin:0 4px 0 10px;vertical-align:-1px}\
+th:nth-child(-n+3),td:nth-child(-n+3),td:last-child,th:last-child{text-align:left}.key{display:inline-block;width:12px;height:12px;margin:0 4px 0 10px;vertical-align:-1px}\
 .gallery{display:flex;flex-wrap:wrap;gap:10px}figure{margin:0;width:260px;background:#f6f6f4;border-top:6px solid #888}\
 figure img{width:260px;display:block}figcaption{font-size:12px;padding:4px 6px}.none{height:110px;display:flex;align-items:center;justify-content:center;color:#888;font-size:13px}";
 
@@ -140,16 +141,16 @@ pub fn html(report: &CampaignReport, charts: &[(&str, Chart)]) -> String {
                     gripper failed.</p>\n";
         }
     }
-    out += "<h2>Scene runs</h2>\n<table><tr><th>set</th><th>scene</th><th>round</th><th>predictor</th><th>objects</th>\
+    out += "<h2>Scene runs</h2>\n<table><tr><th>set</th><th>scene</th><th>predictor</th><th>round</th><th>objects</th>\
             <th>attempts</th><th>successes</th><th>SR</th><th>removed</th><th>CR</th><th>knocked out</th><th>ended by</th></tr>\n";
     for r in &report.results {
         let _ = writeln!(
             out,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:?}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             escape(&r.run.set),
             escape(&r.run.scene),
-            r.run.round,
             escape(&r.predictor),
+            r.run.round,
             r.objects,
             r.attempts,
             r.successes,
@@ -157,7 +158,7 @@ pub fn html(report: &CampaignReport, charts: &[(&str, Chart)]) -> String {
             r.removed,
             percent(r.completion_rate()),
             r.knocked_out,
-            r.ended_by
+            words(r.ended_by)
         );
     }
     out += "</table>\n<h2>Attempts</h2>\n<p class=\"note\">Every attempt, its top edge coloured by how it ended:";
@@ -172,14 +173,14 @@ pub fn html(report: &CampaignReport, charts: &[(&str, Chart)]) -> String {
     for r in &report.results {
         let _ = writeln!(
             out,
-            "<h3>{} · round {} · {} — {} attempts, SR {}, CR {}, ended by {:?}</h3><div class=\"gallery\">",
+            "<h3>{} · round {} · {} — {} attempts, SR {}, CR {}; ended: {}</h3><div class=\"gallery\">",
             escape(&r.run.scene),
             r.run.round,
             escape(&r.predictor),
             r.attempts,
             percent(r.success_rate()),
             percent(r.completion_rate()),
-            r.ended_by
+            words(r.ended_by)
         );
         for a in report.attempts.iter().filter(|a| a.run == r.run) {
             out += &figure(a);
@@ -188,6 +189,18 @@ pub fn html(report: &CampaignReport, charts: &[(&str, Chart)]) -> String {
     }
     out += "</body></html>\n";
     out
+}
+
+/// Why a scene run ended, in words: `AttemptBudget` as "attempt budget".
+fn words(end: TrialEnd) -> String {
+    let mut text = String::new();
+    for c in format!("{end:?}").chars() {
+        if c.is_uppercase() && !text.is_empty() {
+            text.push(' ');
+        }
+        text.push(c.to_ascii_lowercase());
+    }
+    text
 }
 
 /// One attempt's thumbnail (or a placeholder) with what happened.
@@ -239,6 +252,69 @@ pub fn write_report(dir: &Path, report: &CampaignReport) -> Result<Vec<(String, 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cell::attempt::StageTimes;
+    use crate::cell::trials::{Outcome, RunKey, SceneResult};
+
+    fn report() -> CampaignReport {
+        let run = RunKey { index: 0, set: "s".into(), scene: "bin <a>".into(), round: 0, seed: 1 };
+        let result = SceneResult {
+            run: run.clone(),
+            predictor: "baseline".into(),
+            objects: 2,
+            attempts: 2,
+            successes: 1,
+            removed: 1,
+            knocked_out: 0,
+            ended_by: TrialEnd::AttemptBudget,
+        };
+        let attempt = |attempt: u32, kind: EndKind, picture: bool| AttemptSummary {
+            run: run.clone(),
+            attempt,
+            predictor: "baseline".into(),
+            outcome: if kind == EndKind::Carried { Outcome::Delivered } else { Outcome::NothingRemoved },
+            kind,
+            reason: (kind == EndKind::NoGrasp).then(|| "all 3 grasps collide".into()),
+            score: Some(0.5),
+            times: StageTimes { scan: 0.1, predict: 0.3, filter: 0.002, plan: 0.01, execute: 2.0 },
+            picture: picture.then(|| PathBuf::from("pictures/p.png")),
+            thumbnail: picture.then(|| b"png".to_vec()),
+        };
+        CampaignReport {
+            results: vec![result],
+            attempts: vec![attempt(0, EndKind::Carried, true), attempt(1, EndKind::NoGrasp, false)],
+        }
+    }
+
+    #[test]
+    fn the_report_is_one_file_with_its_charts_tables_and_every_attempt() {
+        let report = report();
+        let page = html(&report, &charts(&report));
+        assert_eq!(page.matches("<svg").count(), 3, "three charts inline");
+        assert!(
+            !page.contains("<script") && !page.contains("src=\"http") && !page.contains("href=\"http"),
+            "nothing fetched"
+        );
+        assert!(
+            page.contains("<a href=\"pictures/p.png\"><img src=\"data:image/png;base64,cG5n\""),
+            "thumbnail and link"
+        );
+        assert_eq!(page.matches("no picture").count(), 1);
+        assert!(page.contains("bin &lt;a&gt;") && !page.contains("bin <a>"), "names are escaped");
+        assert!(page.contains("all 3 grasps collide") && page.contains("ended: attempt budget"));
+        let dir = tempfile::tempdir().unwrap();
+        let written = write_report(dir.path(), &report).unwrap();
+        assert_eq!(written.len(), 3);
+        for (_, path) in &written {
+            assert!(std::fs::read(dir.path().join(path)).unwrap().starts_with(b"\x89PNG"), "{path:?}");
+        }
+        assert!(dir.path().join(REPORT_FILE).is_file());
+    }
+
+    #[test]
+    fn scene_ends_read_as_words() {
+        assert_eq!(words(TrialEnd::AttemptBudget), "attempt budget");
+        assert_eq!(words(TrialEnd::BinEmpty), "bin empty");
+    }
 
     #[test]
     fn base64_matches_the_rfc_examples() {

@@ -335,22 +335,21 @@ fn run_one(
 
 /// Copies the files of `from` into `to` (creating it) with its folders: the attempt pictures,
 /// their thumbnails.
-fn copy_pictures(from: &Path, to: &Path) -> Result<usize, CampaignError> {
+fn copy_pictures(from: &Path, to: &Path) -> Result<(), CampaignError> {
     let failed = |path: &Path, e: std::io::Error| CampaignError::Merge(format!("{}: {e}", path.display()));
-    let Ok(entries) = std::fs::read_dir(from) else { return Ok(0) };
+    // A shard run without --pictures has none.
+    let Ok(entries) = std::fs::read_dir(from) else { return Ok(()) };
     std::fs::create_dir_all(to).map_err(|e| failed(to, e))?;
-    let mut copied = 0;
     for entry in entries {
         let path = entry.map_err(|e| failed(from, e))?.path();
         let target = to.join(path.file_name().unwrap_or_default());
         if path.is_dir() {
-            copied += copy_pictures(&path, &target)?;
+            copy_pictures(&path, &target)?;
         } else {
             std::fs::copy(&path, &target).map_err(|e| failed(&path, e))?;
-            copied += 1;
         }
     }
-    Ok(copied)
+    Ok(())
 }
 
 /// `binpick trials merge`: the union of the shards' finished scene runs and attempts, with
