@@ -132,3 +132,43 @@ impl PictureSetup {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix3, Point3, Rotation3, UnitQuaternion};
+
+    use super::*;
+    use crate::config::load_cell;
+
+    #[test]
+    fn the_gripper_is_placed_where_the_planner_puts_the_tcp() {
+        let cell = load_cell(None).unwrap();
+        let setup = PictureSetup::from_cell(&cell).unwrap();
+        // Straight down (approach -z), closing along y, 2 cm deep.
+        let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[-Vector3::z(), Vector3::y(), Vector3::x()]));
+        let centre = Vector3::new(0.5, 0.0, 0.1);
+        let grasp = Grasp {
+            pose: Isometry3::from_parts(centre.into(), UnitQuaternion::from_rotation_matrix(&r)),
+            width: 0.05,
+            height: 0.02,
+            depth: 0.02,
+            score: 1.0,
+            object: None,
+        };
+        let boxes = setup.gripper_boxes(&grasp);
+        let names: Vec<&str> = boxes.iter().map(|b| b.name).collect();
+        assert_eq!(names, ["gripper palm", "gripper finger +y", "gripper finger -y"]);
+        // The fingertips reach the grasp's depth below its centre; the fingers stand open.
+        for finger in &boxes[1..] {
+            let tip = finger.pose * Point3::new(0.0, 0.0, finger.half.z);
+            assert!((tip.z - (centre.z - grasp.depth)).abs() < 1e-9, "{tip:?}");
+            let inner = finger.pose.translation.y.abs() - finger.half.y;
+            assert!((inner - cell.gripper.stroke / 2.0).abs() < 1e-9, "{inner}");
+        }
+        let palm = boxes[0].pose * Point3::new(0.0, 0.0, -boxes[0].half.z);
+        let flange_z = centre.z - grasp.depth
+            + setup.geometry.fingertip_past_tcp
+            + cell.robot.flange_to_tcp.isometry().translation.z;
+        assert!((palm.z - flange_z).abs() < 1e-9, "the palm sits on the flange: {palm:?}");
+    }
+}
