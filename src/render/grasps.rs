@@ -379,12 +379,14 @@ fn draw(path: &Path, picture: &GraspPicture, size: [u32; 2]) -> Result<(Image, [
     if !(MIN_WIDTH..=MAX_SIDE).contains(&width) || !(MIN_HEIGHT..=MAX_SIDE).contains(&height) {
         return Err(PictureError::BadSize { path: path.into(), width, height });
     }
-    let cloud = &picture.cloud;
-    let mut cloud = cloud.clone();
-    if !cloud.channels_consistent() {
-        cloud.labels = None;
-        cloud.normals = None;
-    }
+    // Labels or normals that do not match the points are left out, not trusted.
+    let stripped;
+    let cloud = if picture.cloud.channels_consistent() {
+        &picture.cloud
+    } else {
+        stripped = PointCloud::from_points(picture.cloud.points.clone());
+        &stripped
+    };
     let extent: Vec<Vector3<f64>> = cloud
         .points
         .iter()
@@ -456,9 +458,9 @@ fn draw(path: &Path, picture: &GraspPicture, size: [u32; 2]) -> Result<(Image, [
         ("top view", View::new([0, caption_h + 1, mid, legend_y], top, &extent)),
         ("oblique view", View::new([mid + 1, caption_h + 1, w, legend_y], oblique, &extent)),
     ];
-    let colours = base_colours(&cloud);
+    let colours = base_colours(cloud);
     for (name, view) in &views {
-        draw_points(&mut image, view, &cloud, &colours);
+        draw_points(&mut image, view, cloud, &colours);
         for g in &picture.faint {
             for [a, b] in gripper_segments(g) {
                 image.line(view.xy(&a), view.xy(&b), FAINT, 2, 0.45, view.rect);
