@@ -19,9 +19,10 @@ pub struct TrainArgs {
     /// GraNet sizes (default: the embedded CPU-sized config/granet.yaml).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Dataset folder (`binpick dataset generate`).
-    #[arg(long)]
-    pub data: PathBuf,
+    /// Dataset folder (`binpick dataset generate`). Not `--data`: that global flag names the
+    /// shipped data, and clap merges two arguments of one name.
+    #[arg(long, value_name = "DIR")]
+    pub dataset: PathBuf,
     /// Output model folder.
     #[arg(long)]
     pub out: PathBuf,
@@ -70,7 +71,7 @@ impl From<TrainArgs> for TrainOptions {
     fn from(a: TrainArgs) -> Self {
         Self {
             config: a.config,
-            data: a.data,
+            data: a.dataset,
             out: a.out,
             epochs: a.epochs,
             batch: a.batch,

@@ -157,3 +157,24 @@ fn the_shipped_data_is_found_from_any_directory_and_a_wrong_data_root_is_named()
     let (ok, _, err) = run(&["--data", repo, "config", "show"], Some(elsewhere.path()));
     assert!(ok, "{err}");
 }
+
+#[test]
+fn train_names_its_dataset_apart_from_the_shipped_data() {
+    // `--data` is the global flag of the shipped data; the dataset has its own flag, so the
+    // two cannot be mistaken for each other.
+    let missing = tempfile::tempdir().unwrap();
+    let dataset = missing.path().join("no-such-dataset");
+    let out = missing.path().join("model");
+    let (ok, _, stderr) = binpick(&[
+        "train",
+        "--dataset",
+        dataset.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--eval-limit",
+        "0",
+    ]);
+    assert!(!ok, "trained without a dataset");
+    assert!(stderr.contains("no-such-dataset") && !stderr.contains("binpick's data"), "{stderr}");
+    assert!(!out.join("weights.bpk").exists());
+}
