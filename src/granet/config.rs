@@ -1,12 +1,16 @@
 //! `GraNetConfig`: the network's sizes — the paper's (`paper()`) and the CPU-sized default
-//! shipped in `config/granet.yaml` (`cpu()`), loaded with `config::load` and validated.
+//! shipped in `config/granet.yaml` (`cpu()`), loaded with `config::load` and validated — and
+//! the options of its learning signal (`training`, `approach`), the paper's by default.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::approach::AllowedViews;
 use super::crop::CylinderCrop;
+use super::loss::ViewTargets;
 use super::network::GraspPointSelection;
+use super::value_classes::ValueClassesFrom;
 use crate::config::{ConfigError, ConfigFile, Invalid, in_range, parse, project_file};
 
 /// The CPU-sized default, embedded so that it is at hand without the checkout.
@@ -40,6 +44,48 @@ pub struct GraNetConfig {
     pub dropout: f64,
     pub crop: CropConfig,
     pub widths: WidthConfig,
+    /// Training targets (docs/granet.md, 'Learning signal'). Left out of a file: the paper's;
+    /// written only when not the paper's, so a paper config serialises as it did before.
+    #[serde(default, skip_serializing_if = "TrainingConfig::is_paper")]
+    pub training: TrainingConfig,
+    /// Which approach views the network may choose, in training and inference alike. Left
+    /// out: all of them (the paper); written only when restricted.
+    #[serde(default, skip_serializing_if = "ApproachConfig::is_unrestricted")]
+    pub approach: ApproachConfig,
+}
+
+/// What the heads are trained against; every field defaults to the paper's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainingConfig {
+    /// The view head's targets and how its MSE is averaged.
+    pub view_targets: ViewTargets,
+    /// Where the DoV classes come from: the dataset's (the paper's per-scene even bins) or
+    /// recomputed from the stored values at training time.
+    pub value_classes_from: ValueClassesFrom,
+}
+
+impl TrainingConfig {
+    /// Whether every option is the paper's.
+    pub fn is_paper(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// The approach views the network may choose (the cloud's frame, +z up).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ApproachConfig {
+    /// Only views whose approach (the gripper's motion, grasp x) is within this angle of
+    /// straight down (-z), degrees; `None`: every view (the paper).
+    pub max_tilt_deg: Option<f64>,
+}
+
+impl ApproachConfig {
+    /// Whether every view is allowed (no `max_tilt_deg`).
+    pub fn is_unrestricted(&self) -> bool {
+        self.max_tilt_deg.is_none()
+    }
 }
 
 /// The cylinder crop around each grasp point (metres).
@@ -109,6 +155,8 @@ impl GraNetConfig {
                 crop: vec![64, 128, 256],
                 operation: vec![128, 128],
             },
+            training: TrainingConfig::default(),
+            approach: ApproachConfig::default(),
         }
     }
 
@@ -177,7 +225,8 @@ impl ConfigFile for GraNetConfig {
         count("hops", self.hops, 1, 16)?;
         count("views", self.views, 1, 10_000)?;
         count("angles", self.angles, 1, 360)?;
-        count("value_classes", self.value_classes, 2, 1000)?;
+        // DoV labels are stored as u8.
+        count("value_classes", self.value_classes, 2, 256)?;
         if !(self.dropout.is_finite() && (0.0..1.0).contains(&self.dropout)) {
             return Err(Invalid::new("dropout", self.dropout, "must be in [0, 1)"));
         }
@@ -205,6 +254,14 @@ impl ConfigFile for GraNetConfig {
         }
         widths("widths.crop", &w.crop)?;
         widths("widths.operation", &w.operation)?;
+        if let Some(tilt) = self.approach.max_tilt_deg {
+            if !(tilt.is_finite() && tilt > 0.0 && tilt <= 180.0) {
+                return Err(Invalid::new("approach.max_tilt_deg", tilt, "must be in (0, 180] degrees, or null"));
+            }
+            if AllowedViews::within_tilt(self.views, tilt).count() == 0 {
+                return Err(Invalid::new("approach.max_tilt_deg", tilt, format!("allows none of the {} views", self.views)));
+            }
+        }
         Ok(())
     }
 }

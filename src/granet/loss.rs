@@ -5,7 +5,9 @@
 //! - objectness: cross entropy over the GFE nodes;
 //! - DoV: focal loss (gamma 2) over the object nodes, class weights n / (classes present x
 //!   count of the class), so every class present weighs alike and the weights average 1;
-//! - view: mean squared error over the 300 views, grasp points on objects only;
+//! - view: mean squared error over the 300 views, grasp points on objects only (the paper's
+//!   targets; `ViewTargets::Normalised` divides each row by its maximum and counts only rows
+//!   whose maximum is positive; under `approach.max_tilt_deg` only the allowed views count);
 //! - per (grasp point, depth), the target angle is the labelled best of the crop's view: a
 //!   Huber loss (delta 1) on the score there, cross entropy of the angle logits, a Huber loss
 //!   on (width - label) / 0.1; only on object points whose crop took the labelled best view
@@ -13,7 +15,9 @@
 
 use burn::prelude::*;
 use burn::tensor::activation::log_softmax;
+use serde::{Deserialize, Serialize};
 
+use super::approach::AllowedViews;
 use super::input::SceneInput;
 use super::network::GraNetOutput;
 use super::targets::{SceneTargets, argmax};
@@ -29,6 +33,56 @@ pub const FOCAL_GAMMA: f32 = 2.0;
 pub const SCORE_THRESHOLD: f32 = 0.1;
 /// Widths are compared in units of the largest width.
 pub const MAX_WIDTH: f32 = 0.1;
+
+/// What the view head is trained against (`training.view_targets`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ViewTargets {
+    /// The labelled view scores as they are, the MSE averaged over every grasp point on an
+    /// object (the paper).
+    #[default]
+    Paper,
+    /// Each grasp point's view scores divided by their maximum (over the allowed views), the
+    /// MSE averaged over the grasp points on objects whose maximum is positive: a row of zeros
+    /// (no collision-free candidate) says nothing about which view is best.
+    Normalised,
+}
+
+/// The view head's targets for the grasp points: `rows x views` labels and each row's weight
+/// (0 or 1) in the mean over rows. `rows[j]` is grasp point `j`'s labelled view scores (`None`:
+/// no labelled grasp point, all zero), `on_object[j]` whether it is on an object.
+pub fn view_labels(
+    rows: &[Option<&[f32]>],
+    on_object: &[bool],
+    views: usize,
+    targets: ViewTargets,
+    allowed: Option<&AllowedViews>,
+) -> (Vec<f32>, Vec<f32>) {
+    let mut labels = vec![0.0f32; rows.len() * views];
+    let mut weights = vec![0.0f32; rows.len()];
+    for (j, (row, &object)) in rows.iter().zip(on_object).enumerate() {
+        let out = &mut labels[j * views..(j + 1) * views];
+        if let Some(scores) = row {
+            out.copy_from_slice(scores);
+        }
+        let counts = match targets {
+            ViewTargets::Paper => true,
+            ViewTargets::Normalised => {
+                let max = out
+                    .iter()
+                    .enumerate()
+                    .filter(|&(v, _)| allowed.is_none_or(|a| a.contains(v)))
+                    .fold(0.0f32, |m, (_, &s)| m.max(s));
+                if max > 0.0 {
+                    out.iter_mut().for_each(|s| *s /= max);
+                }
+                max > 0.0
+            }
+        };
+        weights[j] = f32::from(u8::from(object && counts));
+    }
+    (labels, weights)
+}
 
 /// The total and every term, each a one-element tensor.
 #[derive(Debug, Clone)]
@@ -103,18 +157,22 @@ pub fn granet_loss(
     }
     let value = focal_loss(output.value_logits.clone(), &dov, config.value_classes, &device);
 
-    // Views: object grasp points only.
+    // Views: object grasp points only, and of those the rows `view_labels` weighs.
     let (n3, views) = (output.grasp_rows.len(), config.views);
-    let on_object: Vec<f32> =
-        output.grasp_rows.iter().map(|&r| f32::from(u8::from(targets.objectness[point(r)]))).collect();
-    let mut view_labels = vec![0.0f32; n3 * views];
-    for (j, &r) in output.grasp_rows.iter().enumerate() {
-        if let Some(s) = targets.view_scores_of(point(r)) {
-            view_labels[j * views..(j + 1) * views].copy_from_slice(s);
+    let allowed = AllowedViews::of(config);
+    let rows: Vec<Option<&[f32]>> = output.grasp_rows.iter().map(|&r| targets.view_scores_of(point(r))).collect();
+    let on_object: Vec<bool> = output.grasp_rows.iter().map(|&r| targets.objectness[point(r)]).collect();
+    let (labels, weights) = view_labels(&rows, &on_object, views, config.training.view_targets, allowed.as_ref());
+    let squared = (output.view_scores.clone() - floats([n3, views], labels, &device)).powi_scalar(2);
+    let per_point = match &allowed {
+        None => squared.mean_dim(1),
+        // Disallowed views are never chosen: their scores are not trained.
+        Some(a) => {
+            let mask: Vec<f32> = (0..n3).flat_map(|_| a.mask().iter().map(|&m| f32::from(u8::from(m)))).collect();
+            (squared * floats([n3, views], mask, &device)).sum_dim(1).div_scalar(a.count().max(1) as f32)
         }
-    }
-    let squared = (output.view_scores.clone() - floats([n3, views], view_labels, &device)).powi_scalar(2).mean_dim(1);
-    let view = masked_mean(squared.reshape([n3]), &on_object, &device);
+    };
+    let view = masked_mean(per_point.reshape([n3]), &weights, &device);
 
     // Operation: the labelled best angle per (grasp point, depth).
     let (depths, angles) = (targets.depths, targets.angles);
@@ -190,4 +248,34 @@ fn huber<const D: usize>(x: Tensor<D>) -> Tensor<D> {
 fn masked_mean(values: Tensor<1>, mask: &[f32], device: &Device) -> Tensor<1> {
     let count = mask.iter().sum::<f32>().max(1.0);
     (values * floats([mask.len()], mask.to_vec(), device)).sum().div_scalar(count)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normalised_view_labels_peak_at_one_and_empty_rows_do_not_weigh() {
+        let views = 300;
+        let mut peaked = vec![0.0f32; views];
+        (peaked[10], peaked[200]) = (0.5, 0.25);
+        let zeros = vec![0.0f32; views];
+        let rows = [Some(&peaked[..]), Some(&zeros[..]), None, Some(&peaked[..])];
+        let on_object = [true, true, true, false];
+        let (paper, paper_weights) = view_labels(&rows, &on_object, views, ViewTargets::Paper, None);
+        assert_eq!(&paper[..views], &peaked[..], "the paper's labels are the scores");
+        assert_eq!(paper_weights, vec![1.0, 1.0, 1.0, 0.0], "every object point counts");
+        let (normalised, weights) = view_labels(&rows, &on_object, views, ViewTargets::Normalised, None);
+        assert_eq!((normalised[10], normalised[200], normalised[11]), (1.0, 0.5, 0.0));
+        assert_eq!(weights, vec![1.0, 0.0, 0.0, 0.0], "rows of zeros and background points do not weigh");
+        // Restricted to approaches from above (views 150..), the row's maximum is the allowed one.
+        let above = AllowedViews::within_tilt(views, 90.0);
+        let (restricted, weights) = view_labels(&rows, &on_object, views, ViewTargets::Normalised, Some(&above));
+        assert_eq!((restricted[200], restricted[10]), (1.0, 2.0));
+        assert_eq!(weights[0], 1.0);
+        let mut below_only = vec![0.0f32; views];
+        below_only[3] = 1.0;
+        let (_, weights) = view_labels(&[Some(&below_only[..])], &[true], views, ViewTargets::Normalised, Some(&above));
+        assert_eq!(weights, vec![0.0], "no positive allowed view: the row does not weigh");
+    }
 }

@@ -2,6 +2,7 @@
 //! normalised adjacency and SIGN hops, farthest point sampling, top-k, row gathers, the
 //! cylinder crop), the modules, the whole network with its loss, and the network's sizes.
 
+pub mod approach;
 pub mod config;
 pub mod crop;
 pub mod dataset;
@@ -18,18 +19,22 @@ pub mod predictor;
 pub mod sampling;
 pub mod synthetic;
 pub mod targets;
+pub mod target_stats;
 pub mod tensor;
 pub mod train;
+pub mod value_classes;
 
-pub use config::{CropConfig, GraNetConfig, WidthConfig};
+pub use approach::AllowedViews;
+pub use config::{ApproachConfig, CropConfig, GraNetConfig, TrainingConfig, WidthConfig};
 pub use crop::{Crops, CylinderCrop, cylinder_crop};
 pub use dataset::{Augmentation, Dataset, DatasetError, Sample, augment, read_sample, write_sample};
 pub use error::GranetError;
 pub use graph::{Adjacency, Normalisation, hop_features, positions_matrix, propagate};
 pub use input::SceneInput;
-pub use loss::{GraNetLoss, LossValues, granet_loss};
+pub use loss::{GraNetLoss, LossValues, ViewTargets, granet_loss};
 pub use model_folder::{GranetModel, ModelError};
 pub use network::{GraNet, GraNetOutput, GraspPointSelection, Guide, STAGES};
 pub use predictor::{GranetPredictor, GranetRun};
 pub use sampling::{farthest_point_sample, gather_points, gather_rows, masked_farthest_point_sample, top_k};
 pub use targets::SceneTargets;
+pub use value_classes::ValueClassesFrom;

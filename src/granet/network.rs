@@ -6,7 +6,8 @@
 //! Training feeds the selections the labels instead (`Guide::Labels`, the paper's teacher
 //! forcing, docs/granet.md): the labelled object points for the object FPS, the top nodes by
 //! labelled value as grasp points, the labelled best view for each crop. Every head still
-//! gets its loss.
+//! gets its loss. Under `approach.max_tilt_deg` both the predicted and the labelled view are
+//! the best of the allowed views (`granet::approach`).
 //!
 //! # Shapes (n1 = gfe_nodes, n2 = object_nodes, n3 = grasp_nodes)
 //!
@@ -21,13 +22,14 @@ use burn::tensor::activation::softmax;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::approach::{AllowedViews, best_view};
 use super::crop::cylinder_crop;
 use super::input::SceneInput;
 use super::modules::{
     EdgeConv, EdgeConvConfig, Formulation, Gfe, GfeConfig, Gpg, GpgConfig, Operation, Ops, OpsConfig, Vps, VpsConfig,
 };
 use super::sampling::{farthest_point_sample, gather_points, masked_farthest_point_sample, top_k};
-use super::targets::{SceneTargets, argmax};
+use super::targets::SceneTargets;
 use super::tensor::{Neighbours, matrix, to_vec};
 use super::{GraNetConfig, GranetError};
 use crate::geometry::knn::knn_graph;
@@ -80,7 +82,8 @@ pub struct GraNetOutput {
     pub grasp_rows: Vec<u32>,
     /// Per grasp point, its position among the GFE nodes (its objectness row).
     pub grasp_gfe_index: Vec<u32>,
-    /// Per grasp point, the view its crop was taken along.
+    /// Per grasp point, the view its crop was taken along (an allowed one under
+    /// `approach.max_tilt_deg`).
     pub grasp_views: Vec<u32>,
     /// Wall time of each stage (`STAGES`), the device synchronised at each boundary.
     pub timings: Vec<(&'static str, Duration)>,
@@ -201,12 +204,19 @@ impl GraNet {
             formulation,
         )?;
         let view_scores = self.gpg.view_scores(f3, formulation)?;
-        let predicted_views: Vec<usize> = to_vec(view_scores.clone())?.chunks_exact(config.views).map(argmax).collect();
+        // Under `approach.max_tilt_deg` the choice, predicted or labelled, is among the allowed views.
+        let allowed = AllowedViews::of(config);
+        let predicted_views: Vec<usize> = to_vec(view_scores.clone())?
+            .chunks_exact(config.views)
+            .map(|scores| best_view(scores, allowed.as_ref()))
+            .collect();
         let grasp_views: Vec<u32> = grasp_rows
             .iter()
             .zip(&predicted_views)
             .map(|(&r, &v)| match guide {
-                Guide::Labels(t) => t.best_view(label(r)).unwrap_or(v) as u32,
+                Guide::Labels(t) => {
+                    t.view_scores_of(label(r)).map_or(v, |scores| best_view(scores, allowed.as_ref())) as u32
+                }
                 Guide::Predicted => v as u32,
             })
             .collect();

@@ -33,6 +33,7 @@ use super::model_folder::{GranetModel, ModelError};
 use super::network::Guide;
 use super::predictor::sample_indices;
 use super::tensor::device_named;
+use super::value_classes::{ValueClassesFrom, training_classes};
 use super::{GraNetConfig, GranetError, SceneInput};
 use crate::atomic_file;
 use crate::config::{self, ConfigError};
@@ -291,7 +292,8 @@ fn check_options(o: &TrainOptions) -> Result<(), TrainError> {
     Ok(())
 }
 
-/// Samples the network's N points of a sample (seeded) and the targets that go with them.
+/// Samples the network's N points of a sample (seeded) and the targets that go with them,
+/// with the DoV classes of `training.value_classes_from` (computed over the whole sample).
 pub fn prepare(
     points: &[Point3<f32>],
     targets: &super::SceneTargets,
@@ -303,7 +305,12 @@ pub fn prepare(
     }
     let indices = sample_indices(points.len(), config.points, seed);
     let chosen: Vec<Point3<f32>> = indices.iter().map(|&i| points[i]).collect();
-    Ok((SceneInput::new(&chosen, config, seed)?, targets.select(&indices)?))
+    let mut selected = targets.select(&indices)?;
+    if config.training.value_classes_from != ValueClassesFrom::Paper {
+        let classes = training_classes(targets, config.training.value_classes_from, config.value_classes)?;
+        selected.dov = indices.iter().map(|&i| classes[i]).collect();
+    }
+    Ok((SceneInput::new(&chosen, config, seed)?, selected))
 }
 
 /// A seed for one (run, epoch, item): SplitMix-style mixing, so neighbouring inputs differ.
