@@ -26,9 +26,12 @@ pub struct TargetStats {
     /// positive score at any allowed view.
     pub rows_best_disallowed: usize,
     pub rows_without_allowed: usize,
-    /// Points per DoV class: as stored (the paper's bins) and as object quantiles.
+    /// Points per DoV class: as stored (the paper's bins) and as object quantiles; all points,
+    /// then object points only (the DoV loss runs over object nodes).
     pub paper_classes: Vec<usize>,
     pub quantile_classes: Vec<usize>,
+    pub paper_object_classes: Vec<usize>,
+    pub quantile_object_classes: Vec<usize>,
     /// Teacher-forced grasp points on objects (see [`TargetStats::add_grasp_points`]), and
     /// those whose row is all zero or missing.
     pub grasp_points: usize,
@@ -49,6 +52,8 @@ impl TargetStats {
             rows_without_allowed: 0,
             paper_classes: vec![0; classes],
             quantile_classes: vec![0; classes],
+            paper_object_classes: vec![0; classes],
+            quantile_object_classes: vec![0; classes],
             grasp_points: 0,
             zero_grasp_points: 0,
         }
@@ -76,9 +81,14 @@ impl TargetStats {
             }
         }
         let classes = self.paper_classes.len();
-        add_counts(&mut self.paper_classes, &class_histogram(&targets.dov, classes));
         let quantiles = object_quantile_classes(&targets.value, &targets.objectness, classes)?;
+        let on_objects = |dov: &[u8]| -> Vec<u8> {
+            dov.iter().zip(&targets.objectness).filter(|&(_, &o)| o).map(|(&c, _)| c).collect()
+        };
+        add_counts(&mut self.paper_classes, &class_histogram(&targets.dov, classes));
         add_counts(&mut self.quantile_classes, &class_histogram(&quantiles, classes));
+        add_counts(&mut self.paper_object_classes, &class_histogram(&on_objects(&targets.dov), classes));
+        add_counts(&mut self.quantile_object_classes, &class_histogram(&on_objects(&quantiles), classes));
         self.samples += 1;
         Ok(())
     }
@@ -139,8 +149,10 @@ impl fmt::Display for TargetStats {
             self.rows_without_allowed,
             percent(self.rows_without_allowed, positive),
         )?;
-        writeln!(f, "DoV classes, paper:            {}", shares(&self.paper_classes))?;
-        write!(f, "DoV classes, object quantiles: {}", shares(&self.quantile_classes))
+        writeln!(f, "DoV classes, paper:                              {}", shares(&self.paper_classes))?;
+        writeln!(f, "DoV classes, object quantiles:                   {}", shares(&self.quantile_classes))?;
+        writeln!(f, "DoV classes of object points, paper:             {}", shares(&self.paper_object_classes))?;
+        write!(f, "DoV classes of object points, object quantiles:  {}", shares(&self.quantile_object_classes))
     }
 }
 
@@ -177,6 +189,8 @@ mod tests {
         assert_eq!(stats.paper_classes, vec![2, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
         // Two positive values: ranks 0 and 1 of 2 -> classes 1 and 5.
         assert_eq!(stats.quantile_classes, vec![2, 1, 0, 0, 0, 1, 0, 0, 0, 0]);
+        assert_eq!(stats.paper_object_classes, vec![1, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+        assert_eq!(stats.quantile_object_classes, vec![1, 1, 0, 0, 0, 1, 0, 0, 0, 0]);
         assert!(stats.to_string().contains("1 of 3 rows (33.3 %)"), "{stats}");
     }
 }

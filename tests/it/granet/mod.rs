@@ -5,4 +5,5 @@ mod graph;
 mod modules;
 mod network;
 mod shipped_model;
+mod signal;
 mod train;
