@@ -259,7 +259,11 @@ impl ConfigFile for GraNetConfig {
                 return Err(Invalid::new("approach.max_tilt_deg", tilt, "must be in (0, 180] degrees, or null"));
             }
             if AllowedViews::within_tilt(self.views, tilt).count() == 0 {
-                return Err(Invalid::new("approach.max_tilt_deg", tilt, format!("allows none of the {} views", self.views)));
+                return Err(Invalid::new(
+                    "approach.max_tilt_deg",
+                    tilt,
+                    format!("allows none of the {} views", self.views),
+                ));
             }
         }
         Ok(())

@@ -51,7 +51,7 @@ pub enum ViewTargets {
 /// The view head's targets for the grasp points: `rows x views` labels and each row's weight
 /// (0 or 1) in the mean over rows. `rows[j]` is grasp point `j`'s labelled view scores (`None`:
 /// no labelled grasp point, all zero), `on_object[j]` whether it is on an object.
-pub fn view_labels(
+fn view_labels(
     rows: &[Option<&[f32]>],
     on_object: &[bool],
     views: usize,

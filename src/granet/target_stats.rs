@@ -71,7 +71,8 @@ impl TargetStats {
                 continue;
             }
             self.rows_best_disallowed += usize::from(!allowed.contains(argmax(row)));
-            let allowed_max = row.iter().enumerate().filter(|&(v, _)| allowed.contains(v)).fold(0.0, |m, (_, &s)| s.max(m));
+            let allowed_max =
+                row.iter().enumerate().filter(|&(v, _)| allowed.contains(v)).fold(0.0, |m, (_, &s)| s.max(m));
             self.rows_without_allowed += usize::from(allowed_max <= 0.0);
         }
         for (&object, row) in targets.objectness.iter().zip(&targets.row) {

@@ -19,8 +19,8 @@ use binpick::granet::tensor::{cpu_device, to_vec};
 use binpick::granet::train::prepare;
 use binpick::granet::value_classes::{class_histogram, object_quantile_classes};
 use binpick::granet::{
-    AllowedViews, ApproachConfig, Dataset, GraNetConfig, GraNetOutput, GranetPredictor, Guide, LossValues,
-    SceneInput, SceneTargets, TrainingConfig, ValueClassesFrom, ViewTargets, granet_loss,
+    AllowedViews, ApproachConfig, Dataset, GraNetConfig, GraNetOutput, GranetPredictor, Guide, LossValues, SceneInput,
+    SceneTargets, TrainingConfig, ValueClassesFrom, ViewTargets, granet_loss,
 };
 use binpick::grasp::predictor::Observation;
 use binpick::grasp::views::grasp_views;
@@ -111,10 +111,7 @@ fn the_yaml_keys_select_the_options_and_bad_values_are_clear_errors() {
     assert_eq!(config.approach.max_tilt_deg, Some(90.0));
     for tilt in ["0.0", "200.0", ".nan", "0.5"] {
         let e = yaml(&[("max_tilt_deg: null", &format!("max_tilt_deg: {tilt}"))]).unwrap_err();
-        assert!(
-            matches!(&e, ConfigError::Invalid { field, .. } if field == "approach.max_tilt_deg"),
-            "{tilt}: {e}"
-        );
+        assert!(matches!(&e, ConfigError::Invalid { field, .. } if field == "approach.max_tilt_deg"), "{tilt}: {e}");
     }
     let e = yaml(&[("view_targets: paper", "view_targets: squared")]).unwrap_err();
     assert!(matches!(e, ConfigError::Parse { .. }) && e.to_string().contains("squared"), "{e}");
@@ -133,7 +130,10 @@ fn a_restricted_forward_never_approaches_from_below_and_off_it_changes_nothing()
     let input = SceneInput::new(&points, &config, 0).unwrap();
     let free = model.network.forward(&config, &input, Guide::Predicted).unwrap();
     let above = AllowedViews::within_tilt(config.views, 90.0);
-    assert!(free.grasp_views.iter().any(|&v| !above.contains(v as usize)), "the untrained head must pick some from below");
+    assert!(
+        free.grasp_views.iter().any(|&v| !above.contains(v as usize)),
+        "the untrained head must pick some from below"
+    );
     assert!(approach_heights(&free, &input, &config).iter().any(|&z| z > 0.0));
     // Every view allowed is the unrestricted network, bit for bit.
     let all = model.network.forward(&tilted(&config, 180.0), &input, Guide::Predicted).unwrap();
@@ -255,7 +255,9 @@ fn the_view_mse_is_over_the_rows_each_option_says() {
         let zeros = vec![0.0; views];
         let label = targets.view_scores_of(i).unwrap_or(&zeros);
         let p = &predicted[j * views..(j + 1) * views];
-        let mse = |scale: f32| p.iter().zip(label).map(|(&p, &y)| f64::from(p - y / scale).powi(2)).sum::<f64>() / views as f64;
+        let mse = |scale: f32| {
+            p.iter().zip(label).map(|(&p, &y)| f64::from(p - y / scale).powi(2)).sum::<f64>() / views as f64
+        };
         paper = (paper.0 + mse(1.0), paper.1 + 1);
         let max = label.iter().fold(0.0f32, |m, &s| m.max(s));
         if max > 0.0 {
@@ -266,7 +268,8 @@ fn the_view_mse_is_over_the_rows_each_option_says() {
     let by_hand = |(sum, n): (f64, usize)| (sum / n as f64) as f32;
     let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs();
     let before = loss_terms(&out, &input, &targets, &config);
-    let after = loss_terms(&out, &input, &targets, &with_training(&config, ViewTargets::Normalised, ValueClassesFrom::Paper));
+    let after =
+        loss_terms(&out, &input, &targets, &with_training(&config, ViewTargets::Normalised, ValueClassesFrom::Paper));
     assert!(close(before.view, by_hand(paper)), "paper: {} against {}", before.view, by_hand(paper));
     assert!(close(after.view, by_hand(normalised)), "normalised: {} against {}", after.view, by_hand(normalised));
     // The other terms do not depend on the view targets.

@@ -127,3 +127,26 @@ fn bad_options_and_other_runs_are_clear_errors() {
     let e = run(&TrainOptions { lr: 1e-2, ..options(dir.path(), &yaml, "m", 2) }).unwrap_err();
     assert!(matches!(e, TrainError::OtherRun { .. }) && e.to_string().contains("train.json"), "{e}");
 }
+
+#[test]
+fn a_run_with_every_learning_signal_option_trains_and_records_them() {
+    use binpick::granet::{ApproachConfig, TrainingConfig, ValueClassesFrom, ViewTargets};
+    let _g = lock();
+    let dir = tempfile::tempdir().unwrap();
+    let paper = tiny_dataset(dir.path(), 6);
+    let config = GraNetConfig {
+        training: TrainingConfig {
+            view_targets: ViewTargets::Normalised,
+            value_classes_from: ValueClassesFrom::ObjectQuantiles,
+        },
+        approach: ApproachConfig { max_tilt_deg: Some(90.0) },
+        ..binpick::config::load(&paper).unwrap()
+    };
+    let yaml = dir.path().join("signal.yaml");
+    std::fs::write(&yaml, yaml_serde::to_string(&config).unwrap()).unwrap();
+    let history = run(&options(dir.path(), &yaml, "model", 3)).unwrap();
+    let (first, last) = (&history[0].train, &history[2].train);
+    assert!(last.total < first.total, "train loss {} -> {}", first.total, last.total);
+    assert!(first.view > 0.0 && first.value > 0.0, "{first:?}");
+    assert_eq!(GranetModel::load(&dir.path().join("model"), &cpu_device()).unwrap().config, config);
+}
