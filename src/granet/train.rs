@@ -33,7 +33,7 @@ use super::model_folder::{GranetModel, ModelError};
 use super::network::Guide;
 use super::predictor::sample_indices;
 use super::tensor::device_named;
-use super::value_classes::{ValueClassesFrom, training_classes};
+use super::value_classes::{ValueClassesFrom, object_quantile_classes};
 use super::{GraNetConfig, GranetError, SceneInput};
 use crate::atomic_file;
 use crate::config::{self, ConfigError};
@@ -306,8 +306,8 @@ pub fn prepare(
     let indices = sample_indices(points.len(), config.points, seed);
     let chosen: Vec<Point3<f32>> = indices.iter().map(|&i| points[i]).collect();
     let mut selected = targets.select(&indices)?;
-    if config.training.value_classes_from != ValueClassesFrom::Paper {
-        let classes = training_classes(targets, config.training.value_classes_from, config.value_classes)?;
+    if config.training.value_classes_from == ValueClassesFrom::ObjectQuantiles {
+        let classes = object_quantile_classes(&targets.value, &targets.objectness, config.value_classes)?;
         selected.dov = indices.iter().map(|&i| classes[i]).collect();
     }
     Ok((SceneInput::new(&chosen, config, seed)?, selected))

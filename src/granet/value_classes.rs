@@ -13,7 +13,6 @@
 use serde::{Deserialize, Serialize};
 
 use super::GranetError;
-use super::targets::SceneTargets;
 
 /// Where the DoV class of each point comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -64,19 +63,6 @@ pub fn class_histogram(dov: &[u8], classes: usize) -> Vec<usize> {
         }
     }
     h
-}
-
-/// The DoV classes `targets` trains on under `from`: the stored ones for `Paper`, recomputed
-/// from the stored values otherwise.
-pub fn training_classes(
-    targets: &SceneTargets,
-    from: ValueClassesFrom,
-    classes: usize,
-) -> Result<Vec<u8>, GranetError> {
-    match from {
-        ValueClassesFrom::Paper => Ok(targets.dov.clone()),
-        ValueClassesFrom::ObjectQuantiles => object_quantile_classes(&targets.value, &targets.objectness, classes),
-    }
 }
 
 #[cfg(test)]
