@@ -1,5 +1,7 @@
 //! binpick: closed-loop robot bin picking — simulated cell, grasp prediction, UR5 planning.
 
+#![warn(missing_docs)]
+
 pub mod app;
 pub mod assets;
 pub mod atomic_file;
