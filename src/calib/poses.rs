@@ -240,25 +240,29 @@ pub fn load_pose_file(path: &Path) -> Result<Vec<PoseTarget>, CalibError> {
     let bad = |reason: String| CalibError::BadPoseFile { path: path.into(), reason };
     let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read: {e}")))?;
     let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
-    let targets = if is_csv { parse_csv(&text) } else { parse_yaml(&text) }.map_err(bad)?;
+    let targets = if is_csv { parse_csv(&text, &bad) } else { parse_yaml(&text, &bad) }?;
     if targets.is_empty() {
         return Err(bad("no poses".into()));
     }
     Ok(targets)
 }
 
-fn joints(row: &[f64], what: &str) -> Result<PoseTarget, String> {
-    let q: [f64; 6] = row.try_into().map_err(|_| format!("{what}: {} values, expected 6 joint angles", row.len()))?;
+/// Makes the pose file's [`CalibError::BadPoseFile`] from a reason.
+type BadFile<'a> = &'a dyn Fn(String) -> CalibError;
+
+fn joints(row: &[f64], what: &str, bad: BadFile) -> Result<PoseTarget, CalibError> {
+    let q: [f64; 6] =
+        row.try_into().map_err(|_| bad(format!("{what}: {} values, expected 6 joint angles", row.len())))?;
     if let Some(j) = q.iter().position(|v| !v.is_finite()) {
-        return Err(format!("{what}: joint {} is {} (not finite)", j + 1, q[j]));
+        return Err(bad(format!("{what}: joint {} is {} (not finite)", j + 1, q[j])));
     }
     Ok(PoseTarget::Joints(q.map(f64::to_radians)))
 }
 
-fn parse_yaml(text: &str) -> Result<Vec<PoseTarget>, String> {
-    let file: PoseFile = yaml_serde::from_str(text).map_err(|e| e.to_string())?;
+fn parse_yaml(text: &str, bad: BadFile) -> Result<Vec<PoseTarget>, CalibError> {
+    let file: PoseFile = yaml_serde::from_str(text).map_err(|e| bad(e.to_string()))?;
     match (file.joints_deg, file.tcp) {
-        (Some(rows), None) => rows.iter().enumerate().map(|(i, row)| joints(row, &format!("pose {i}"))).collect(),
+        (Some(rows), None) => rows.iter().enumerate().map(|(i, row)| joints(row, &format!("pose {i}"), bad)).collect(),
         (None, Some(poses)) => poses
             .iter()
             .enumerate()
@@ -266,16 +270,16 @@ fn parse_yaml(text: &str) -> Result<Vec<PoseTarget>, String> {
                 if p.is_finite() {
                     Ok(PoseTarget::Tcp(p.isometry()))
                 } else {
-                    Err(format!("pose {i}: not finite: {p:?}"))
+                    Err(bad(format!("pose {i}: not finite: {p:?}")))
                 }
             })
             .collect(),
-        (Some(_), Some(_)) => Err("give either `joints_deg` or `tcp`, not both".into()),
-        (None, None) => Err("no `joints_deg` or `tcp` list".into()),
+        (Some(_), Some(_)) => Err(bad("give either `joints_deg` or `tcp`, not both".into())),
+        (None, None) => Err(bad("no `joints_deg` or `tcp` list".into())),
     }
 }
 
-fn parse_csv(text: &str) -> Result<Vec<PoseTarget>, String> {
+fn parse_csv(text: &str, bad: BadFile) -> Result<Vec<PoseTarget>, CalibError> {
     let mut out = Vec::new();
     for (n, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -285,10 +289,10 @@ fn parse_csv(text: &str) -> Result<Vec<PoseTarget>, String> {
         let fields: Vec<&str> = line.split([',', ';']).map(str::trim).collect();
         let values: Result<Vec<f64>, _> = fields.iter().map(|f| f.parse::<f64>()).collect();
         match values {
-            Ok(row) => out.push(joints(&row, &format!("line {}", n + 1))?),
+            Ok(row) => out.push(joints(&row, &format!("line {}", n + 1), bad)?),
             // A header of names only before the first pose.
             Err(_) if out.is_empty() && fields.iter().all(|f| f.parse::<f64>().is_err()) => continue,
-            Err(e) => return Err(format!("line {}: {e}", n + 1)),
+            Err(e) => return Err(bad(format!("line {}: {e}", n + 1))),
         }
     }
     Ok(out)

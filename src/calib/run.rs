@@ -17,15 +17,38 @@ use crate::robot::model::RobotModel;
 #[derive(Debug)]
 pub enum Progress<'a> {
     /// Moving to pose `index` of `total`.
-    Moving { index: usize, total: usize },
+    Moving {
+        /// The pose, from 0.
+        index: usize,
+        /// Poses in the plan.
+        total: usize,
+    },
     /// Pose `index` captured with `points` points.
-    Captured { index: usize, points: usize },
+    Captured {
+        /// The pose, from 0.
+        index: usize,
+        /// Points in the capture.
+        points: usize,
+    },
     /// The sphere found at pose `index`.
-    Found { index: usize, fit: &'a SphereFit },
+    Found {
+        /// The pose, from 0.
+        index: usize,
+        /// The sphere, in the scanner frame.
+        fit: &'a SphereFit,
+    },
     /// No sphere at pose `index`: the pose is skipped.
-    Missed { index: usize, error: &'a CalibError },
+    Missed {
+        /// The pose, from 0.
+        index: usize,
+        /// Why no sphere was found.
+        error: &'a CalibError,
+    },
     /// Back at the start; solving.
-    Solving { usable: usize },
+    Solving {
+        /// Poses with a sphere, going into the solve.
+        usable: usize,
+    },
 }
 
 /// One visited pose.

@@ -22,12 +22,15 @@ use crate::robot::plan::PickPlanner;
 
 /// What the loop needs besides the ports: the cell, its planner and the crop.
 pub struct AttemptSetup<'a> {
+    /// The cell: bin, gripper stroke, filter and trial settings.
     pub cell: &'a CellConfig,
+    /// Plans the pick motion of a grasp.
     pub planner: &'a PickPlanner,
     /// The filter's gripper (see `CollisionFilter::from_cell`).
     pub gripper: JawGripper,
     /// The pads' reach past the TCP (`gripper.geometry`), for the grasp's TCP pose.
     pub fingertip_past_tcp: f64,
+    /// The crop of the capture to the bin, and its sampling.
     pub workspace: Workspace,
     /// Grasps planned at most, best first, before the attempt gives up.
     pub plan_tries: usize,
@@ -51,9 +54,13 @@ impl<'a> AttemptSetup<'a> {
 
 /// The ports one attempt drives.
 pub struct AttemptPorts<'a> {
+    /// Captures the bin.
     pub scanner: &'a mut dyn Scanner,
+    /// Proposes grasps in the capture.
     pub predictor: &'a dyn GraspPredictor,
+    /// Runs the pick motion.
     pub arm: &'a mut dyn Arm,
+    /// Closes on the object and releases it.
     pub gripper: &'a mut dyn Gripper,
 }
 
@@ -65,26 +72,36 @@ pub struct AttemptPorts<'a> {
 pub enum AttemptEnd {
     /// The pick ran to the end: approach, close, carry, release, return.
     Executed {
+        /// What the gripper said of the pick.
         gripper: GripperAccount,
     },
     /// Nothing to plan: the predictor gave no grasp, or none survived the filter.
     NoGrasp {
+        /// Grasps the predictor proposed.
         predicted: usize,
+        /// Which stage left none, in words.
         reason: String,
     },
     /// No grasp of those tried gives an executable motion; the best one's reason.
     NoPlan {
+        /// Grasps planned.
         tried: usize,
+        /// Why the best one has no motion.
         reason: String,
     },
+    /// The scanner gave no capture.
     ScannerFailed {
+        /// The scanner's error.
         reason: String,
     },
+    /// The predictor failed on the capture.
     PredictorFailed {
+        /// The predictor's error.
         reason: String,
     },
     /// The arm or gripper faulted during the pick.
     ExecutionFailed {
+        /// The port's error.
         reason: String,
     },
 }
@@ -105,20 +122,30 @@ pub enum GripperAccount {
 /// Wall time per stage, seconds.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageTimes {
+    /// Capture and workspace crop.
     pub scan: f64,
+    /// Grasp prediction.
     pub predict: f64,
+    /// Width check, collision filter, NMS.
     pub filter: f64,
+    /// Motion planning, over every grasp tried.
     pub plan: f64,
+    /// The pick's motion and gripper, over the ports.
     pub execute: f64,
 }
 
 /// Grasps at each stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 pub struct GraspCounts {
+    /// Points of the capture left by the workspace crop.
     pub cloud_points: usize,
+    /// Grasps the predictor proposed.
     pub predicted: usize,
+    /// Grasps wider than the gripper's stroke, dropped.
     pub too_wide: usize,
+    /// Grasps the collision filter kept.
     pub collision_free: usize,
+    /// Grasps left by NMS, capped at the planning budget.
     pub after_nms: usize,
     /// Grasps the planner rejected before the chosen one.
     pub plan_rejected: usize,
@@ -127,14 +154,18 @@ pub struct GraspCounts {
     pub moved_back: usize,
 }
 
+/// Everything one attempt did: how it ended, the grasps, the counts and the stage times.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AttemptReport {
+    /// How the attempt ended.
     pub end: AttemptEnd,
     /// The grasp executed, in GraspNet's convention.
     pub chosen: Option<Grasp>,
     /// The best grasp that reached the planner (the chosen one, or the first rejected).
     pub best_candidate: Option<Grasp>,
+    /// Grasps at each stage.
     pub counts: GraspCounts,
+    /// Wall time per stage.
     pub times: StageTimes,
     /// The scanner's whole capture, at full resolution (for pictures; not logged).
     #[serde(skip)]

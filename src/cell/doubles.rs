@@ -6,10 +6,13 @@ use crate::robot::timing::TimedTrajectory;
 /// One call to a recording arm.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ArmCall {
+    /// `configuration()`.
     Configuration,
     /// The span executed and the configuration it ended in.
     Execute {
+        /// Start and end in the trajectory (s).
         span: [f64; 2],
+        /// The joints at the span's end (rad).
         end: [f64; 6],
     },
 }
@@ -18,7 +21,9 @@ pub enum ArmCall {
 /// arm, too).
 #[derive(Debug, Clone)]
 pub struct RecordingArm {
+    /// The joints now (rad).
     pub q: [f64; 6],
+    /// Every call, in order.
     pub calls: Vec<ArmCall>,
     /// The trajectory of the last `execute`.
     pub last_trajectory: Option<TimedTrajectory>,
@@ -27,6 +32,7 @@ pub struct RecordingArm {
 }
 
 impl RecordingArm {
+    /// An arm standing at `q` (rad) that has been asked nothing.
     pub fn at(q: [f64; 6]) -> Self {
         Self { q, calls: Vec::new(), last_trajectory: None, fail_at: None }
     }
@@ -55,20 +61,27 @@ impl Arm for RecordingArm {
 /// One call to a recording gripper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GripperCall {
+    /// `close()`.
     Close,
+    /// `open()`.
     Open,
+    /// `state()`.
     State,
 }
 
 /// A gripper that answers `close` with a scripted state and records the calls.
 #[derive(Debug, Clone)]
 pub struct RecordingGripper {
+    /// What `close` reports.
     pub on_close: GripperState,
+    /// What `state` reports now.
     pub state: GripperState,
+    /// Every call, in order.
     pub calls: Vec<GripperCall>,
 }
 
 impl RecordingGripper {
+    /// A gripper standing open (85 mm, nothing held) whose `close` reports `on_close`.
     pub fn closing_on(on_close: GripperState) -> Self {
         Self { on_close, state: GripperState { opening: 0.085, object: ObjectStatus::AtPosition }, calls: Vec::new() }
     }
@@ -96,11 +109,14 @@ impl Gripper for RecordingGripper {
 /// A scanner that answers every capture with a scripted one (or a fault) and counts captures.
 #[derive(Debug, Clone)]
 pub struct RecordingScanner {
+    /// What every capture returns.
     pub answer: Result<Capture, ScannerError>,
+    /// Captures taken so far.
     pub captures: usize,
 }
 
 impl RecordingScanner {
+    /// A scanner that has taken no capture and answers every one with `answer`.
     pub fn answering(answer: Result<Capture, ScannerError>) -> Self {
         Self { answer, captures: 0 }
     }

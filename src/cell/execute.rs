@@ -3,10 +3,14 @@
 use super::ports::{Arm, ArmError, Gripper, GripperError, GripperState, ObjectStatus};
 use crate::robot::plan::{PickPlan, WaypointKind};
 
+/// Why a pick stopped part-way.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExecuteError {
+    /// The arm failed or refused a motion.
     #[error(transparent)]
     Arm(#[from] ArmError),
+    /// The gripper failed.
     #[error(transparent)]
     Gripper(#[from] GripperError),
 }

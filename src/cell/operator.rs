@@ -50,6 +50,7 @@ pub struct WitnessGripper<G: Gripper> {
 }
 
 impl<G: Gripper> WitnessGripper<G> {
+    /// Wraps `inner` with an empty account.
     pub fn new(inner: G) -> Self {
         WitnessGripper { inner, account: Rc::default() }
     }
@@ -59,6 +60,7 @@ impl<G: Gripper> WitnessGripper<G> {
         self.account.clone()
     }
 
+    /// The wrapped gripper.
     pub fn inner_mut(&mut self) -> &mut G {
         &mut self.inner
     }
@@ -98,6 +100,8 @@ pub struct OperatorReferee<R: BufRead, W: Write> {
 }
 
 impl<R: BufRead, W: Write> OperatorReferee<R, W> {
+    /// A referee asking on `input` / `output` (no `input`: the gripper's account in `account` decides);
+    /// `objects` is the count at the start, `None` to ask for it.
     pub fn new(input: Option<R>, output: W, objects: Option<usize>, account: Rc<RefCell<GripperAccount>>) -> Self {
         OperatorReferee { input, output, account, objects, census: None, attempt: 0 }
     }

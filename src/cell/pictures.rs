@@ -50,9 +50,11 @@ impl Pictures for NoPictures {
 /// One box of the gripper placed in the base frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlacedBox {
+    /// Which part of the gripper (`gripper palm`, `gripper finger +y`, ...).
     pub name: &'static str,
     /// The box's centre and axes in the base frame.
     pub pose: Isometry3<f64>,
+    /// Half extents along the box's axes (m).
     pub half: Vector3<f64>,
 }
 
@@ -81,6 +83,7 @@ pub struct GraspPicture {
     pub faint: Vec<Grasp>,
     /// The caption's lines: a title, then what happened and why.
     pub caption: Vec<String>,
+    /// How the outcome reads: the colour of the caption's bar.
     pub verdict: Verdict,
 }
 

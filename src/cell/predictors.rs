@@ -50,10 +50,13 @@ impl PredictorKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum OptionMismatch {
+    /// `--model` given to another predictor than GraNet.
     #[error("--model goes with --predictor granet")]
     ModelWithoutGranet,
+    /// `--predictor command` without `--command`.
     #[error("--predictor command needs --command")]
     MissingCommand,
+    /// `--command` given to another predictor than `command`.
     #[error("--command goes with --predictor command")]
     CommandWithoutCommandPredictor,
 }

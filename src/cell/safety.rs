@@ -46,7 +46,9 @@ fn axis_name(axis: &usize) -> &'static str {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorkspaceBox {
+    /// Lowest x, y, z (m).
     pub min: [f64; 3],
+    /// Highest x, y, z (m).
     pub max: [f64; 3],
 }
 
@@ -106,24 +108,100 @@ impl SafetyConfig {
 
 /// Why a trajectory was refused. Samples count from 0 at t = 0; joints from 1.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SafetyError {
+    /// A joint is NaN or infinite.
     #[error("sample {sample} (t = {t:.3} s): joint {} is {value}, not finite", .joint + 1)]
-    NonFinite { sample: usize, t: f64, joint: usize, value: f64 },
+    NonFinite {
+        /// Sample index, from 0 at t = 0.
+        sample: usize,
+        /// Time in the trajectory (s).
+        t: f64,
+        /// The joint, 0-based (shown from 1).
+        joint: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A joint is outside the URDF's position limits.
     #[error("sample {sample} (t = {t:.3} s): joint {} at {value:.4} rad is outside its limits [{lower:.4}, {upper:.4}]", .joint + 1)]
-    JointLimit { sample: usize, t: f64, joint: usize, value: f64, lower: f64, upper: f64 },
+    JointLimit {
+        /// Sample index, from 0 at t = 0.
+        sample: usize,
+        /// Time in the trajectory (s).
+        t: f64,
+        /// The joint, 0-based (shown from 1).
+        joint: usize,
+        /// Its position (rad).
+        value: f64,
+        /// Its lower limit (rad).
+        lower: f64,
+        /// Its upper limit (rad).
+        upper: f64,
+    },
+    /// A joint moves faster than `max_speed_fraction` of its URDF speed limit.
     #[error(
         "sample {sample} (t = {t:.3} s): joint {} moves at {speed:.3} rad/s, over the cap {cap:.3} rad/s ({:.0} % of its {limit:.3} rad/s limit)",
         .joint + 1, .fraction * 100.0
     )]
-    Speed { sample: usize, t: f64, joint: usize, speed: f64, cap: f64, fraction: f64, limit: f64 },
+    Speed {
+        /// Sample index, from 0 at t = 0.
+        sample: usize,
+        /// Time in the trajectory (s).
+        t: f64,
+        /// The joint, 0-based (shown from 1).
+        joint: usize,
+        /// Its speed (rad/s).
+        speed: f64,
+        /// The cap: `fraction * limit` (rad/s).
+        cap: f64,
+        /// `max_speed_fraction`.
+        fraction: f64,
+        /// The URDF's speed limit (rad/s).
+        limit: f64,
+    },
+    /// The TCP leaves the workspace box.
     #[error("sample {sample} (t = {t:.3} s): the TCP's {} = {value:.4} m is outside the workspace [{lower}, {upper}] m", axis_name(.axis))]
-    Workspace { sample: usize, t: f64, axis: usize, value: f64, lower: f64, upper: f64 },
+    Workspace {
+        /// Sample index, from 0 at t = 0.
+        sample: usize,
+        /// Time in the trajectory (s).
+        t: f64,
+        /// The axis, 0 x, 1 y, 2 z.
+        axis: usize,
+        /// The TCP's coordinate on it (m, base frame).
+        value: f64,
+        /// The box's lower bound on it (m).
+        lower: f64,
+        /// The box's upper bound on it (m).
+        upper: f64,
+    },
+    /// The span asked for is not a finite, ordered interval within the trajectory.
     #[error("span [{from}, {to}] s is not a finite, ordered interval within the trajectory's [0, {duration}] s")]
-    BadSpan { from: f64, to: f64, duration: f64 },
+    BadSpan {
+        /// Span start (s).
+        from: f64,
+        /// Span end (s).
+        to: f64,
+        /// The trajectory's duration (s).
+        duration: f64,
+    },
+    /// The trajectory's duration is not finite or needs too many samples (the duration, as text).
     #[error("the trajectory cannot be sampled: {0}")]
     Sampling(String),
+    /// A point the cell's picks must reach (home, the bin, the drop zone) lies outside the workspace box.
     #[error("{what}: the TCP's {} = {value:.4} m is outside the workspace [{lower}, {upper}] m", axis_name(.axis))]
-    CellOutside { what: String, axis: usize, value: f64, lower: f64, upper: f64 },
+    CellOutside {
+        /// Which point.
+        what: String,
+        /// The axis, 0 x, 1 y, 2 z.
+        axis: usize,
+        /// The point's coordinate on it (m, base frame).
+        value: f64,
+        /// The box's lower bound on it (m).
+        lower: f64,
+        /// The box's upper bound on it (m).
+        upper: f64,
+    },
 }
 
 /// The limits, resolved against a robot model.
@@ -138,6 +216,7 @@ pub struct SafetyLimits<'m> {
 }
 
 impl<'m> SafetyLimits<'m> {
+    /// `config` resolved against `model`'s joint limits.
     pub fn new(model: &'m RobotModel, config: SafetyConfig) -> Self {
         let j = model.joints();
         SafetyLimits {
@@ -149,6 +228,7 @@ impl<'m> SafetyLimits<'m> {
         }
     }
 
+    /// The limits as configured.
     pub fn config(&self) -> &SafetyConfig {
         &self.config
     }
@@ -235,10 +315,12 @@ pub struct SafeArm<'m, A: Arm> {
 }
 
 impl<'m, A: Arm> SafeArm<'m, A> {
+    /// Wraps `inner`: every trajectory is checked against `limits` before it is sent.
     pub fn new(inner: A, limits: SafetyLimits<'m>) -> Self {
         SafeArm { inner, limits, checked: None }
     }
 
+    /// The arm itself.
     pub fn inner(&self) -> &A {
         &self.inner
     }
@@ -248,6 +330,7 @@ impl<'m, A: Arm> SafeArm<'m, A> {
         &mut self.inner
     }
 
+    /// Unwraps the arm.
     pub fn into_inner(self) -> A {
         self.inner
     }

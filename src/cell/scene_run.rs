@@ -16,7 +16,7 @@ use serde::Serialize;
 
 use super::attempt::{AttemptEnd, AttemptPorts, AttemptSetup, GraspCounts, StageTimes, run_attempt};
 use super::doubles::{ArmCall, RecordingArm, RecordingGripper};
-use super::pictures::{PictureSetup, Pictures, Verdict};
+use super::pictures::{PictureError, PictureSetup, Pictures, Verdict};
 use super::ports::{GripperState, ObjectStatus, Scanner};
 use super::safety::{SafetyError, SafetyLimits};
 use super::trial_log::{ATTEMPTS_FILE, LogDisk, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
@@ -36,14 +36,31 @@ pub const INTERRUPTED_FILE: &str = "attempts.interrupted.jsonl";
 /// One line per `binpick cell` run: the run's key and what the caller records (config, options).
 pub const RUNS_FILE: &str = "cell_runs.jsonl";
 
+/// Why a scene run on the cell (or a dry run) stopped; a fault of a port ends the run without
+/// being an error.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CellRunError {
+    /// Reading or writing the trial log failed.
     #[error(transparent)]
     Log(#[from] TrialLogError),
+    /// Reading or writing a file of the run folder failed.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
-    #[error("drawing {path}: {message}")]
-    Picture { path: PathBuf, message: String },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        error: std::io::Error,
+    },
+    /// Drawing or writing a picture or the trajectory failed.
+    #[error("drawing {path}: {error}")]
+    Picture {
+        /// The file being written.
+        path: PathBuf,
+        /// The drawing's error.
+        error: PictureError,
+    },
+    /// The gripper geometry file the cell names (for the pictures) is invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
 }
@@ -55,6 +72,7 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> CellRunError + '_ {
 /// How a scene run on the cell went.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellOutcome {
+    /// The scene run's row, as in `scenes.csv`.
     pub result: SceneResult,
     /// The fault that halted the run (`TrialEnd::CellFault`): the last attempt's reason.
     pub fault: Option<String>,
@@ -137,12 +155,17 @@ pub fn run_cell_scene(
 pub struct DryRun {
     /// The configuration planned from (rad) and where it came from.
     pub start: Joints,
+    /// Where `start` came from (the controller, or home), in words.
     pub start_from: String,
     /// How the attempt ends before the arm would move; `None` when it would run `plan`.
     pub stops_before_motion: Option<AttemptEnd>,
+    /// The grasp planned, in GraspNet's convention.
     pub chosen: Option<Grasp>,
+    /// The best grasp that reached the planner.
     pub best_candidate: Option<Grasp>,
+    /// Grasps at each stage.
     pub counts: GraspCounts,
+    /// Wall time per stage.
     pub times: StageTimes,
     /// The pick that would run, when one was planned.
     pub plan: Option<DryPlan>,
@@ -156,15 +179,20 @@ pub struct DryRun {
 /// The planned pick of a dry run.
 #[derive(Debug, Clone, Serialize)]
 pub struct DryPlan {
+    /// The trajectory's duration (s).
     pub duration: f64,
     /// The spans the arm would run, s: to the grasp, lift and carry to the drop, return.
     pub spans: Vec<[f64; 2]>,
+    /// The trajectory's waypoints, in time order.
     pub waypoints: Vec<DryWaypoint>,
 }
 
+/// One waypoint of a dry run's plan.
 #[derive(Debug, Clone, Serialize)]
 pub struct DryWaypoint {
+    /// Its time in the trajectory (s).
     pub t: f64,
+    /// The joints there (degrees).
     pub q_deg: Joints,
     /// The TCP's position in the base frame (m).
     pub tcp: [f64; 3],
@@ -221,10 +249,10 @@ pub fn dry_run(
         let (csv, png) = (dir.join("dry-run-trajectory.csv"), dir.join("dry-run-trajectory.png"));
         trajectory
             .write_csv(&csv, 125.0)
-            .map_err(|e| CellRunError::Picture { path: csv.clone(), message: e.to_string() })?;
+            .map_err(|e| CellRunError::Picture { path: csv.clone(), error: e.into() })?;
         pictures
             .trajectory(&png, trajectory)
-            .map_err(|e| CellRunError::Picture { path: png.clone(), message: e.to_string() })?;
+            .map_err(|error| CellRunError::Picture { path: png.clone(), error })?;
         files.extend([csv, png]);
     }
     let what = match &report.chosen {
@@ -237,7 +265,7 @@ pub fn dry_run(
         let path = dir.join("dry-run.png");
         pictures
             .attempt(&path, None, &picture)
-            .map_err(|e| CellRunError::Picture { path: path.clone(), message: e.to_string() })?;
+            .map_err(|error| CellRunError::Picture { path: path.clone(), error })?;
         files.push(path);
     }
     let path = dir.join("dry-run.json");

@@ -15,15 +15,33 @@ use serde::Serialize;
 use super::trials::{RunKey, SceneResult};
 use crate::atomic_file::{WriteError, write_bytes};
 
+/// The attempt log: one JSON line per attempt.
 pub const ATTEMPTS_FILE: &str = "attempts.jsonl";
+/// The scene log: one JSON line per finished scene run.
 pub const SCENES_FILE: &str = "scenes.jsonl";
 
+/// Why a run directory's log could not be read or written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum TrialLogError {
+    /// Reading, writing or flushing a log file failed.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        error: std::io::Error,
+    },
+    /// A line of a log file is not the JSON record it should be.
     #[error("{path}:{line}: {message}")]
-    Parse { path: PathBuf, line: usize, message: String },
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The line, from 1.
+        line: usize,
+        /// The JSON error.
+        message: String,
+    },
 }
 
 /// Where a run directory's lines are appended.
@@ -86,6 +104,7 @@ impl TrialLog {
         Ok(Self { dir: dir.into(), disk, finished })
     }
 
+    /// The run directory.
     pub fn dir(&self) -> &Path {
         &self.dir
     }

@@ -7,24 +7,31 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use super::attempt::{AttemptEnd, AttemptReport, GripperAccount, StageTimes};
-use super::pictures::{GraspPicture, PictureSetup, Pictures, Verdict};
+use super::pictures::{GraspPicture, PictureError, PictureSetup, Pictures, Verdict};
 use super::trial_log::{ATTEMPTS_FILE, TrialLogError, read_raw_lines};
 use super::trials::{AttemptRecord, Outcome, RunKey, SceneResult};
 
 /// Counts summed over scene runs, and their rates.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Totals {
+    /// Scene runs.
     pub runs: usize,
+    /// Objects placed in the bins.
     pub objects: usize,
+    /// Pick attempts.
     pub attempts: u32,
+    /// Attempts that delivered an object.
     pub successes: u32,
+    /// Objects that left the bins.
     pub removed: usize,
-    /// Mean over runs of each run's SR and CR (the paper's averages).
+    /// Mean over runs of each run's SR (the paper's average), 0 to 1.
     pub mean_sr: f64,
+    /// Mean over runs of each run's CR, 0 to 1.
     pub mean_cr: f64,
 }
 
 impl Totals {
+    /// Sums and means over `results`.
     pub fn of<'a>(results: impl IntoIterator<Item = &'a SceneResult>) -> Self {
         let mut t = Totals::default();
         for r in results {
@@ -131,8 +138,9 @@ pub fn csv(results: &[SceneResult]) -> String {
     out
 }
 
-/// The folders of the attempt pictures in a run directory, and of their thumbnails.
+/// The folder of the attempt pictures in a run directory.
 pub const PICTURES_DIR: &str = "pictures";
+/// The folder of their thumbnails in a run directory.
 pub const THUMBNAILS_DIR: &str = "thumbnails";
 /// The campaign report beside `summary.md`.
 pub const REPORT_FILE: &str = "report.html";
@@ -172,16 +180,20 @@ pub enum EndKind {
     Dropped,
     /// The gripper closed on nothing.
     Empty,
+    /// No grasp survived to the planner.
     NoGrasp,
+    /// No grasp tried has an executable motion.
     NoPlan,
     /// The scanner, the predictor, the arm or the gripper failed.
     Fault,
 }
 
 impl EndKind {
+    /// Every kind, in the report's order.
     pub const ALL: [EndKind; 6] =
         [EndKind::Carried, EndKind::Dropped, EndKind::Empty, EndKind::NoGrasp, EndKind::NoPlan, EndKind::Fault];
 
+    /// The kind as the report names it.
     pub fn name(self) -> &'static str {
         match self {
             EndKind::Carried => "carried",
@@ -210,15 +222,21 @@ impl EndKind {
 /// One attempt as the report shows it, read back from `attempts.jsonl`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AttemptSummary {
+    /// The scene run it belongs to.
     pub run: RunKey,
+    /// Its number in the scene run, from 0.
     pub attempt: u32,
+    /// The predictor's name.
     pub predictor: String,
+    /// The referee's outcome.
     pub outcome: Outcome,
+    /// How the report counts it.
     pub kind: EndKind,
     /// Why it ended so, when the ports said (no grasp, no plan, a fault).
     pub reason: Option<String>,
     /// The executed grasp's score, else the best candidate's.
     pub score: Option<f64>,
+    /// Wall time per stage.
     pub times: StageTimes,
     /// The picture, relative to the run directory, when one was drawn.
     pub picture: Option<PathBuf>,
@@ -229,7 +247,9 @@ pub struct AttemptSummary {
 /// What the campaign report draws: the scene runs and every attempt of them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CampaignReport {
+    /// The scene runs, as in `scenes.jsonl`.
     pub results: Vec<SceneResult>,
+    /// Their attempts, in log order.
     pub attempts: Vec<AttemptSummary>,
 }
 
@@ -420,10 +440,11 @@ pub fn draw_attempt(dir: &Path, record: &AttemptRecord, setup: &PictureSetup, pi
     let Some(picture) = attempt_picture(setup, report, title, what_happened(record), verdict) else { return };
     let name = picture_name(record.run, record.attempt, record.outcome);
     let (full, small) = (dir.join(PICTURES_DIR), dir.join(THUMBNAILS_DIR));
-    let drawn =
-        [&full, &small].iter().try_for_each(std::fs::create_dir_all).map_err(|e| e.to_string()).and_then(|()| {
-            pictures.attempt(&full.join(&name), Some(&small.join(&name)), &picture).map_err(|e| e.to_string())
-        });
+    let drawn = [&full, &small]
+        .iter()
+        .try_for_each(std::fs::create_dir_all)
+        .map_err(PictureError::from)
+        .and_then(|()| pictures.attempt(&full.join(&name), Some(&small.join(&name)), &picture));
     if let Err(e) = drawn {
         tracing::warn!(picture = %name, error = %e, "could not draw the attempt");
     }

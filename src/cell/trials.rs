@@ -14,7 +14,9 @@ use crate::grasp::Grasp;
 /// Object labels by where the objects are after an attempt.
 #[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Census {
+    /// Objects inside the bin.
     pub in_bin: Vec<u32>,
+    /// Objects in the drop zone.
     pub in_drop_zone: Vec<u32>,
     /// Neither: on the table, on the floor, hanging in the gripper.
     pub elsewhere: Vec<u32>,
@@ -31,7 +33,9 @@ pub trait Referee {
 
 /// The ports one scene runs on: an attempt's, and the referee.
 pub struct TrialPorts<'a> {
+    /// Scanner, predictor, arm and gripper.
     pub attempt: AttemptPorts<'a>,
+    /// Says what each attempt removed.
     pub referee: &'a mut dyn Referee,
 }
 
@@ -40,19 +44,27 @@ pub struct TrialPorts<'a> {
 pub struct RunKey {
     /// Position in the campaign (scene sets in order, scenes in order, rounds in order).
     pub index: usize,
+    /// The scene set's name (`cell` on a real cell).
     pub set: String,
+    /// The scene's name.
     pub scene: String,
+    /// Which repetition of the scene, from 0.
     pub round: u32,
+    /// The run's seed, from which every attempt's seed derives.
     pub seed: u64,
 }
 
 /// One line of `attempts.jsonl`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AttemptRecord<'a> {
+    /// The scene run it belongs to.
     #[serde(flatten)]
     pub run: &'a RunKey,
+    /// The attempt's number in the run, from 0.
     pub attempt: u32,
+    /// The predictor's name.
     pub predictor: &'a str,
+    /// What the attempt did at the ports.
     #[serde(flatten)]
     pub report: &'a AttemptReport,
     /// The referee's truth: what the attempt did to the bin.
@@ -61,7 +73,9 @@ pub struct AttemptRecord<'a> {
     pub success: bool,
     /// Objects (library ids) that reached the drop zone, and that left the bin elsewhere.
     pub removed: Vec<String>,
+    /// Objects (library ids) that left the bin but not into the drop zone.
     pub knocked_out: Vec<String>,
+    /// Objects still in the bin after the attempt.
     pub left_in_bin: usize,
 }
 
@@ -90,6 +104,7 @@ impl Outcome {
         }
     }
 
+    /// The outcome as the log writes it.
     pub fn name(self) -> &'static str {
         match self {
             Outcome::Delivered => "delivered",
@@ -103,8 +118,11 @@ impl Outcome {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TrialEnd {
+    /// Every object left the bin.
     BinEmpty,
+    /// The attempt budget (`trials.max_attempts`) is spent.
     AttemptBudget,
+    /// `trials.max_consecutive_failures` attempts in a row delivered nothing.
     ConsecutiveFailures,
     /// The scanner, arm or gripper faulted: the cell stops safely rather than go on.
     CellFault,
@@ -113,24 +131,32 @@ pub enum TrialEnd {
 /// One line of `scenes.jsonl`: a finished scene run, with counts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneResult {
+    /// Which scene run.
     #[serde(flatten)]
     pub run: RunKey,
+    /// The predictor's name.
     pub predictor: String,
+    /// Objects in the bin at the start.
     pub objects: usize,
+    /// Attempts made.
     pub attempts: u32,
+    /// Attempts that delivered an object.
     pub successes: u32,
     /// Objects removed to the drop zone.
     pub removed: usize,
     /// Objects that left the bin anywhere else.
     pub knocked_out: usize,
+    /// Why the run ended.
     pub ended_by: TrialEnd,
 }
 
 impl SceneResult {
+    /// SR: successful attempts over attempts, 0 to 1 (0 with no attempt).
     pub fn success_rate(&self) -> f64 {
         if self.attempts == 0 { 0.0 } else { f64::from(self.successes) / f64::from(self.attempts) }
     }
 
+    /// CR: objects removed to the drop zone over objects at the start, 0 to 1 (1 for an empty bin).
     pub fn completion_rate(&self) -> f64 {
         if self.objects == 0 { 1.0 } else { self.removed as f64 / self.objects as f64 }
     }

@@ -13,7 +13,7 @@ pub mod real_cell;
 pub mod robotiq;
 pub mod robotiq_gripper;
 pub mod rtde;
-pub mod runtime;
+pub(crate) mod runtime;
 pub mod ur_arm;
 pub mod ur_cell;
 pub mod urscript;

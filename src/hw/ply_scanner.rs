@@ -48,7 +48,9 @@ pub enum CaptureSource {
     /// path needs it, so do not quote `{out}` yourself); a non-zero exit, no file, or still running after
     /// `timeout_s` fails. Its stdout is discarded, the tail of its stderr goes into the error.
     Command {
+        /// The shell command, with `{out}` placeholders.
         run: String,
+        /// Longest the command may run (s).
         #[serde(default = "default_timeout_s")]
         timeout_s: f64,
     },
@@ -56,9 +58,12 @@ pub enum CaptureSource {
     /// listing taken then, so the scanner PC's clock does not matter), then until its size has not changed for
     /// `settle_ms`. The newest such file is taken; the scanner software is expected to save into the folder.
     Watch {
+        /// The folder the scanner software saves into.
         folder: PathBuf,
+        /// Longest wait for a new file (s).
         #[serde(default = "default_timeout_s")]
         timeout_s: f64,
+        /// How long a file's size must stay unchanged before it is read (ms).
         #[serde(default = "default_settle_ms")]
         settle_ms: u64,
     },
@@ -75,6 +80,7 @@ pub enum CaptureSource {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScannerAdapterConfig {
+    /// How a capture's PLY is obtained.
     pub source: CaptureSource,
     /// Unit of the PLY coordinates.
     #[serde(default = "millimetres")]

@@ -19,7 +19,7 @@ use crate::config::{CellConfig, ConfigError, ConfigFile, Invalid, in_range, proj
 use crate::hw::dashboard::{DashboardClient, DashboardError};
 use crate::hw::ply_scanner::ScannerAdapterConfig;
 use crate::hw::robotiq_gripper::RobotiqGripperConfig;
-use crate::hw::rtde::{ClientConfig, RobotMode, RobotState, RtdeClient, SafetyMode};
+use crate::hw::rtde::{ClientConfig, RobotMode, RobotState, RtdeClient, RtdeError, SafetyMode};
 use crate::hw::ur_arm::{ArmLimits, UrArm, UrArmConfig, UrArmError};
 use crate::hw::urscript::ProgramParams;
 use crate::robot::model::RobotModel;
@@ -41,9 +41,13 @@ pub struct RealCellConfig {
     /// The cell config (`CellConfig`, like `config/sim.yaml`: table, bin, drop zone, robot,
     /// gripper geometry, grasping, trial protocol), relative to this file.
     pub cell: PathBuf,
+    /// Where the UR controller is and how to drive it.
     pub controller: ControllerConfig,
+    /// The limits every motion is checked against before it is sent.
     pub safety: SafetyConfig,
+    /// The Robotiq 2F-85 adapter.
     pub gripper: RobotiqGripperConfig,
+    /// The scanner adapter and its extrinsics.
     pub scanner: ScannerAdapterConfig,
 }
 
@@ -55,10 +59,13 @@ pub struct ControllerConfig {
     /// that a run needs `--host` or the user's own config to name one.
     #[serde(default)]
     pub host: Option<String>,
-    /// RTDE (30004), secondary interface (30002), dashboard (29999), Robotiq URCap socket (63352).
+    /// RTDE port (30004 on a UR controller).
     pub rtde_port: u16,
+    /// Secondary interface port, where the control program is uploaded (30002).
     pub secondary_port: u16,
+    /// Dashboard server port (29999).
     pub dashboard_port: u16,
+    /// Robotiq URCap socket port (63352).
     pub gripper_port: u16,
     /// Controller cycle (Hz): 125 on a CB3, 500 on an e-Series.
     pub frequency: f64,
@@ -119,8 +126,11 @@ impl ConfigFile for RealCellConfig {
 /// The real cell's config and the cell config it names.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RealCell {
+    /// The real-cell config file loaded.
     pub path: PathBuf,
+    /// Its contents, paths resolved.
     pub config: RealCellConfig,
+    /// The cell config it names.
     pub cell: CellConfig,
 }
 
@@ -172,7 +182,9 @@ impl RealCell {
 /// The controller of a run: its address, settled by [`RealCell::open`], and the config's ports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Controller {
+    /// Host name or IP address of the controller.
     pub host: String,
+    /// Its ports and driving parameters.
     pub config: ControllerConfig,
 }
 
@@ -197,8 +209,8 @@ impl Controller {
     }
 
     /// The arm's joints, reading RTDE outputs only (no program, no inputs: nothing moves).
-    pub fn read_joints(&self, timeout: Duration) -> Result<Joints, String> {
-        read_joints(self.rtde().map_err(|e| e.to_string())?, self.config.frequency, timeout)
+    pub fn read_joints(&self, timeout: Duration) -> Result<Joints, RealCellError> {
+        read_joints(self.rtde()?, self.config.frequency, timeout)
     }
 
     /// Before anything is sent: reads the arm's state (RTDE outputs only) and refuses a
@@ -206,16 +218,11 @@ impl Controller {
     /// then an arm away from `home`. So a run after a fault refuses before it uploads, powers
     /// on or touches the gripper.
     pub fn preflight(&self, home: &Joints) -> Result<(), RealCellError> {
-        let fail = |e: String| RealCellError::NotReady(format!("reading the arm's state from {}: {e}", self.host));
+        let fail = |e: RealCellError| RealCellError::NotReady(format!("reading the arm's state from {}: {e}", self.host));
         let outputs = ["actual_q", "safety_mode", "safety_status_bits"];
-        let state = read_state(
-            self.rtde().map_err(|e| fail(e.to_string()))?,
-            self.config.frequency,
-            PREFLIGHT_TIMEOUT,
-            &outputs,
-        )
-        .map_err(fail)?;
-        let q = state.actual_q.ok_or_else(|| fail("no actual_q in the robot state".into()))?;
+        let state = read_state(self.rtde().map_err(fail)?, self.config.frequency, PREFLIGHT_TIMEOUT, &outputs)
+            .map_err(fail)?;
+        let q = state.actual_q.ok_or_else(|| fail(RealCellError::MissingOutput { name: "actual_q" }))?;
         if state.is_emergency_stopped() || state.is_protective_stopped() {
             let which = if state.is_emergency_stopped() { "an emergency stop" } else { "a protective stop" };
             return Err(RealCellError::NotReady(format!(
@@ -267,51 +274,118 @@ impl Controller {
 /// say what failed themselves (`scanner fault: ..`, `pose 3: arm fault: ..`); the others get
 /// a prefix, and carry no source so that a printed chain does not repeat them.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RealCellError {
+    /// A config file is missing, unreadable or invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// Neither `--host` nor `controller.host` names the controller; nothing was contacted.
     #[error(
         "{path} names no controller: pass --host HOST, or set controller.host to the controller's \
          host name or IP address in your copy of the config (--config FILE); the shipped config names none"
     )]
-    NoHost { path: PathBuf },
+    NoHost {
+        /// The real-cell config loaded.
+        path: PathBuf,
+    },
+    /// A command-line option is invalid (or invalid with the others).
     #[error("{0}")]
     Options(String),
+    /// The planner, predictor or robot model could not be built from the config.
     #[error("{0}")]
     Setup(String),
+    /// The cell's geometry does not fit the safety workspace.
     #[error("the cell does not fit the safety workspace: {0}")]
     Safety(SafetyError),
+    /// The controller's host and port do not resolve to an address.
     #[error("{host}:{port}: {error}")]
-    Address { host: String, port: u16, error: String },
+    Address {
+        /// The controller's host.
+        host: String,
+        /// The port asked for.
+        port: u16,
+        /// Why it did not resolve.
+        error: String,
+    },
+    /// Powering on through the dashboard failed.
     #[error("dashboard: {0}")]
     Dashboard(DashboardError),
+    /// The arm is not ready to run: stopped, unpowered, or its state could not be read.
     #[error("{0}")]
     NotReady(String),
+    /// Reading the robot state over RTDE failed.
+    #[error(transparent)]
+    Rtde(#[from] RtdeError),
+    /// No robot state arrived over RTDE within the timeout.
+    #[error("no robot state within {ms} ms")]
+    StateTimeout {
+        /// The timeout, milliseconds.
+        ms: u64,
+    },
+    /// The robot state lacks an output it was asked for.
+    #[error("no {name} in the robot state")]
+    MissingOutput {
+        /// The RTDE output name.
+        name: &'static str,
+    },
+    /// Connecting the arm adapter (program upload, RTDE setup) failed.
     #[error("arm: {0}")]
     Arm(UrArmError),
+    /// The arm failed while a command drove it.
     #[error(transparent)]
     ArmPort(#[from] ArmError),
+    /// The gripper failed.
     #[error(transparent)]
     Gripper(#[from] GripperError),
+    /// The scanner failed.
     #[error(transparent)]
     Scanner(#[from] ScannerError),
+    /// The pick loop stopped.
     #[error(transparent)]
     Run(#[from] CellRunError),
-    /// Boxed: a calibration error carries joint vectors, and this type travels in every result.
+    /// The calibration failed. Boxed: a calibration error carries joint vectors, and this type travels in every
+    /// result.
     #[error(transparent)]
     Calib(Box<crate::calib::CalibError>),
+    /// A planned calibration move breaks the safety limits; nothing moved.
     #[error("move {index} of the calibration is refused by the safety limits: {error}")]
-    MoveRefused { index: usize, error: SafetyError },
+    MoveRefused {
+        /// The move's index in the plan.
+        index: usize,
+        /// The limit it breaks.
+        error: SafetyError,
+    },
+    /// Writing the calibrated extrinsics into the config failed; the config is untouched.
     #[error("updating {path}: {reason}; nothing written, paste the line by hand")]
-    UpdateConfig { path: PathBuf, reason: String },
+    UpdateConfig {
+        /// The config file.
+        path: PathBuf,
+        /// Why it could not be updated.
+        reason: String,
+    },
+    /// An output folder could not be created.
     #[error("creating {path}: {error}")]
-    Create { path: PathBuf, error: std::io::Error },
+    Create {
+        /// The folder.
+        path: PathBuf,
+        /// The OS error.
+        error: std::io::Error,
+    },
+    /// An output file could not be written.
     #[error(transparent)]
     Write(#[from] crate::atomic_file::WriteError),
+    /// The arm is farther than [`HOME_TOLERANCE`] from the cell's home on some joint.
     #[error("the arm stands at {actual_deg:?} deg, not at the cell's home {home_deg:?} deg: move it home first")]
-    NotAtHome { actual_deg: Joints, home_deg: Joints },
+    NotAtHome {
+        /// The arm's joints (degrees, one decimal).
+        actual_deg: Joints,
+        /// The cell's home (degrees, one decimal).
+        home_deg: Joints,
+    },
+    /// Reading the operator's answer or writing to the terminal failed.
     #[error("terminal: {0}")]
     Terminal(std::io::Error),
+    /// The tokio runtime could not be started.
     #[error("starting a runtime: {0}")]
     Runtime(std::io::Error),
 }
@@ -359,22 +433,27 @@ fn runtime() -> Result<tokio::runtime::Runtime, RealCellError> {
 }
 
 /// The arm's joints over RTDE, reading outputs only (nothing that moves).
-pub fn read_joints(addr: SocketAddr, frequency: f64, timeout: Duration) -> Result<Joints, String> {
+pub fn read_joints(addr: SocketAddr, frequency: f64, timeout: Duration) -> Result<Joints, RealCellError> {
     let state = read_state(addr, frequency, timeout, &["actual_q"])?;
-    state.actual_q.ok_or_else(|| "no actual_q in the robot state".to_string())
+    state.actual_q.ok_or(RealCellError::MissingOutput { name: "actual_q" })
 }
 
 /// One robot state with `outputs` over RTDE, reading outputs only (nothing that moves).
-pub fn read_state(addr: SocketAddr, frequency: f64, timeout: Duration, outputs: &[&str]) -> Result<RobotState, String> {
+pub fn read_state(
+    addr: SocketAddr,
+    frequency: f64,
+    timeout: Duration,
+    outputs: &[&str],
+) -> Result<RobotState, RealCellError> {
     let read = async {
         let config = ClientConfig { connect_timeout: timeout, ..ClientConfig::default() };
-        let mut client = RtdeClient::connect(addr, config).await.map_err(|e| e.to_string())?;
-        client.setup_outputs(outputs, frequency).await.map_err(|e| e.to_string())?;
-        client.start().await.map_err(|e| e.to_string())?;
-        client.next_state().await.map_err(|e| e.to_string())
+        let mut client = RtdeClient::connect(addr, config).await?;
+        client.setup_outputs(outputs, frequency).await?;
+        client.start().await?;
+        Ok::<_, RealCellError>(client.next_state().await?)
     };
-    let runtime = runtime().map_err(|e| e.to_string())?;
-    runtime.block_on(async { tokio::time::timeout(timeout, read).await.unwrap_or_else(|_| Err("timed out".into())) })
+    let timed_out = || RealCellError::StateTimeout { ms: timeout.as_millis() as u64 };
+    runtime()?.block_on(async { tokio::time::timeout(timeout, read).await.unwrap_or_else(|_| Err(timed_out())) })
 }
 
 /// Powers on and releases the brakes, waiting for each; refuses during a protective or

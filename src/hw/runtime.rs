@@ -8,6 +8,7 @@ use std::thread::JoinHandle;
 use tokio::runtime::Handle;
 use tokio::sync::oneshot;
 
+/// A current-thread tokio runtime on its own thread; dropping it ends the thread.
 pub struct RuntimeThread {
     handle: Handle,
     shutdown: Option<oneshot::Sender<()>>,
@@ -28,6 +29,7 @@ impl RuntimeThread {
         Ok(Self { handle, shutdown: Some(shutdown), thread: Some(thread) })
     }
 
+    /// The runtime's handle, to spawn tasks on it.
     pub fn handle(&self) -> &Handle {
         &self.handle
     }

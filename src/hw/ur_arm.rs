@@ -56,8 +56,11 @@ pub const INPUTS: [&str; 9] = [
 /// Joint position and speed limits, rad and rad/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmLimits {
+    /// Lowest position of each joint (rad).
     pub lower: Joints,
+    /// Highest position of each joint (rad).
     pub upper: Joints,
+    /// Top speed of each joint (rad/s).
     pub velocity: Joints,
 }
 
@@ -82,8 +85,11 @@ pub struct UrArmConfig {
     pub secondary: SocketAddr,
     /// Controller cycle rate (Hz): 125 on a CB3, 500 on an e-Series; samples are streamed at this rate.
     pub frequency: f64,
+    /// The RTDE client's timeouts.
     pub client: ClientConfig,
+    /// Parameters baked into the uploaded control program.
     pub program: ProgramParams,
+    /// Every streamed set point is checked against these.
     pub limits: ArmLimits,
     /// A step between samples may be this factor above `velocity * period` (rounding in the timing).
     pub jump_factor: f64,
@@ -118,49 +124,121 @@ impl UrArmConfig {
 
 /// What went wrong driving the arm; each becomes `ArmError::Fault` with this message at the port.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum UrArmError {
+    /// The RTDE link failed.
     #[error(transparent)]
     Rtde(#[from] RtdeError),
+    /// The control program could not be generated from its parameters.
     #[error("control program: {0}")]
     Script(#[from] ScriptError),
+    /// Sending the control program to the secondary interface failed.
     #[error("uploading the control program to {addr}: {error}")]
-    Upload { addr: SocketAddr, error: std::io::Error },
+    Upload {
+        /// The secondary interface's address.
+        addr: SocketAddr,
+        /// The socket error.
+        error: std::io::Error,
+    },
+    /// The adapter's tokio runtime could not be started.
     #[error("starting the arm's runtime: {0}")]
     Runtime(std::io::Error),
+    /// The configured controller rate (Hz) is not finite or outside (0, 500].
     #[error("controller rate {0} Hz must be finite and in (0, 500]")]
     BadFrequency(f64),
+    /// The uploaded program did not set its status register to ready in time.
     #[error("the control program did not report ready within {ms} ms (status register {status:?})")]
-    NotReady { ms: u128, status: Option<i32> },
+    NotReady {
+        /// The ready timeout, milliseconds.
+        ms: u128,
+        /// The last status register value, if any was read.
+        status: Option<i32>,
+    },
+    /// A span to execute (start, end, s) is not finite, ordered, or has too many samples.
     #[error("span [{0}, {1}] s is not a finite, ordered interval of at most 1e7 samples")]
     BadSpan(f64, f64),
+    /// A set point has a NaN or infinite joint; nothing was sent.
     #[error("trajectory refused: at t = {t:.3} s joint {} is {value}, not finite", .joint + 1)]
-    NonFinite { t: f64, joint: usize, value: f64 },
+    NonFinite {
+        /// Time in the span (s).
+        t: f64,
+        /// The joint, 0-based.
+        joint: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A set point is outside a joint's limits; nothing was sent.
     #[error("trajectory refused: at t = {t:.3} s joint {} at {value:.4} rad is outside [{lower:.4}, {upper:.4}]", .joint + 1)]
-    OutOfLimits { t: f64, joint: usize, value: f64, lower: f64, upper: f64 },
+    OutOfLimits {
+        /// Time in the span (s).
+        t: f64,
+        /// The joint, 0-based.
+        joint: usize,
+        /// Its position (rad).
+        value: f64,
+        /// The joint's lower limit (rad).
+        lower: f64,
+        /// The joint's upper limit (rad).
+        upper: f64,
+    },
+    /// Two set points are farther apart than the joint's speed allows in one period; nothing was sent.
     #[error("trajectory refused: at t = {t:.3} s joint {} steps {step:.4} rad in one sample, its speed allows {max:.4}", .joint + 1)]
-    Jump { t: f64, joint: usize, step: f64, max: f64 },
+    Jump {
+        /// Time in the span (s).
+        t: f64,
+        /// The joint, 0-based.
+        joint: usize,
+        /// The step (rad).
+        step: f64,
+        /// The largest step allowed (rad).
+        max: f64,
+    },
+    /// The arm does not stand at the span's first set point; nothing was sent.
     #[error("the arm is at {actual:?}, not at the span's start {start:?}")]
-    NotAtStart { actual: Joints, start: Joints },
+    NotAtStart {
+        /// The arm's joints (rad).
+        actual: Joints,
+        /// The span's first set point (rad).
+        start: Joints,
+    },
+    /// The controller reports a protective stop (its safety mode code).
     #[error("protective stop (safety mode {0}): the arm stopped")]
     ProtectiveStop(i32),
+    /// The controller reports an emergency stop (its safety mode code).
     #[error("emergency stop (safety mode {0}): the arm stopped")]
     EmergencyStop(i32),
+    /// Another safety mode than normal or reduced.
     #[error("safety mode {0:?}: the arm stopped")]
     Safety(SafetyMode),
+    /// The arm is not in robot mode `Running` (unpowered, brakes engaged, ...).
     #[error("robot mode {0:?}, not running")]
     RobotMode(RobotMode),
+    /// The controller's program is not playing.
     #[error("the control program is not running (runtime state {0:?})")]
     ProgramStopped(RuntimeState),
+    /// The control program stopped the arm because the client's updates stopped coming.
     #[error("the control program's watchdog stopped the arm: it missed the client's updates")]
     Watchdog,
+    /// The control program refused a command it was sent.
     #[error("the control program rejected a command")]
     BadCommand,
+    /// The RTDE link is gone, or no robot state came in time.
     #[error("connection to the controller lost ({0}); the control program's watchdog stops the arm")]
     ConnectionLost(String),
+    /// A robot state lacks the named output.
     #[error("no robot state with {0}")]
     MissingField(&'static str),
+    /// The arm did not come within the arrival tolerance of the span's end in time.
     #[error("the arm did not reach the span's end within {ms} ms: joint error {error:.4} rad > {tolerance} rad")]
-    NotArrived { ms: u128, error: f64, tolerance: f64 },
+    NotArrived {
+        /// The timeout that ran out, milliseconds.
+        ms: u128,
+        /// The largest joint error left (rad).
+        error: f64,
+        /// The arrival tolerance (rad).
+        tolerance: f64,
+    },
+    /// An [`Interlock`] vetoed the motion (its reason).
     #[error("{0}: the arm stopped")]
     Interlock(String),
 }
@@ -181,7 +259,9 @@ impl From<UrArmError> for ArmError {
 /// One set point to stream: the time in the span (s) and the joints (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SetPoint {
+    /// Time in the span (s).
     pub t: f64,
+    /// Joint positions (rad).
     pub q: Joints,
 }
 

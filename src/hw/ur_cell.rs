@@ -50,7 +50,9 @@ pub struct CellOptions {
     /// Start without asking, and take the gripper's account of every attempt as the referee's
     /// answer (needs --objects).
     pub yes: bool,
+    /// The run folder: the attempt log, the pictures, the report.
     pub out: PathBuf,
+    /// Which grasp predictor proposes the grasps.
     pub predictor: PredictorKind,
     /// With `--predictor command`: the command line (see `binpick trials --help`).
     pub command: Option<String>,

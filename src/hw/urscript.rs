@@ -46,13 +46,18 @@ pub const REG_ACK: usize = 25;
 /// What the command register asks of the program.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Command {
+    /// 0: hold still, report ready.
     Idle = 0,
+    /// 1: follow the streamed joint target with `servoj`, one target per controller cycle.
     Servoj = 1,
+    /// 2: move to the joint target with `movej`, then report done.
     Movej = 2,
+    /// 3: stop with `stopj`, then report done.
     Stopj = 3,
 }
 
 impl Command {
+    /// The command a register code means; `None` for an unknown code.
     pub fn from_code(code: i32) -> Option<Command> {
         [Command::Idle, Command::Servoj, Command::Movej, Command::Stopj].into_iter().find(|c| *c as i32 == code)
     }
@@ -63,14 +68,20 @@ impl Command {
 pub enum Status {
     /// 0: the register's power-on value: no program has started.
     NotRunning = 0,
+    /// 1: running and idle, waiting for a command.
     Ready = 1,
+    /// 2: a `servoj` stream or a `movej` is under way.
     Busy = 2,
+    /// 3: the last `movej` or `stopj` finished.
     Done = 3,
+    /// 4: the client's watchdog register stopped changing; the arm was stopped.
     WatchdogFault = 4,
+    /// 5: an unknown command code; the arm was stopped.
     BadCommand = 5,
 }
 
 impl Status {
+    /// The status a register code means; `None` for an unknown code.
     pub fn from_code(code: i32) -> Option<Status> {
         [Status::NotRunning, Status::Ready, Status::Busy, Status::Done, Status::WatchdogFault, Status::BadCommand]
             .into_iter()
@@ -85,8 +96,9 @@ pub struct ProgramParams {
     pub servo_lookahead: f64,
     /// servoj gain, in [100, 2000].
     pub servo_gain: f64,
-    /// movej leading-joint speed (rad/s) and acceleration (rad/s^2).
+    /// movej leading-joint speed (rad/s).
     pub movej_speed: f64,
+    /// movej leading-joint acceleration (rad/s^2).
     pub movej_acceleration: f64,
     /// stopj deceleration (rad/s^2).
     pub stopj_deceleration: f64,
@@ -110,15 +122,30 @@ impl Default for ProgramParams {
 
 /// Why a script is not the control program, or its parameters are unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ScriptError {
+    /// The script lacks the marker line of binpick's control program.
     #[error("script lacks the control program marker {PROGRAM_MARKER:?}")]
     NoMarker,
+    /// The script never reads or writes a register the protocol needs (the register's call).
     #[error("script never uses {0}, which the register protocol needs")]
     MissingRegister(String),
+    /// A tuning constant is absent from the script or not a number.
     #[error("script constant {name} is missing or not a number")]
-    MissingConstant { name: &'static str },
+    MissingConstant {
+        /// The constant's name in the script.
+        name: &'static str,
+    },
+    /// A program parameter is outside its valid range.
     #[error("program parameter {name} = {value} is outside {range}")]
-    BadParam { name: &'static str, value: f64, range: &'static str },
+    BadParam {
+        /// The constant's name in the script.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The valid range, as text.
+        range: &'static str,
+    },
 }
 
 /// The constants, in script order: name, accessor, valid range (inclusive) and its text.
@@ -133,6 +160,7 @@ const FIELDS: [ParamField; 6] = [
 ];
 
 impl ProgramParams {
+    /// Checks every parameter against its valid range.
     pub fn validate(&self) -> Result<(), ScriptError> {
         let mut p = *self;
         for (name, field, lo, hi, range) in FIELDS {

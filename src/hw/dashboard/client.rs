@@ -14,21 +14,55 @@ use crate::hw::rtde::{RobotMode, SafetyMode};
 
 /// What can go wrong talking to the dashboard server.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum DashboardError {
+    /// A socket read or write failed.
     #[error("dashboard i/o: {0}")]
     Io(#[from] std::io::Error),
+    /// The server's first line is not the dashboard greeting: something else listens on the port.
     #[error("dashboard at {addr} greeted with {got:?}, expected {GREETING:?}")]
-    Greeting { addr: SocketAddr, got: String },
+    Greeting {
+        /// The address connected to.
+        addr: SocketAddr,
+        /// The line received.
+        got: String,
+    },
+    /// The reply does not start with the command's success text.
     #[error("dashboard refused `{command}`: {reply:?}")]
-    Refused { command: String, reply: String },
+    Refused {
+        /// The command line sent.
+        command: String,
+        /// The reply line received.
+        reply: String,
+    },
+    /// No reply (or no connection) within the client's timeout.
     #[error("dashboard gave no reply to `{command}` within {ms} ms")]
-    Timeout { command: String, ms: u64 },
+    Timeout {
+        /// The command line sent (or `connect ADDR`).
+        command: String,
+        /// The timeout, milliseconds.
+        ms: u64,
+    },
+    /// The server closed the connection before replying.
     #[error("dashboard closed the connection (waiting for the reply to `{command}`)")]
-    Closed { command: String },
+    Closed {
+        /// The command line sent.
+        command: String,
+    },
+    /// A program name that is not one line ending in `.urp`; refused before sending.
     #[error("dashboard program {name:?} is not a one-line .urp file name")]
-    BadProgram { name: String },
+    BadProgram {
+        /// The name given.
+        name: String,
+    },
+    /// A mode query's reply names a mode this client does not know.
     #[error("dashboard reply {reply:?} to `{command}` names no known mode")]
-    UnknownMode { command: String, reply: String },
+    UnknownMode {
+        /// The command line sent.
+        command: String,
+        /// The reply line received.
+        reply: String,
+    },
 }
 
 /// A connection to a UR dashboard server.
@@ -71,14 +105,17 @@ impl DashboardClient {
         }
     }
 
+    /// Powers the arm on.
     pub async fn power_on(&mut self) -> Result<(), DashboardError> {
         self.execute(&Command::PowerOn).await.map(drop)
     }
 
+    /// Powers the arm off.
     pub async fn power_off(&mut self) -> Result<(), DashboardError> {
         self.execute(&Command::PowerOff).await.map(drop)
     }
 
+    /// Releases the brakes of a powered arm.
     pub async fn brake_release(&mut self) -> Result<(), DashboardError> {
         self.execute(&Command::BrakeRelease).await.map(drop)
     }
@@ -91,14 +128,17 @@ impl DashboardClient {
         self.execute(&Command::Load(program.to_owned())).await.map(drop)
     }
 
+    /// Starts the loaded program.
     pub async fn play(&mut self) -> Result<(), DashboardError> {
         self.execute(&Command::Play).await.map(drop)
     }
 
+    /// Stops the running program.
     pub async fn stop(&mut self) -> Result<(), DashboardError> {
         self.execute(&Command::Stop).await.map(drop)
     }
 
+    /// Pauses the running program.
     pub async fn pause(&mut self) -> Result<(), DashboardError> {
         self.execute(&Command::Pause).await.map(drop)
     }
@@ -108,6 +148,7 @@ impl DashboardClient {
         self.execute(&Command::UnlockProtectiveStop).await.map(drop)
     }
 
+    /// Asks for the arm's mode.
     pub async fn robot_mode(&mut self) -> Result<RobotMode, DashboardError> {
         let reply = self.execute(&Command::RobotMode).await?;
         let name = &reply[Command::RobotMode.success_prefix().len()..];
@@ -115,6 +156,7 @@ impl DashboardClient {
             .ok_or(DashboardError::UnknownMode { command: Command::RobotMode.line(), reply })
     }
 
+    /// Asks for the safety mode.
     pub async fn safety_status(&mut self) -> Result<SafetyMode, DashboardError> {
         let reply = self.execute(&Command::SafetyStatus).await?;
         let name = &reply[Command::SafetyStatus.success_prefix().len()..];

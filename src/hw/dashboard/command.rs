@@ -5,19 +5,29 @@ use crate::hw::rtde::{RobotMode, SafetyMode};
 /// A dashboard command.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Command {
+    /// Powers the arm on (brakes stay engaged).
     PowerOn,
+    /// Powers the arm off.
     PowerOff,
+    /// Releases the brakes of a powered arm.
     BrakeRelease,
     /// Load a program (`.urp`) from the controller's program folder.
     Load(String),
+    /// Starts the loaded program.
     Play,
+    /// Stops the running program.
     Stop,
+    /// Pauses the running program.
     Pause,
     /// Leaves a protective stop. Only on an explicit operator command: the cause must be inspected first.
     UnlockProtectiveStop,
+    /// Closes the safety pop-up on the teach pendant.
     CloseSafetyPopup,
+    /// Asks for the arm's mode (`Robotmode: RUNNING`).
     RobotMode,
+    /// Asks for the safety mode (`Safetystatus: NORMAL`).
     SafetyStatus,
+    /// Ends the session; the server closes the connection.
     Quit,
 }
 
@@ -102,18 +112,22 @@ const SAFETY_MODES: [(SafetyMode, &str); 9] = [
     (SafetyMode::Fault, "FAULT"),
 ];
 
-pub fn robot_mode_name(mode: RobotMode) -> &'static str {
+/// The dashboard's name for a robot mode (`RUNNING`); `UNKNOWN` for a code the table lacks.
+pub(crate) fn robot_mode_name(mode: RobotMode) -> &'static str {
     ROBOT_MODES.iter().find(|(m, _)| *m == mode).map_or("UNKNOWN", |(_, n)| n)
 }
 
+/// The robot mode a dashboard reply names; `None` for a name the table lacks.
 pub fn robot_mode_from_name(name: &str) -> Option<RobotMode> {
     ROBOT_MODES.iter().find(|(_, n)| *n == name).map(|(m, _)| *m)
 }
 
-pub fn safety_mode_name(mode: SafetyMode) -> &'static str {
+/// The dashboard's name for a safety mode (`NORMAL`); `UNDEFINED_SAFETY_MODE` for a code the table lacks.
+pub(crate) fn safety_mode_name(mode: SafetyMode) -> &'static str {
     SAFETY_MODES.iter().find(|(m, _)| *m == mode).map_or("UNDEFINED_SAFETY_MODE", |(_, n)| n)
 }
 
+/// The safety mode a dashboard reply names; `None` for a name the table lacks.
 pub fn safety_mode_from_name(name: &str) -> Option<SafetyMode> {
     SAFETY_MODES.iter().find(|(_, n)| *n == name).map(|(m, _)| *m)
 }

@@ -49,6 +49,7 @@ impl DashboardEmulator {
         Ok(DashboardEmulator { addr, shared, task })
     }
 
+    /// The emulated dashboard server's address (127.0.0.1, an ephemeral port).
     pub fn addr(&self) -> SocketAddr {
         self.addr
     }
@@ -64,6 +65,7 @@ impl DashboardEmulator {
         self.shared.answering.store(answering, Ordering::SeqCst);
     }
 
+    /// The program the last successful `load` named.
     pub fn loaded_program(&self) -> Option<String> {
         self.shared.loaded.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }

@@ -13,23 +13,65 @@ use super::protocol::{GripperStatus, ObjectStatus, Var, parse_get_reply, set_lin
 
 /// What can go wrong talking to the gripper.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RobotiqError {
+    /// A socket read or write failed.
     #[error("gripper socket i/o: {0}")]
     Io(#[from] std::io::Error),
+    /// No reply (or no connection) within the reply timeout.
     #[error("gripper gave no reply to `{command}` within {ms} ms")]
-    Timeout { command: String, ms: u64 },
+    Timeout {
+        /// The line sent (or `connect ADDR`).
+        command: String,
+        /// The timeout, milliseconds.
+        ms: u64,
+    },
+    /// The socket closed before the reply came.
     #[error("gripper closed the connection (waiting for the reply to `{command}`)")]
-    Closed { command: String },
+    Closed {
+        /// The line sent.
+        command: String,
+    },
+    /// A `SET` was answered with something other than `ack`.
     #[error("gripper answered `{command}` with {reply:?}, expected \"ack\"")]
-    NoAck { command: String, reply: String },
+    NoAck {
+        /// The line sent.
+        command: String,
+        /// The reply received.
+        reply: String,
+    },
+    /// A `GET` was answered with something other than `<VAR> <0..255>` for the variable asked.
     #[error("gripper answered `{command}` with {reply:?}, expected \"<VAR> <0..255>\"")]
-    BadReply { command: String, reply: String },
+    BadReply {
+        /// The line sent.
+        command: String,
+        /// The reply received.
+        reply: String,
+    },
+    /// The gripper reports a non-zero fault code.
     #[error("gripper reports fault {code} (FLT)")]
-    Fault { code: u8 },
+    Fault {
+        /// The `FLT` code.
+        code: u8,
+    },
+    /// Activation or a move did not finish within its timeout.
     #[error("gripper {what} did not finish within {ms} ms (STA {sta:?}, OBJ {obj:?})")]
-    Unfinished { what: &'static str, ms: u64, sta: Option<u8>, obj: Option<u8> },
+    Unfinished {
+        /// What was waited for (`activation`, `move`, ...).
+        what: &'static str,
+        /// The timeout, milliseconds.
+        ms: u64,
+        /// The last `STA` read, if any.
+        sta: Option<u8>,
+        /// The last `OBJ` read, if any.
+        obj: Option<u8>,
+    },
+    /// `OBJ` reported a code outside 0..=3.
     #[error("gripper reported unknown object status {code} (OBJ)")]
-    UnknownObjectStatus { code: u8 },
+    UnknownObjectStatus {
+        /// The `OBJ` code.
+        code: u8,
+    },
 }
 
 /// Timing of the client.
@@ -64,6 +106,7 @@ pub struct RobotiqClient {
 }
 
 impl RobotiqClient {
+    /// Connects to the URCap socket; the reply timeout bounds the connect.
     pub async fn connect(addr: SocketAddr, timing: RobotiqTiming) -> Result<RobotiqClient, RobotiqError> {
         let ms = timing.reply_timeout.as_millis() as u64;
         let stream = tokio::time::timeout(timing.reply_timeout, TcpStream::connect(addr))
@@ -85,9 +128,10 @@ impl RobotiqClient {
     pub async fn get(&mut self, var: Var) -> Result<Option<u8>, RobotiqError> {
         let line = format!("GET {}", var.name());
         let reply = self.exchange(&line).await?;
-        parse_get_reply(var, &reply).map_err(|reply| RobotiqError::BadReply { command: line, reply })
+        parse_get_reply(var, &reply)
     }
 
+    /// `GET STA`: `None` when not readable now.
     pub async fn status(&mut self) -> Result<Option<GripperStatus>, RobotiqError> {
         Ok(self.get(Var::Sta).await?.map(GripperStatus::from_code))
     }
@@ -145,10 +189,12 @@ impl RobotiqClient {
         }
     }
 
+    /// Opens fully (position 0); says why the fingers stopped.
     pub async fn open(&mut self, speed: u8, force: u8) -> Result<ObjectStatus, RobotiqError> {
         self.move_to(0, speed, force).await
     }
 
+    /// Closes fully (position 255); says why the fingers stopped.
     pub async fn close(&mut self, speed: u8, force: u8) -> Result<ObjectStatus, RobotiqError> {
         self.move_to(255, speed, force).await
     }

@@ -17,6 +17,7 @@ use super::protocol::{ObjectStatus, Var};
 /// prior to performing the action").
 pub const FAULT_NOT_ACTIVATED: u8 = 0x07;
 
+/// How the emulated gripper behaves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotiqEmulatorConfig {
     /// From ACT 1 to STA 3 (a real 2F-85 takes a few seconds; tests want less).
@@ -225,6 +226,7 @@ pub struct RobotiqEmulator {
 }
 
 impl RobotiqEmulator {
+    /// Binds 127.0.0.1 on an ephemeral port and starts serving.
     pub async fn start(config: RobotiqEmulatorConfig) -> std::io::Result<RobotiqEmulator> {
         let listener = TcpListener::bind("127.0.0.1:0").await?;
         let addr = listener.local_addr()?;
@@ -233,6 +235,7 @@ impl RobotiqEmulator {
         Ok(RobotiqEmulator { addr, gripper, task })
     }
 
+    /// The emulated socket's address.
     pub fn addr(&self) -> SocketAddr {
         self.addr
     }

@@ -1,5 +1,7 @@
 //! The URCap socket's text protocol: variable names, `SET` lines, `GET` replies and the status codes they carry.
 
+use super::client::RobotiqError;
+
 /// A gripper variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Var {
@@ -24,9 +26,11 @@ pub enum Var {
 }
 
 impl Var {
+    /// Every variable, for lookups by name.
     pub const ALL: [Var; 9] =
         [Var::Act, Var::Gto, Var::Pos, Var::Spe, Var::For, Var::Sta, Var::Pre, Var::Obj, Var::Flt];
 
+    /// The name on the wire (`POS`).
     pub fn name(self) -> &'static str {
         match self {
             Var::Act => "ACT",
@@ -41,6 +45,7 @@ impl Var {
         }
     }
 
+    /// The variable a wire name names; `None` for any other name.
     pub fn parse(name: &str) -> Option<Var> {
         Var::ALL.into_iter().find(|v| v.name() == name)
     }
@@ -56,13 +61,14 @@ pub fn set_line(assignments: &[(Var, u8)]) -> String {
 }
 
 /// Parses the reply to `GET <var>`: `Some(n)`, or `None` when the gripper answers `?` (not readable now);
-/// `Err` carries the reply when it is not `<VAR> <n>` for this variable.
-pub fn parse_get_reply(var: Var, reply: &str) -> Result<Option<u8>, String> {
+/// [`RobotiqError::BadReply`] when it is not `<VAR> <n>` for this variable.
+pub fn parse_get_reply(var: Var, reply: &str) -> Result<Option<u8>, RobotiqError> {
+    let bad = || RobotiqError::BadReply { command: format!("GET {}", var.name()), reply: reply.to_owned() };
     let mut parts = reply.split_whitespace();
     match (parts.next(), parts.next(), parts.next()) {
         (Some(name), Some("?"), None) if name == var.name() => Ok(None),
-        (Some(name), Some(n), None) if name == var.name() => n.parse().map(Some).map_err(|_| reply.to_owned()),
-        _ => Err(reply.to_owned()),
+        (Some(name), Some(n), None) if name == var.name() => n.parse().map(Some).map_err(|_| bad()),
+        _ => Err(bad()),
     }
 }
 
@@ -80,6 +86,7 @@ pub enum ObjectStatus {
 }
 
 impl ObjectStatus {
+    /// The status an `OBJ` code means; `None` for a code above 3.
     pub fn from_code(code: u8) -> Option<ObjectStatus> {
         match code {
             0 => Some(ObjectStatus::Moving),
@@ -90,6 +97,7 @@ impl ObjectStatus {
         }
     }
 
+    /// The `OBJ` code.
     pub fn code(self) -> u8 {
         match self {
             ObjectStatus::Moving => 0,
@@ -99,6 +107,7 @@ impl ObjectStatus {
         }
     }
 
+    /// Whether the fingers stopped on an object (opening or closing).
     pub fn holds_object(self) -> bool {
         matches!(self, ObjectStatus::StoppedOpening | ObjectStatus::StoppedClosing)
     }
@@ -107,13 +116,18 @@ impl ObjectStatus {
 /// `STA`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GripperStatus {
+    /// 0: in reset (or automatic release).
     Reset,
+    /// 1: activation in progress.
     Activating,
+    /// 3: activated, ready to move.
     Active,
+    /// A code this table does not know, kept as reported.
     Other(u8),
 }
 
 impl GripperStatus {
+    /// The status a `STA` code means.
     pub fn from_code(code: u8) -> GripperStatus {
         match code {
             0 => GripperStatus::Reset,
@@ -123,6 +137,7 @@ impl GripperStatus {
         }
     }
 
+    /// The `STA` code.
     pub fn code(self) -> u8 {
         match self {
             GripperStatus::Reset => 0,
@@ -143,9 +158,13 @@ mod tests {
             set_line(&[(Var::Pos, 255), (Var::Spe, 128), (Var::For, 10), (Var::Gto, 1)]),
             "SET POS 255 SPE 128 FOR 10 GTO 1"
         );
-        assert_eq!(parse_get_reply(Var::Pos, "POS 17"), Ok(Some(17)));
-        assert_eq!(parse_get_reply(Var::Pos, "POS ?"), Ok(None));
-        assert!(parse_get_reply(Var::Pos, "OBJ 3").is_err(), "a reply for another variable");
+        assert_eq!(parse_get_reply(Var::Pos, "POS 17").ok(), Some(Some(17)));
+        assert_eq!(parse_get_reply(Var::Pos, "POS ?").ok(), Some(None));
+        assert!(
+            matches!(parse_get_reply(Var::Pos, "OBJ 3"), Err(RobotiqError::BadReply { command, reply })
+                if command == "GET POS" && reply == "OBJ 3"),
+            "a reply for another variable"
+        );
         assert!(parse_get_reply(Var::Pos, "POS 256").is_err(), "out of the byte range");
         assert!(parse_get_reply(Var::Pos, "ack").is_err());
         for v in Var::ALL {

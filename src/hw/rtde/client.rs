@@ -29,6 +29,7 @@ pub const MAX_FREQUENCY: f64 = 500.0;
 /// Client tuning.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClientConfig {
+    /// How long opening the TCP link may take.
     pub connect_timeout: Duration,
     /// How long a request (setup, start, pause) waits for its reply.
     pub request_timeout: Duration,
@@ -149,18 +150,22 @@ impl RtdeClient {
         Ok(())
     }
 
+    /// The protocol version the controller accepted.
     pub fn protocol(&self) -> Protocol {
         self.link.protocol()
     }
 
+    /// The URControl version the controller reported at connection.
     pub fn controller_version(&self) -> ControllerVersion {
         self.version
     }
 
+    /// The output recipe set up, if any.
     pub fn output_recipe(&self) -> Option<&OutputRecipe> {
         self.output.as_ref()
     }
 
+    /// The input recipes set up, in setup order.
     pub fn input_recipes(&self) -> &[InputRecipe] {
         &self.inputs
     }
@@ -240,6 +245,7 @@ impl RtdeClient {
         self.send(ClientPacket::Data { recipe_id: recipe.id, payload }).await
     }
 
+    /// Whether output data packages are flowing (started, not paused).
     pub fn is_streaming(&self) -> bool {
         self.streaming
     }

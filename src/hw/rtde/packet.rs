@@ -5,13 +5,21 @@
 use super::error::RtdeError;
 use super::types::RtdeType;
 
+/// Packet type 'V': request a protocol version / its acceptance.
 pub const REQUEST_PROTOCOL_VERSION: u8 = b'V';
+/// Packet type 'v': ask for / report the URControl version.
 pub const GET_URCONTROL_VERSION: u8 = b'v';
+/// Packet type 'M': a text message (either direction).
 pub const TEXT_MESSAGE: u8 = b'M';
+/// Packet type 'U': a data package of a recipe (outputs from the controller, inputs to it).
 pub const DATA_PACKAGE: u8 = b'U';
+/// Packet type 'O': set up an output recipe / its reply.
 pub const SETUP_OUTPUTS: u8 = b'O';
+/// Packet type 'I': set up an input recipe / its reply.
 pub const SETUP_INPUTS: u8 = b'I';
+/// Packet type 'S': start sending output data packages / its acceptance.
 pub const START: u8 = b'S';
+/// Packet type 'P': pause output data packages / its acceptance.
 pub const PAUSE: u8 = b'P';
 
 /// Header bytes: u16 size + u8 type.
@@ -23,16 +31,22 @@ pub const MAX_PAYLOAD: usize = u16::MAX as usize - HEADER_LEN;
 /// packages and text messages.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Protocol {
+    /// Protocol 1: no output frequency, no recipe ids on outputs, text messages without a source.
     V1 = 1,
+    /// Protocol 2: output frequency and recipe ids, text messages with a source.
     V2 = 2,
 }
 
 /// URControl version from the 'v' reply.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ControllerVersion {
+    /// Major version (3 for CB3, 5 for e-Series).
     pub major: u32,
+    /// Minor version.
     pub minor: u32,
+    /// Bugfix version.
     pub bugfix: u32,
+    /// Build number.
     pub build: u32,
 }
 
@@ -45,16 +59,22 @@ impl std::fmt::Display for ControllerVersion {
 /// A text message ('M'). Protocol 1 carries only level and message; protocol 2 adds the source.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TextMessage {
+    /// The message text.
     pub message: String,
+    /// Who sent it (protocol 2 only; empty on protocol 1).
     pub source: String,
     /// 0 exception, 1 error, 2 warning, 3 info.
     pub level: u8,
 }
 
 impl TextMessage {
+    /// Level of an exception message.
     pub const EXCEPTION: u8 = 0;
+    /// Level of an error message.
     pub const ERROR: u8 = 1;
+    /// Level of a warning message.
     pub const WARNING: u8 = 2;
+    /// Level of an informational message.
     pub const INFO: u8 = 3;
 
     fn encode(&self, proto: Protocol, out: &mut Vec<u8>) -> Result<(), RtdeError> {
@@ -101,6 +121,7 @@ fn push_short_text(out: &mut Vec<u8>, field: &'static str, s: &str) -> Result<()
 /// One entry of a setup reply: a real type, or the controller's refusal for that name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SetupType {
+    /// The variable exists and has this type.
     Type(RtdeType),
     /// The controller has no such variable.
     NotFound,
@@ -109,6 +130,7 @@ pub enum SetupType {
 }
 
 impl SetupType {
+    /// The name on the wire: the type's name, `NOT_FOUND` or `IN_USE`.
     pub fn name(self) -> &'static str {
         match self {
             SetupType::Type(t) => t.name(),
@@ -117,6 +139,7 @@ impl SetupType {
         }
     }
 
+    /// Parses a name on the wire; `None` for a name that is neither a type nor a refusal.
     pub fn from_name(name: &str) -> Option<SetupType> {
         match name {
             "NOT_FOUND" => Some(SetupType::NotFound),
@@ -134,15 +157,28 @@ pub enum ClientPacket {
     /// 'v': empty.
     GetUrControlVersion,
     /// 'O': protocol 2 prefixes an f64 frequency; then comma-separated variable names.
-    SetupOutputs { frequency: Option<f64>, names: Vec<String> },
+    SetupOutputs {
+        /// Output frequency, Hz (protocol 2 only).
+        frequency: Option<f64>,
+        /// Output variable names, in recipe order.
+        names: Vec<String>,
+    },
     /// 'I': comma-separated variable names.
-    SetupInputs { names: Vec<String> },
+    SetupInputs {
+        /// Input variable names, in recipe order.
+        names: Vec<String>,
+    },
     /// 'S': empty.
     Start,
     /// 'P': empty.
     Pause,
     /// 'U': u8 input recipe id + the fields in recipe order (see [`super::recipe::InputRecipe`]).
-    Data { recipe_id: u8, payload: Vec<u8> },
+    Data {
+        /// The input recipe id the controller assigned.
+        recipe_id: u8,
+        /// The encoded values, in recipe order.
+        payload: Vec<u8>,
+    },
     /// 'M'.
     TextMessage(TextMessage),
 }
@@ -155,20 +191,36 @@ pub enum ServerPacket {
     /// 'v': 4 x u32.
     UrControlVersion(ControllerVersion),
     /// 'O': protocol 2 prefixes a u8 recipe id; then comma-separated types in request order.
-    SetupOutputsReply { recipe_id: Option<u8>, types: Vec<SetupType> },
+    SetupOutputsReply {
+        /// The assigned output recipe id (protocol 2 only).
+        recipe_id: Option<u8>,
+        /// One type or refusal per requested name.
+        types: Vec<SetupType>,
+    },
     /// 'I': u8 recipe id + comma-separated types.
-    SetupInputsReply { recipe_id: u8, types: Vec<SetupType> },
+    SetupInputsReply {
+        /// The assigned input recipe id.
+        recipe_id: u8,
+        /// One type or refusal per requested name.
+        types: Vec<SetupType>,
+    },
     /// 'S': u8 accepted.
     StartAccepted(bool),
     /// 'P': u8 accepted.
     PauseAccepted(bool),
     /// 'U': protocol 2 prefixes a u8 recipe id; then the fields (see [`super::recipe::OutputRecipe`]).
-    Data { recipe_id: Option<u8>, payload: Vec<u8> },
+    Data {
+        /// The output recipe id (protocol 2 only).
+        recipe_id: Option<u8>,
+        /// The encoded values, in recipe order.
+        payload: Vec<u8>,
+    },
     /// 'M'.
     TextMessage(TextMessage),
 }
 
 impl ClientPacket {
+    /// The packet type byte ([`REQUEST_PROTOCOL_VERSION`] ... [`PAUSE`]).
     pub fn kind(&self) -> u8 {
         match self {
             ClientPacket::RequestProtocolVersion(_) => REQUEST_PROTOCOL_VERSION,
@@ -229,6 +281,7 @@ impl ClientPacket {
 }
 
 impl ServerPacket {
+    /// The packet type byte ([`REQUEST_PROTOCOL_VERSION`] ... [`PAUSE`]).
     pub fn kind(&self) -> u8 {
         match self {
             ServerPacket::ProtocolVersionAccepted(_) => REQUEST_PROTOCOL_VERSION,

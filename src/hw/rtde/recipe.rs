@@ -9,7 +9,9 @@ use super::types::{RtdeType, Value};
 pub struct OutputRecipe {
     /// `None` under protocol 1, which has a single unnumbered output recipe.
     pub id: Option<u8>,
+    /// Output variable names, in package order.
     pub names: Vec<String>,
+    /// The controller's type for each name.
     pub types: Vec<RtdeType>,
     /// Requested package rate (Hz); under protocol 1 the controller's own rate.
     pub frequency: f64,
@@ -18,8 +20,11 @@ pub struct OutputRecipe {
 /// A set-up input recipe: what each data package to the controller must carry, in order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputRecipe {
+    /// The recipe id the controller assigned; input data packages carry it.
     pub id: u8,
+    /// Input variable names, in package order.
     pub names: Vec<String>,
+    /// The controller's type for each name.
     pub types: Vec<RtdeType>,
 }
 

@@ -7,16 +7,17 @@ use super::recipe::OutputRecipe;
 use super::types::{Register, Value, output_type};
 
 macro_rules! code_enum {
-    ($(#[$m:meta])* $name:ident($raw:ty) { $($variant:ident = $code:expr),* $(,)? }) => {
+    ($(#[$m:meta])* $name:ident($raw:ty) { $($(#[$vm:meta])* $variant:ident = $code:expr),* $(,)? }) => {
         $(#[$m])*
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum $name {
-            $($variant,)*
+            $($(#[$vm])* $variant,)*
             /// A code this table does not know, kept as reported.
             Other($raw),
         }
 
         impl $name {
+            /// The variant for a code as the controller reports it.
             pub fn from_code(code: $raw) -> Self {
                 match code {
                     $($code => $name::$variant,)*
@@ -24,6 +25,7 @@ macro_rules! code_enum {
                 }
             }
 
+            /// The controller's code for this variant.
             pub fn code(self) -> $raw {
                 match self {
                     $($name::$variant => $code,)*
@@ -37,14 +39,23 @@ macro_rules! code_enum {
 code_enum!(
     /// `robot_mode` (INT32).
     RobotMode(i32) {
+        /// No controller is running.
         NoController = -1,
+        /// The controller has no connection to the arm.
         Disconnected = 0,
+        /// The safety configuration waits for confirmation.
         ConfirmSafety = 1,
+        /// The arm is booting.
         Booting = 2,
+        /// The arm is powered off.
         PowerOff = 3,
+        /// The arm is powered on, brakes engaged.
         PowerOn = 4,
+        /// Powered, brakes released, not running.
         Idle = 5,
+        /// Brakes released for backdriving.
         Backdrive = 6,
+        /// Running normally: programs may move the arm.
         Running = 7,
     }
 );
@@ -52,14 +63,23 @@ code_enum!(
 code_enum!(
     /// `safety_mode` (INT32).
     SafetyMode(i32) {
+        /// Normal safety limits.
         Normal = 1,
+        /// Reduced safety limits are in force.
         Reduced = 2,
+        /// A protective stop: the arm stopped on a safety limit or a collision.
         ProtectiveStop = 3,
+        /// Recovery mode: the arm is outside its limits and may only be moved back.
         Recovery = 4,
+        /// A safeguard stop from a safety input.
         SafeguardStop = 5,
+        /// An emergency stop from a system safety input.
         SystemEmergencyStop = 6,
+        /// An emergency stop from the robot's own emergency stop button.
         RobotEmergencyStop = 7,
+        /// A safety violation.
         Violation = 8,
+        /// A safety fault.
         Fault = 9,
     }
 );
@@ -67,11 +87,17 @@ code_enum!(
 code_enum!(
     /// `runtime_state` (UINT32): the state of the controller's program.
     RuntimeState(u32) {
+        /// The program is stopping.
         Stopping = 0,
+        /// No program runs.
         Stopped = 1,
+        /// A program runs.
         Playing = 2,
+        /// The program is pausing.
         Pausing = 3,
+        /// The program is paused.
         Paused = 4,
+        /// The program is resuming.
         Resuming = 5,
     }
 );
@@ -86,23 +112,39 @@ pub const SAFETY_BIT_EMERGENCY_STOP: u32 = 1 << 7;
 pub struct RobotState {
     /// Controller time since start-up (s).
     pub timestamp: Option<f64>,
+    /// Measured joint positions, base to wrist 3 (rad).
     pub actual_q: Option<[f64; 6]>,
+    /// Measured joint velocities (rad/s).
     pub actual_qd: Option<[f64; 6]>,
+    /// Commanded joint positions (rad).
     pub target_q: Option<[f64; 6]>,
+    /// Commanded joint velocities (rad/s).
     pub target_qd: Option<[f64; 6]>,
     /// x, y, z (m) and rotation vector (rad), base frame.
     pub actual_tcp_pose: Option<[f64; 6]>,
+    /// Measured TCP velocity: linear (m/s) and angular (rad/s), base frame.
     pub actual_tcp_speed: Option<[f64; 6]>,
+    /// Generalised force at the TCP: force (N) and torque (N m), base frame.
     pub actual_tcp_force: Option<[f64; 6]>,
+    /// The arm's mode.
     pub robot_mode: Option<RobotMode>,
+    /// The safety system's mode.
     pub safety_mode: Option<SafetyMode>,
+    /// The state of the controller's program.
     pub runtime_state: Option<RuntimeState>,
+    /// `robot_status_bits`: power on, program running, teach button, power button.
     pub robot_status_bits: Option<u32>,
+    /// `safety_status_bits` (see [`SAFETY_BIT_PROTECTIVE_STOP`], [`SAFETY_BIT_EMERGENCY_STOP`]).
     pub safety_status_bits: Option<u32>,
+    /// The speed scaling the trajectory limiter applies, 0 to 1.
     pub speed_scaling: Option<f64>,
+    /// `input_int_register_N` values by N.
     pub input_int_registers: BTreeMap<usize, i32>,
+    /// `input_double_register_N` values by N.
     pub input_double_registers: BTreeMap<usize, f64>,
+    /// `output_int_register_N` values by N.
     pub output_int_registers: BTreeMap<usize, i32>,
+    /// `output_double_register_N` values by N.
     pub output_double_registers: BTreeMap<usize, f64>,
     /// Recipe fields without a typed slot above, in recipe order.
     pub other: Vec<(String, Value)>,

@@ -6,19 +6,30 @@ use super::error::RtdeError;
 /// An RTDE wire type, as named in setup replies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum RtdeType {
+    /// `BOOL`: one byte, non-zero is true.
     Bool,
+    /// `UINT8`.
     Uint8,
+    /// `UINT32`.
     Uint32,
+    /// `UINT64`.
     Uint64,
+    /// `INT32`.
     Int32,
+    /// `DOUBLE`: an IEEE 754 f64.
     Double,
+    /// `VECTOR3D`: three f64.
     Vector3d,
+    /// `VECTOR6D`: six f64 (joint vectors, poses).
     Vector6d,
+    /// `VECTOR6INT32`: six i32.
     Vector6Int32,
+    /// `VECTOR6UINT32`: six u32.
     Vector6Uint32,
 }
 
 impl RtdeType {
+    /// Every type, for lookups by name.
     pub const ALL: [RtdeType; 10] = [
         RtdeType::Bool,
         RtdeType::Uint8,
@@ -48,6 +59,7 @@ impl RtdeType {
         }
     }
 
+    /// The type of a wire name; `None` for a name RTDE does not define.
     pub fn from_name(name: &str) -> Option<RtdeType> {
         RtdeType::ALL.into_iter().find(|t| t.name() == name)
     }
@@ -68,19 +80,30 @@ impl RtdeType {
 /// One RTDE value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
+    /// A `BOOL`.
     Bool(bool),
+    /// A `UINT8`.
     Uint8(u8),
+    /// A `UINT32`.
     Uint32(u32),
+    /// A `UINT64`.
     Uint64(u64),
+    /// An `INT32`.
     Int32(i32),
+    /// A `DOUBLE`.
     Double(f64),
+    /// A `VECTOR3D`.
     Vector3d([f64; 3]),
+    /// A `VECTOR6D`.
     Vector6d([f64; 6]),
+    /// A `VECTOR6INT32`.
     Vector6Int32([i32; 6]),
+    /// A `VECTOR6UINT32`.
     Vector6Uint32([u32; 6]),
 }
 
 impl Value {
+    /// The wire type of this value.
     pub fn rtde_type(&self) -> RtdeType {
         match self {
             Value::Bool(_) => RtdeType::Bool,
@@ -167,9 +190,13 @@ pub const REGISTER_COUNT: usize = 48;
 /// Which register family a variable name addresses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Register {
+    /// `input_int_register_N`: an i32 a client writes.
     InputInt(usize),
+    /// `input_double_register_N`: an f64 a client writes.
     InputDouble(usize),
+    /// `output_int_register_N`: an i32 the controller's program writes.
     OutputInt(usize),
+    /// `output_double_register_N`: an f64 the controller's program writes.
     OutputDouble(usize),
 }
 
@@ -197,6 +224,7 @@ impl Register {
         })
     }
 
+    /// The register's wire type: `INT32` or `DOUBLE`.
     pub fn rtde_type(self) -> RtdeType {
         match self {
             Register::InputInt(_) | Register::OutputInt(_) => RtdeType::Int32,

@@ -8,6 +8,7 @@ use crate::hw::rtde::state::RobotMode;
 /// How the emulated controller behaves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EmulatorConfig {
+    /// The URControl version reported to clients.
     pub controller_version: ControllerVersion,
     /// Highest protocol version accepted (set 1 to exercise a client's fallback).
     pub max_protocol: u16,
@@ -15,6 +16,7 @@ pub struct EmulatorConfig {
     pub controller_frequency: f64,
     /// Joint speed limit of the emulated motion (rad/s), scaled by `speed_scaling`.
     pub max_joint_speed: f64,
+    /// Joint positions at start-up (rad).
     pub initial_q: [f64; 6],
     /// Mode at start-up: `Running` (powered, brakes released) or, to exercise the dashboard, `PowerOff`.
     pub initial_robot_mode: RobotMode,

@@ -47,6 +47,7 @@ impl ReceivedInputs {
 }
 
 impl Emulator {
+    /// The emulated RTDE interface's address (127.0.0.1, an ephemeral port).
     pub fn addr(&self) -> SocketAddr {
         self.addr
     }
@@ -77,15 +78,17 @@ impl Emulator {
         self.shared.lock().qd
     }
 
+    /// `output_int_register_n` as the control program last wrote it; `None` for an index >= 48.
     pub fn output_int_register(&self, n: usize) -> Option<i32> {
         self.shared.lock().output_int.get(n).copied()
     }
 
+    /// The configuration the emulator was started with.
     pub fn config(&self) -> &EmulatorConfig {
         &self.shared.config
     }
 
-    /// Current joint positions.
+    /// Current joint positions (rad).
     pub fn joints(&self) -> [f64; 6] {
         self.shared.lock().q
     }
@@ -95,10 +98,12 @@ impl Emulator {
         self.shared.lock().time
     }
 
+    /// `input_double_register_n` as a client last wrote it; `None` for an index >= 48.
     pub fn input_double_register(&self, n: usize) -> Option<f64> {
         self.shared.lock().input_double.get(n).copied()
     }
 
+    /// `input_int_register_n` as a client last wrote it; `None` for an index >= 48.
     pub fn input_int_register(&self, n: usize) -> Option<i32> {
         self.shared.lock().input_int.get(n).copied()
     }
@@ -108,6 +113,7 @@ impl Emulator {
         self.shared.lock().output_int.get_mut(n).map(|r| *r = value).is_some()
     }
 
+    /// What the control program would report in a double register; `false` for an index >= 48.
     pub fn set_output_double_register(&self, n: usize, value: f64) -> bool {
         self.shared.lock().output_double.get_mut(n).map(|r| *r = value).is_some()
     }
@@ -201,22 +207,27 @@ impl Emulator {
 pub struct ControllerHandle(Arc<Shared>);
 
 impl ControllerHandle {
+    /// The arm's mode.
     pub fn robot_mode(&self) -> RobotMode {
         self.0.lock().robot_mode
     }
 
+    /// Sets the arm's mode (power on, brake release, power off).
     pub fn set_robot_mode(&self, mode: RobotMode) {
         self.0.lock().robot_mode = mode;
     }
 
+    /// The safety system's mode.
     pub fn safety_mode(&self) -> SafetyMode {
         self.0.lock().safety_mode
     }
 
+    /// The state of the controller's program.
     pub fn runtime_state(&self) -> RuntimeState {
         self.0.lock().runtime_state
     }
 
+    /// Sets the state of the controller's program (play, pause, stop).
     pub fn set_runtime_state(&self, state: RuntimeState) {
         self.0.lock().runtime_state = state;
     }
