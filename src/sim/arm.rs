@@ -16,7 +16,9 @@ use crate::robot::timing::TimedTrajectory;
 /// An arm link touching an object, by link name and object label.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
 pub struct ArmContact {
+    /// The URDF link's name.
     pub link: String,
+    /// The object's label.
     pub label: u32,
 }
 
@@ -28,6 +30,7 @@ struct LinkBody {
     body: RigidBodyHandle,
 }
 
+/// The arm's link bodies in a [`CellWorld`], and the configuration they stand at.
 pub struct SimArm {
     links: Vec<LinkBody>,
     q: [f64; 6],

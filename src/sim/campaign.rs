@@ -37,18 +37,31 @@ use crate::scene::{SceneSet, SceneSpec};
 /// Campaign description written to (and checked against on resume) `campaign.json`.
 const CAMPAIGN_FILE: &str = "campaign.json";
 
+/// Why a simulated trial campaign (or a merge of its shards) stopped.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CampaignError {
+    /// A config or scene file is missing or invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// Reading or writing the run directory's log failed.
     #[error(transparent)]
     Log(#[from] TrialLogError),
+    /// The library, planner, predictor or a scene could not be set up; the text says which.
     #[error("{0}")]
     Setup(String),
+    /// The run directory holds a campaign run with other options.
     #[error("{dir}: holds a different campaign ({what}); resume with the same options or use another --out")]
-    Mismatch { dir: PathBuf, what: String },
+    Mismatch {
+        /// The run directory.
+        dir: PathBuf,
+        /// What differs.
+        what: String,
+    },
+    /// `--shard` is not `I/N` with 0 <= I < N (the text given).
     #[error("--shard {0}: give I/N with 0 <= I < N")]
     BadShard(String),
+    /// The shards cannot be merged: unreadable, or from different campaigns.
     #[error("merging: {0}")]
     Merge(String),
 }
@@ -81,6 +94,7 @@ pub struct RunOptions {
     pub config: Option<PathBuf>,
     /// Scene set YAML; repeat for several (default: scenes/paper-novel.yaml).
     pub scenes: Vec<PathBuf>,
+    /// Which grasp predictor proposes the grasps.
     pub predictor: PredictorKind,
     /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
     /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
@@ -105,6 +119,7 @@ pub struct RunOptions {
     /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
     #[serde(skip)]
     pub shard: Option<String>,
+    /// The run directory (resumed when it holds the same campaign).
     #[serde(skip)]
     pub out: PathBuf,
 }

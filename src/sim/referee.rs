@@ -14,12 +14,14 @@ use crate::config::CellConfig;
 /// Slack around the drop zone's box (m).
 const DROP_ZONE_SLACK: f64 = 0.05;
 
+/// The [`Referee`] of a simulated trial: it reads the objects' poses from the rig's world.
 pub struct SimReferee {
     rig: Rc<RefCell<SimRig>>,
     cell: CellConfig,
 }
 
 impl SimReferee {
+    /// A referee over `rig`'s world, judging by `cell`'s bin and drop zone.
     pub fn new(rig: Rc<RefCell<SimRig>>, cell: &CellConfig) -> Self {
         Self { rig, cell: cell.clone() }
     }

@@ -16,10 +16,15 @@ use crate::robot::timing::TimedTrajectory;
 /// Longest wait for the gripper to close or open, seconds.
 const GRIPPER_TIMEOUT: f64 = 2.0;
 
+/// The simulated cell's world with its arm, gripper and robot model.
 pub struct SimRig {
+    /// The rapier world, objects included.
     pub world: CellWorld,
+    /// The UR5's kinematics.
     pub model: RobotModel,
+    /// The arm's link bodies.
     pub arm: SimArm,
+    /// The gripper's bodies.
     pub gripper: SimGripper,
     /// Every contact of an arm link with an object so far.
     pub contacts: Vec<ArmContact>,
@@ -98,7 +103,9 @@ impl SimRig {
     }
 }
 
+/// The rig's arm as an [`Arm`] port.
 pub struct SimArmPort(Rc<RefCell<SimRig>>);
+/// The rig's gripper as a [`Gripper`] port.
 pub struct SimGripperPort(Rc<RefCell<SimRig>>);
 
 impl Arm for SimArmPort {

@@ -13,6 +13,7 @@ use crate::cell::{Capture, Scanner, ScannerError};
 use crate::config::CellConfig;
 use crate::scene::capture_seed;
 
+/// The simulated scanner as a [`Scanner`] port over a rig's world.
 pub struct SimScannerPort {
     rig: Rc<RefCell<SimRig>>,
     scanner: SimScanner,

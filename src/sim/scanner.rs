@@ -27,16 +27,28 @@ const SHADOW_OFFSET: f32 = 1e-4;
 /// One object in front of the scanner: its surface mesh (object frame), pose and label.
 #[derive(Debug, Clone, Copy)]
 pub struct ScanObject<'a> {
+    /// The surface mesh, object frame (m).
     pub mesh: &'a TriMesh,
+    /// The object frame in the base frame.
     pub pose: Isometry3<f64>,
     /// Label its points get; must not be `BACKGROUND`.
     pub label: u32,
 }
 
+/// Why the simulated scanner refused a capture.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ScanError {
+    /// An object has the background's label, a non-finite pose or a defective mesh.
     #[error("scan object {index} (label {label}): {reason}")]
-    BadObject { index: usize, label: u32, reason: String },
+    BadObject {
+        /// Its place in the object list, from 0.
+        index: usize,
+        /// Its label.
+        label: u32,
+        /// What is wrong with it.
+        reason: String,
+    },
 }
 
 /// Axis-aligned boxes that share one frame (`local = to_local * base + offset`).

@@ -24,19 +24,31 @@ const PACKED_TRIES: usize = 60;
 
 /// Why a scene could not be generated or restored.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SceneError {
+    /// An object model could not be loaded from the library.
     #[error(transparent)]
     Asset(#[from] AssetError),
+    /// An object could not be put into the physics world.
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// The scene draws from a split that has no objects in the library.
     #[error("scene `{scene}`: split `{split}` has no objects in the library")]
-    EmptySplit { scene: String, split: Split },
+    EmptySplit {
+        /// The scene's name.
+        scene: String,
+        /// The split it draws from.
+        split: Split,
+    },
 }
 
 /// A settled scene with its live physics world and the models of its objects (by label).
 pub struct Scene {
+    /// Where every object came to rest, and how the settle went.
     pub state: SceneState,
+    /// The physics world, objects at rest.
     pub world: CellWorld,
+    /// Each object's model, by label.
     pub models: HashMap<u32, Arc<ObjectModel>>,
 }
 

@@ -16,14 +16,20 @@ use crate::atomic_file::{WriteError, write_bytes};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Phase {
+    /// Moving to the grasp, gripper open.
     Approach,
+    /// Closing at the grasp.
     Close,
+    /// Lifting and carrying to the drop zone, gripper closed.
     Carry,
+    /// Opening over the drop zone.
     Open,
+    /// Moving back home after the release.
     Return,
 }
 
 impl Phase {
+    /// The phase as the CSV writes it.
     pub fn name(self) -> &'static str {
         match self {
             Phase::Approach => "approach",
@@ -40,24 +46,25 @@ impl Phase {
 pub struct TraceRow {
     /// Simulated time since the trace began, s.
     pub t: f64,
+    /// The pick's phase.
     pub phase: Phase,
     /// Inner distance between the pads, m.
     pub opening: f64,
     /// The gripper's own account (the Robotiq's OBJ).
     pub status: String,
-    /// Per pad (+y, -y): rapier contact points and their normal force (N).
+    /// Per pad (+y, -y): rapier contact points.
     pub pad_points: [usize; 2],
+    /// Per pad (+y, -y): the contacts' normal force (N).
     pub pad_force: [f64; 2],
     /// Per pad: the objects it touches, by label.
     pub pad_objects: [Vec<u32>; 2],
     /// The object traced (the gripped one, else the one the pads last touched).
     pub object: Option<u32>,
-    /// Its centre of mass in the TCP frame, m, and its rotation from the first row that saw
-    /// it, rad.
+    /// Its centre of mass in the TCP frame (m).
     pub object_in_tcp: Option<[f64; 3]>,
-    /// Its displacement in the TCP frame since the fingers stopped on it, m, and its turn, rad
-    /// (the slip), until the gripper opens.
+    /// Its displacement in the TCP frame since the fingers stopped on it (m), until the gripper opens.
     pub slip: Option<f64>,
+    /// Its rotation in the TCP frame since the fingers stopped on it (rad), until the gripper opens.
     pub turn: Option<f64>,
     /// The grip, when the pads hold the object by friction.
     pub grip: Option<super::gripper::grip::GripTrace>,
@@ -66,6 +73,7 @@ pub struct TraceRow {
 /// The trace being recorded.
 #[derive(Debug, Default)]
 pub struct PickTrace {
+    /// One row per simulation step, in order.
     pub rows: Vec<TraceRow>,
     phase: Option<Phase>,
     object: Option<u32>,
@@ -75,6 +83,7 @@ pub struct PickTrace {
 }
 
 impl PickTrace {
+    /// An empty trace, no phase set.
     pub fn new() -> Self {
         Self::default()
     }

@@ -48,6 +48,7 @@ pub struct PoseRecordingScanner<S> {
 }
 
 impl<S: Scanner> PoseRecordingScanner<S> {
+    /// Wraps `inner`; each capture stores the poses of `rig`'s objects into `poses`.
     pub fn new(inner: S, rig: Rc<RefCell<SimRig>>, poses: CapturedPoses) -> Self {
         Self { inner, rig, poses }
     }
@@ -72,7 +73,9 @@ impl<S: Scanner> Scanner for PoseRecordingScanner<S> {
 /// Which truth a [`TruthPredictor`] reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TruthKind {
+    /// The scene's ground-truth labels at the captured poses, best first.
     GroundTruth,
+    /// Grasps built from the true meshes at the captured poses.
     Oracle,
 }
 
@@ -86,6 +89,7 @@ impl TruthKind {
         }
     }
 
+    /// The `--predictor` name.
     pub fn name(self) -> &'static str {
         match self {
             TruthKind::GroundTruth => PredictorKind::GroundTruth.name(),

@@ -10,14 +10,27 @@ use crate::geometry::BACKGROUND;
 use crate::geometry::convert::{point_to_rapier, pose_from_rapier, pose_to_rapier, vector_from_rapier};
 use crate::scene::SettleStats;
 
+/// Why the simulated world could not be built or asked.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimError {
+    /// A convex piece of an object (or of an arm link) is flat or degenerate: rapier builds no hull.
     #[error("object `{id}`: convex piece {piece} has no solid hull ({points} points)")]
-    BadPiece { id: String, piece: usize, points: usize },
+    BadPiece {
+        /// The object's library id, or the link's name.
+        id: String,
+        /// The piece, from 0.
+        piece: usize,
+        /// Its points.
+        points: usize,
+    },
+    /// No object carries this label.
     #[error("no object with label {0} in the world")]
     UnknownLabel(u32),
+    /// A new object asked for the background's label (0) or one in use.
     #[error("label {0} is the background's or already taken")]
     LabelTaken(u32),
+    /// The gripper geometry puts the TCP inside the palm, so the fingers cannot be placed.
     #[error("the TCP lies inside the gripper's palm: no room for the fingers")]
     TcpInsidePalm,
 }
@@ -25,7 +38,9 @@ pub enum SimError {
 /// One dynamic object in the world. `label` is its scene instance index + 1 (cloud labels).
 #[derive(Debug, Clone)]
 pub struct SimObject {
+    /// Scene instance index + 1, as in the cloud's labels.
     pub label: u32,
+    /// The object's library id.
     pub id: String,
     body: RigidBodyHandle,
 }
@@ -41,6 +56,7 @@ const GRIP_PGS_ITERATIONS: usize = 16;
 /// Natural frequency of firm contacts (Hz), see [`CellWorld::set_firm_contacts`].
 const FIRM_CONTACT_HZ: Real = 1000.0;
 
+/// The simulated cell's rapier world: obstacles, objects and (when attached) the arm and gripper bodies.
 pub struct CellWorld {
     /// Shared with the simulated arm, which adds its link bodies.
     pub(crate) world: PhysicsWorld,
@@ -73,6 +89,7 @@ impl CellWorld {
         Self { world, physics: p, objects: Vec::new(), obstacles }
     }
 
+    /// The dynamic objects, in insertion order.
     pub fn objects(&self) -> &[SimObject] {
         &self.objects
     }
@@ -209,10 +226,12 @@ impl CellWorld {
         Ok(pose_from_rapier(self.world.bodies[self.handle(label)?].position()))
     }
 
+    /// Position of an object's centre of mass (m, base frame).
     pub fn object_position(&self, label: u32) -> Result<Point3<f64>, SimError> {
         Ok(self.object_pose(label)?.translation.vector.into())
     }
 
+    /// Advances the physics one time step (`physics.time_step`).
     pub fn step(&mut self) {
         self.world.step();
     }

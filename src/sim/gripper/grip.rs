@@ -44,25 +44,30 @@ const SLIP_AXES: [JointAxis; 3] = [JointAxis::LinY, JointAxis::LinZ, JointAxis::
 /// The state of a grip, for traces.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct GripTrace {
+    /// The gripped object's label.
     pub label: u32,
-    /// Friction the pads can carry: tangential force (N) and torque about the closing line (N m).
+    /// Tangential friction force the pads can carry (N).
     pub capacity_force: f64,
+    /// Friction torque about the closing line the pads can carry (N m).
     pub capacity_torque: f64,
     /// The friction the last step used: along the approach and across the fingers (N), and
     /// about the closing line (N m).
     pub load: [f64; 3],
     /// Used fraction of the limit surface, 0 (no load) to 1 (sliding).
     pub utilisation: f64,
-    /// How far the object has slid (m) and turned (rad) in the pads since the grip formed.
+    /// How far the object has slid in the pads since the grip formed (m).
     pub slip: f64,
+    /// How far it has turned in the pads since the grip formed (rad).
     pub turn: f64,
-    /// Contact area (m^2) and torsion arm (m) of each pad's patch (+y, -y).
+    /// Contact area of each pad's patch, +y then -y (m^2).
     pub patch_area: [f64; 2],
+    /// Torsion arm of each pad's patch, +y then -y (m).
     pub torsion_arm: [f64; 2],
     /// The pads' friction with this object.
     pub friction: f64,
 }
 
+/// An object held by friction: the joint binding it to the palm, capped by the pads' patches.
 pub struct Grip {
     label: u32,
     body: RigidBodyHandle,
@@ -142,6 +147,7 @@ impl Grip {
         })
     }
 
+    /// The gripped object's label.
     pub fn label(&self) -> u32 {
         self.label
     }

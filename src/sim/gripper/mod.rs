@@ -34,6 +34,7 @@ use crate::robot::gripper_model::{GripperBox, GripperGeometry};
 /// Geometry and drive of the gripper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GripperSpec {
+    /// Palm, fingers and pads.
     pub geometry: GripperGeometry,
     /// The TCP in the flange frame (a translation along z: the fingers close along flange y).
     pub flange_to_tcp: Isometry3<f64>,
@@ -90,6 +91,7 @@ pub struct PadContacts {
     pub force: f64,
 }
 
+/// The simulated 2F-85's bodies in a [`CellWorld`] and its actuator's state.
 pub struct SimGripper {
     spec: GripperSpec,
     palm: RigidBodyHandle,
@@ -183,11 +185,13 @@ impl SimGripper {
         }
     }
 
+    /// Starts closing; the fingers stop on an object or fully closed.
     pub fn close(&mut self, world: &mut CellWorld) {
         self.command = Command::Close;
         world.set_firm_contacts(true);
     }
 
+    /// Starts opening, releasing any grip.
     pub fn open(&mut self, world: &mut CellWorld) {
         self.command = Command::Open;
         if let Some(grip) = self.grip.take() {

@@ -27,7 +27,9 @@ use nalgebra::Vector2;
 /// the pad's normal (negative where the object reaches into the undeformed face).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FaceSample {
+    /// Place on the pad, (u, v) (m).
     pub at: Vector2<f64>,
+    /// Gap to the object's surface along the pad's normal (m).
     pub gap: f64,
 }
 
