@@ -11,8 +11,10 @@ use crate::render::ColourBy;
 /// `--unit`: the length unit of PLY coordinates ([`Unit`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum UnitArg {
+    /// Coordinates in metres.
     #[default]
     Metres,
+    /// Coordinates in millimetres (PhoXi's default).
     Millimetres,
 }
 
@@ -31,7 +33,9 @@ pub enum ColourArg {
     /// By label when the cloud has labels, else by height.
     #[default]
     Auto,
+    /// One colour per object label (by height when the cloud has none).
     Label,
+    /// A colour ramp over the height (z).
     Height,
 }
 
@@ -48,8 +52,11 @@ impl From<ColourArg> for ColourBy {
 /// `--split`: an evaluation split of the object library ([`Split`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SplitArg {
+    /// YCB objects used in training and evaluation.
     Seen,
+    /// YCB objects held out of training.
     Similar,
+    /// pybullet's procedural objects, a family never seen in training.
     Novel,
 }
 
@@ -98,6 +105,7 @@ impl From<PredictorArg> for PredictorKind {
 /// `binpick trials`, `cell` and `eval`.
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct PredictorArgs {
+    /// The grasp predictor.
     #[arg(long, value_enum, default_value_t)]
     pub predictor: PredictorArg,
     /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to

@@ -12,11 +12,14 @@ use crate::hw::real_cell::RealCellError;
 use crate::hw::ur_cell::CellOptions;
 use crate::render::CellPictures;
 
+/// Options of `binpick cell`.
 #[derive(Debug, Clone, clap::Args)]
 #[command(args_conflicts_with_subcommands = true)]
 pub struct CellArgs {
+    /// `calibrate`, or none for a scene run.
     #[command(subcommand)]
     pub action: Option<CellAction>,
+    /// Which real cell.
     #[command(flatten)]
     pub controller: ControllerArgs,
     /// Capture, predict, filter and plan one attempt; write dry-run.png and dry-run.json into
@@ -27,8 +30,10 @@ pub struct CellArgs {
     /// answer (needs --objects).
     #[arg(long)]
     pub yes: bool,
+    /// The run folder: the attempt log, the pictures, the report.
     #[arg(long, default_value = "runs/cell")]
     pub out: PathBuf,
+    /// Which predictor proposes the grasps.
     #[command(flatten)]
     pub predictor: PredictorArgs,
     /// The scene's name in the log.
@@ -64,6 +69,7 @@ pub enum CellAction {
 /// Options of `binpick cell calibrate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct CalibrateArgs {
+    /// Which real cell.
     #[command(flatten)]
     pub controller: ControllerArgs,
     /// Calibration parameters (default: the built-in values of config/calibration.yaml).

@@ -51,6 +51,7 @@ pub struct EvalOptions {
     /// Cell config (default: the embedded config/sim.yaml).
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Folder of the AP tables and the dumped grasps.
     #[arg(long, default_value = "out/eval")]
     pub out: PathBuf,
     /// Evaluate only the first N scenes of each set.

@@ -7,7 +7,9 @@ use super::Error;
 /// Which frame `--pose` gives.
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum IkFrame {
+    /// The gripper's TCP, between the pads.
     Tcp,
+    /// The arm's flange (tool0).
     Flange,
 }
 

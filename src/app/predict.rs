@@ -30,10 +30,12 @@ pub enum PredictChoice {
     Granet,
 }
 
+/// Options of `binpick predict`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct PredictOptions {
     /// PLY point cloud in the cell's base frame (`binpick scan` writes one).
     pub cloud: PathBuf,
+    /// The grasp predictor.
     #[arg(long, value_enum, default_value_t)]
     pub predictor: PredictChoice,
     /// Grasps file: JSON, or graspnetAPI's (N, 17) array when it ends in `.npy`
@@ -73,19 +75,31 @@ pub struct PredictOptions {
 /// What `binpick predict` did, for the terminal.
 #[derive(Debug, Clone)]
 pub struct PredictSummary {
+    /// The predictor's name.
     pub predictor: String,
+    /// Points in the cloud read.
     pub points: usize,
+    /// Points left by the crop to the bin.
     pub cropped: usize,
+    /// The baseline's sampling counts (`None` for GraNet).
     pub sampling: Option<SamplingStats>,
+    /// Grasps predicted.
     pub predicted: usize,
+    /// Grasps the collision filter kept (`None` with `--no-filter`).
     pub collision_free: Option<usize>,
     /// The most common rejection reasons with their counts.
     pub rejections: Vec<(String, usize)>,
+    /// Grasps left by NMS.
     pub after_nms: usize,
+    /// The grasps written, best first (at most `--top`).
     pub kept: Vec<Grasp>,
+    /// Wall time of the prediction.
     pub predict_time: Duration,
+    /// Wall time of the collision filter.
     pub filter_time: Duration,
+    /// Wall time of the whole command.
     pub total_time: Duration,
+    /// The files written.
     pub written: Vec<PathBuf>,
 }
 
@@ -139,6 +153,7 @@ fn reason_key(why: &CollisionRejection) -> String {
     }
 }
 
+/// Runs `binpick predict`: read, crop, predict, filter, NMS, write the grasps and the picture.
 pub fn run(options: &PredictOptions) -> Result<PredictSummary, super::Error> {
     let started = Instant::now();
     if options.top == 0 {

@@ -18,8 +18,10 @@ pub enum PredictorError {
     /// `--command` or `--model` does not go with the predictor.
     #[error(transparent)]
     Options(#[from] OptionMismatch),
+    /// The baseline's config is invalid.
     #[error(transparent)]
     Baseline(#[from] BadBaselineConfig),
+    /// The GraNet model folder could not be loaded.
     #[error(transparent)]
     Model(#[from] ModelError),
     /// A truth-reading predictor outside the simulation.
@@ -27,7 +29,10 @@ pub enum PredictorError {
         "--predictor {kind} reads the simulator's ground truth (object poses and labels), which a real cell \
          does not have: run it in simulation, `binpick trials --predictor {kind}`"
     )]
-    NeedsSimulation { kind: &'static str },
+    NeedsSimulation {
+        /// The predictor's name.
+        kind: &'static str,
+    },
 }
 
 /// The antipodal baseline sampler with its default config, seeded.

@@ -31,16 +31,19 @@ pub struct TrainArgs {
     /// Scenes per optimiser step.
     #[arg(long, default_value_t = 2)]
     pub batch: usize,
+    /// Learning rate (Adam) until epoch `--late-from`.
     #[arg(long, default_value_t = 1e-3)]
     pub lr: f64,
     /// Learning rate from epoch `--late-from` on (counting from 0; the paper: after 8 of 10).
     #[arg(long, default_value_t = 5e-4)]
     pub late_lr: f64,
+    /// The epoch (from 0) from which `--late-lr` applies.
     #[arg(long, default_value_t = 8)]
     pub late_from: usize,
     /// Fraction of the dataset's scenes held out for the validation loss.
     #[arg(long, default_value_t = 0.1)]
     pub validation: f64,
+    /// Seed of the weights, the epoch order, the augmentation and the sampling.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Jitter added to every point, metres (standard deviation).

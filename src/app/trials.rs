@@ -11,8 +11,10 @@ use crate::sim::campaign::{CampaignError, RunOptions, TrialsCommand, TrialsOptio
 #[derive(Debug, Clone, clap::Args)]
 #[command(args_conflicts_with_subcommands = true)]
 pub struct TrialsArgs {
+    /// `merge`, or none to run the campaign.
     #[command(subcommand)]
     pub merge: Option<TrialsSubcommand>,
+    /// The campaign's options.
     #[command(flatten)]
     pub run: RunArgs,
 }
@@ -25,6 +27,7 @@ pub enum TrialsSubcommand {
         /// Shard run directories.
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
+        /// The merged run directory.
         #[arg(long, default_value = "runs/trials")]
         out: PathBuf,
     },
@@ -37,6 +40,7 @@ impl From<TrialsArgs> for TrialsOptions {
     }
 }
 
+/// The campaign's options of `binpick trials`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
     /// Cell config (default: the embedded config/sim.yaml).
@@ -45,6 +49,7 @@ pub struct RunArgs {
     /// Scene set YAML; repeat for several (default: scenes/paper-novel.yaml).
     #[arg(long)]
     pub scenes: Vec<PathBuf>,
+    /// Which predictor proposes the grasps.
     #[command(flatten)]
     pub predictor: PredictorArgs,
     /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.
@@ -67,6 +72,7 @@ pub struct RunArgs {
     /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
     #[arg(long)]
     pub shard: Option<String>,
+    /// The run directory (an earlier run's directory with the same options resumes).
     #[arg(long, default_value = "runs/trials")]
     pub out: PathBuf,
 }

@@ -30,6 +30,7 @@ use crate::scene::SceneSpec;
 use crate::sim::settle::generate;
 use samples::{Stages, Written};
 
+/// The subcommands of `binpick dataset`.
 #[derive(Debug, Clone, clap::Subcommand)]
 pub enum DatasetCommand {
     /// Build training samples: per scene its labels once, then V captures from perturbed
@@ -62,6 +63,7 @@ impl SceneSplit {
     }
 }
 
+/// Options of `binpick dataset generate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GenerateOptions {
     /// Cell config (default: the embedded config/sim.yaml).

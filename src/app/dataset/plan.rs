@@ -17,6 +17,7 @@ use crate::scene::{SceneSet, SceneSpec};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DatasetOptions {
+    /// The scene set, in full.
     pub scene_set: SceneSet,
     /// The first `scenes` scenes of the set.
     pub scenes: usize,
@@ -31,9 +32,13 @@ pub struct DatasetOptions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DatasetSpecFile {
+    /// The scene set's YAML, relative to the spec file.
     pub scene_set: PathBuf,
+    /// The first `scenes` scenes of the set.
     pub scenes: usize,
+    /// Captures per scene.
     pub views: usize,
+    /// Seed of the view poses.
     #[serde(default)]
     pub seed: u64,
 }
@@ -57,7 +62,9 @@ impl ConfigFile for DatasetSpecFile {
 /// Everything a run needs to know about the dataset it makes.
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// The cell config the samples are made in.
     pub cell: CellConfig,
+    /// Scene set, scenes, views and seed.
     pub options: DatasetOptions,
     /// Where the scene set came from, for the report.
     pub source: String,
@@ -174,6 +181,7 @@ impl Plan {
         }
     }
 
+    /// Writes `dataset.json` into `dir`, counting `samples` samples.
     pub fn write_info(&self, dir: &Path, samples: usize) -> Result<(), Error> {
         let text = serde_json::to_string_pretty(&self.info(samples)).unwrap_or_default();
         crate::atomic_file::write_bytes(&dir.join(DATASET_FILE), text.as_bytes())?;

@@ -19,9 +19,13 @@ use crate::sim::{Scene, SimScanner};
 
 /// What one written sample holds and cost on disk.
 pub struct Written {
+    /// The sample file.
     pub path: PathBuf,
+    /// Its size on disk.
     pub bytes: u64,
+    /// Points of the cropped capture.
     pub points: usize,
+    /// Of those, points on an object (not the background).
     pub object_points: usize,
 }
 
@@ -52,6 +56,7 @@ impl Stages {
         out
     }
 
+    /// Adds `other`'s time to each stage.
     pub fn add(&mut self, other: &Stages) {
         self.settle += other.settle;
         self.label_grids += other.label_grids;
@@ -91,10 +96,13 @@ pub fn fill_cache(cell: &CellConfig, params: &LabelParams, scene: &Scene) -> Res
 
 /// What every scene's samples share.
 pub struct Context<'a> {
+    /// The cell config of the dataset.
     pub cell: &'a CellConfig,
+    /// The grasp-label parameters (and the label cache's key).
     pub params: &'a LabelParams,
     /// Seed of the view poses.
     pub seed: u64,
+    /// The dataset folder.
     pub out: &'a Path,
     /// The scanner of view 0, the configured pose, built once for every scene.
     pub base_scanner: OnceLock<SimScanner>,
