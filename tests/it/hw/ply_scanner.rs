@@ -80,6 +80,7 @@ fn command_config(run: String, timeout_s: f64) -> ScannerAdapterConfig {
 fn fault(result: Result<impl std::fmt::Debug, ScannerError>) -> String {
     match result {
         Err(ScannerError::Fault(m)) => m,
+        Err(e) => panic!("expected a fault, got {e:?}"),
         Ok(v) => panic!("expected a fault, got {v:?}"),
     }
 }
