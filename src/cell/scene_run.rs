@@ -247,12 +247,8 @@ pub fn dry_run(
     let mut files = Vec::new();
     if let Some(trajectory) = &arm.last_trajectory {
         let (csv, png) = (dir.join("dry-run-trajectory.csv"), dir.join("dry-run-trajectory.png"));
-        trajectory
-            .write_csv(&csv, 125.0)
-            .map_err(|e| CellRunError::Picture { path: csv.clone(), error: e.into() })?;
-        pictures
-            .trajectory(&png, trajectory)
-            .map_err(|error| CellRunError::Picture { path: png.clone(), error })?;
+        trajectory.write_csv(&csv, 125.0).map_err(|e| CellRunError::Picture { path: csv.clone(), error: e.into() })?;
+        pictures.trajectory(&png, trajectory).map_err(|error| CellRunError::Picture { path: png.clone(), error })?;
         files.extend([csv, png]);
     }
     let what = match &report.chosen {
@@ -263,9 +259,7 @@ pub fn dry_run(
     if let Some(picture) = attempt_picture(&PictureSetup::from_cell(setup.cell)?, &report, title, what, Verdict::NotRun)
     {
         let path = dir.join("dry-run.png");
-        pictures
-            .attempt(&path, None, &picture)
-            .map_err(|error| CellRunError::Picture { path: path.clone(), error })?;
+        pictures.attempt(&path, None, &picture).map_err(|error| CellRunError::Picture { path: path.clone(), error })?;
         files.push(path);
     }
     let path = dir.join("dry-run.json");

@@ -218,10 +218,11 @@ impl Controller {
     /// then an arm away from `home`. So a run after a fault refuses before it uploads, powers
     /// on or touches the gripper.
     pub fn preflight(&self, home: &Joints) -> Result<(), RealCellError> {
-        let fail = |e: RealCellError| RealCellError::NotReady(format!("reading the arm's state from {}: {e}", self.host));
+        let fail =
+            |e: RealCellError| RealCellError::NotReady(format!("reading the arm's state from {}: {e}", self.host));
         let outputs = ["actual_q", "safety_mode", "safety_status_bits"];
-        let state = read_state(self.rtde().map_err(fail)?, self.config.frequency, PREFLIGHT_TIMEOUT, &outputs)
-            .map_err(fail)?;
+        let state =
+            read_state(self.rtde().map_err(fail)?, self.config.frequency, PREFLIGHT_TIMEOUT, &outputs).map_err(fail)?;
         let q = state.actual_q.ok_or_else(|| fail(RealCellError::MissingOutput { name: "actual_q" }))?;
         if state.is_emergency_stopped() || state.is_protective_stopped() {
             let which = if state.is_emergency_stopped() { "an emergency stop" } else { "a protective stop" };

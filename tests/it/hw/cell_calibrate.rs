@@ -19,9 +19,10 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 
 use super::emulated_cell::{Controller, scanner_command, write_config};
+use super::{real_cell_config, real_host};
 use binpick::app::cell::calibrate;
 use binpick::calib::bin::{BinEstimate, moved_bin};
-use binpick::config::{CellConfig, load_cell, project_file};
+use binpick::config::{CellConfig, load_cell};
 use binpick::geometry::{PointCloud, PoseSpec};
 use binpick::hw::cell_calibrate::CalibrateOptions;
 use binpick::hw::real_cell::RealCell;
@@ -390,18 +391,13 @@ fn without_a_host_nothing_is_contacted() {
 }
 
 /// The real robot's address, or `None` (the test then says so and passes).
-fn real_host() -> Option<String> {
-    let host = std::env::var("BINPICK_UR_HOST").ok();
-    if host.is_none() {
-        eprintln!("BINPICK_UR_HOST is not set: nothing to test");
-    }
-    host
-}
-
 fn real_options(host: &str, out: &Path) -> CalibrateOptions {
-    let config =
-        std::env::var("BINPICK_CELL_CONFIG").map_or_else(|_| project_file("config/ur5_cell.yaml"), PathBuf::from);
-    CalibrateOptions { config: Some(config), host: Some(host.into()), out: out.into(), ..CalibrateOptions::default() }
+    CalibrateOptions {
+        config: Some(real_cell_config()),
+        host: Some(host.into()),
+        out: out.into(),
+        ..CalibrateOptions::default()
+    }
 }
 
 #[test]

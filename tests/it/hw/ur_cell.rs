@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use super::emulated_cell::{self, Controller, scanner_command, write_scan};
+use super::{real_cell_config, real_host};
 use crate::support::Recorder;
 use binpick::app::cell::run;
 use binpick::cell::safety::{SafeArm, SafetyConfig, SafetyLimits, WorkspaceBox};
@@ -365,18 +366,8 @@ fn addr(host: &str, port: u16) -> std::net::SocketAddr {
 }
 
 /// The real robot's address, or `None` (the test then says so and passes).
-fn real_host() -> Option<String> {
-    let host = std::env::var("BINPICK_UR_HOST").ok();
-    if host.is_none() {
-        eprintln!("BINPICK_UR_HOST is not set: nothing to test");
-    }
-    host
-}
-
 fn real_options(host: &str, out: &Path) -> CellOptions {
-    let config =
-        std::env::var("BINPICK_CELL_CONFIG").map_or_else(|_| project_file("config/ur5_cell.yaml"), PathBuf::from);
-    CellOptions { host: Some(host.into()), scene: "real-robot-test".into(), ..options(&config, out) }
+    CellOptions { host: Some(host.into()), scene: "real-robot-test".into(), ..options(&real_cell_config(), out) }
 }
 
 #[test]
