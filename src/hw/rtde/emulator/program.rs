@@ -3,8 +3,23 @@
 use super::controller::Controller;
 use crate::hw::rtde::state::{RobotMode, RuntimeState, SafetyMode};
 use crate::hw::urscript::{
-    Command, ProgramParams, REG_ACK, REG_COMMAND, REG_SEQUENCE, REG_STATUS, REG_TARGET, REG_WATCHDOG, Status,
+    Command, ProgramParams, REG_ACK, REG_COMMAND, REG_SEQUENCE, REG_STATUS, REG_TARGET, REG_WATCHDOG, ScriptError,
+    Status,
 };
+
+/// Why the emulated controller did not start an uploaded script.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(super) enum LoadError {
+    /// The script is not the control program, or its parameters are unusable.
+    #[error(transparent)]
+    Script(#[from] ScriptError),
+    /// The arm is not running (powered, brakes released).
+    #[error("robot mode is {0:?}, a program needs Running")]
+    RobotMode(RobotMode),
+    /// The safety system is not in normal mode.
+    #[error("safety mode is {0:?}, a program needs Normal")]
+    SafetyMode(SafetyMode),
+}
 
 /// What the emulated control program is doing.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,13 +53,13 @@ pub(super) struct Program {
 
 impl Controller {
     /// Starts an uploaded script if it is the control program (a new script replaces a running one).
-    pub(super) fn load_script(&mut self, script: &str) -> Result<(), String> {
-        let params = ProgramParams::parse(script).map_err(|e| e.to_string())?;
+    pub(super) fn load_script(&mut self, script: &str) -> Result<(), LoadError> {
+        let params = ProgramParams::parse(script)?;
         if self.robot_mode != RobotMode::Running {
-            return Err(format!("robot mode is {:?}, a program needs Running", self.robot_mode));
+            return Err(LoadError::RobotMode(self.robot_mode));
         }
         if self.safety_mode != SafetyMode::Normal {
-            return Err(format!("safety mode is {:?}, a program needs Normal", self.safety_mode));
+            return Err(LoadError::SafetyMode(self.safety_mode));
         }
         let seq_done = self.input_int[REG_SEQUENCE];
         self.output_int[REG_ACK] = seq_done;

@@ -43,7 +43,8 @@ pub(super) async fn secondary_loop(listener: TcpListener, shared: Arc<Shared>) {
             let mut log = lock(&shared.scripts);
             log.last = Some(text);
             log.arrived.push(arrived);
-            log.error = result.err();
+            // Kept as the controller's log line would read.
+            log.error = result.err().map(|e| e.to_string());
         });
     }
 }
