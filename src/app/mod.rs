@@ -30,7 +30,7 @@ pub use error::Error;
 #[command(name = "binpick", version, about = "Closed-loop robot bin picking: simulated cell, grasps, UR5")]
 pub struct Cli {
     /// binpick's shipped data (config/, robots/, scenes/, models/). Default: $BINPICK_DATA,
-    /// else the checkout the binary was built from, else <prefix>/share/binpick beside an
+    /// else the checkout the binary was built from, else `<prefix>/share/binpick` beside an
     /// installed binary, else the working directory.
     #[arg(long, global = true, value_name = "DIR")]
     data: Option<PathBuf>,

@@ -76,7 +76,7 @@ pub struct GenerateOptions {
     /// config), e.g. to regenerate it elsewhere.
     #[arg(long, conflicts_with_all = ["split", "scenes_file", "scenes", "views", "seed"])]
     pub from: Option<PathBuf>,
-    /// Scene set by name: scenes/<split>.yaml.
+    /// Scene set by name: `scenes/<split>.yaml`.
     #[arg(long, value_enum, required_unless_present_any = ["scenes_file", "spec", "from"], conflicts_with = "scenes_file")]
     pub split: Option<SceneSplit>,
     /// Scene set YAML instead of --split.

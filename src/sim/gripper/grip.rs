@@ -2,7 +2,7 @@
 //!
 //! When the fingers stop on an object both pads touch, each pad's face is sampled against the
 //! object's surface (rays along the closing line) and pressed with the grip force
-//! ([`patch::press`]). The object is then bound to the palm by a rapier joint that holds it
+//! ([`super::patch::advance`], [`super::patch::patch`]). The object is then bound to the palm by a rapier joint that holds it
 //! rigidly where the pads do — along the closing line (the coupled, non-back-drivable fingers)
 //! and in tilt across it (rigid-backed pads) — and by friction where they do not: sliding in the
 //! pads' plane and turning about the closing line are velocity motors whose force and torque
