@@ -43,7 +43,7 @@ pub(super) async fn secondary_loop(listener: TcpListener, shared: Arc<Shared>) {
             let mut log = lock(&shared.scripts);
             log.last = Some(text);
             log.arrived.push(arrived);
-            // Kept as the controller's log line would read.
+            // A controller only logs why; `Emulator::script_error` reports that text.
             log.error = result.err().map(|e| e.to_string());
         });
     }
