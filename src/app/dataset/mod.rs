@@ -30,6 +30,7 @@ use crate::scene::SceneSpec;
 use crate::sim::settle::generate;
 use samples::{Stages, Written};
 
+/// The subcommands of `binpick dataset`.
 #[derive(Debug, Clone, clap::Subcommand)]
 pub enum DatasetCommand {
     /// Build training samples: per scene its labels once, then V captures from perturbed
@@ -62,6 +63,7 @@ impl SceneSplit {
     }
 }
 
+/// Options of `binpick dataset generate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GenerateOptions {
     /// Cell config (default: the embedded config/sim.yaml).
@@ -74,7 +76,7 @@ pub struct GenerateOptions {
     /// config), e.g. to regenerate it elsewhere.
     #[arg(long, conflicts_with_all = ["split", "scenes_file", "scenes", "views", "seed"])]
     pub from: Option<PathBuf>,
-    /// Scene set by name: scenes/<split>.yaml.
+    /// Scene set by name: `scenes/<split>.yaml`.
     #[arg(long, value_enum, required_unless_present_any = ["scenes_file", "spec", "from"], conflicts_with = "scenes_file")]
     pub split: Option<SceneSplit>,
     /// Scene set YAML instead of --split.
