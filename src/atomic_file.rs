@@ -5,10 +5,13 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
+/// A file could not be written whole; the target is left as it was.
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: {error}")]
 pub struct WriteError {
+    /// The file that was to be written.
     pub path: PathBuf,
+    /// Why creating, writing, syncing or renaming failed.
     pub error: std::io::Error,
 }
 

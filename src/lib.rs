@@ -1,4 +1,5 @@
 //! binpick: closed-loop robot bin picking — simulated cell, grasp prediction, UR5 planning.
+#![warn(missing_docs)]
 
 pub mod app;
 pub mod assets;
