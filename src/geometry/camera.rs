@@ -3,12 +3,17 @@
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
+/// A pinhole camera's intrinsic parameters, in pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraIntrinsics {
+    /// Focal length along the image's u (column) axis, in pixels.
     pub fx: f64,
+    /// Focal length along the image's v (row) axis, in pixels.
     pub fy: f64,
+    /// Column of the principal point, in pixels.
     pub cx: f64,
+    /// Row of the principal point, in pixels.
     pub cy: f64,
 }
 

@@ -8,20 +8,26 @@ pub const BACKGROUND: u32 = 0;
 /// A point cloud. Labels are `BACKGROUND` or the scene's object instance index + 1.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PointCloud {
+    /// Point positions in metres, in the frame the producer names (scanner or base frame).
     pub points: Vec<Point3<f32>>,
+    /// Unit normals, one per point, when they were estimated or captured.
     pub normals: Option<Vec<Vector3<f32>>>,
+    /// Object labels, one per point: [`BACKGROUND`] or the object instance index + 1.
     pub labels: Option<Vec<u32>>,
 }
 
 impl PointCloud {
+    /// A cloud of bare points: no normals, no labels.
     pub fn from_points(points: Vec<Point3<f32>>) -> Self {
         Self { points, normals: None, labels: None }
     }
 
+    /// Number of points.
     pub fn len(&self) -> usize {
         self.points.len()
     }
 
+    /// True when the cloud has no points.
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }

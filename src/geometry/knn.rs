@@ -7,14 +7,34 @@ use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::Point3;
 use rayon::prelude::*;
 
+/// Why a nearest-neighbour index or graph could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum KnnError {
+    /// `k` was 0: a neighbourhood needs at least one point.
     #[error("k must be at least 1")]
     ZeroK,
+    /// More neighbours were asked for than there are finite points.
     #[error("k = {k} neighbours asked of {points} finite points")]
-    TooFewPoints { k: usize, points: usize },
+    TooFewPoints {
+        /// The neighbours asked for per point.
+        k: usize,
+        /// Finite points available.
+        points: usize,
+    },
+    /// A point of the cloud has a NaN or infinite coordinate.
     #[error("point {index} is not finite: ({x}, {y}, {z})")]
-    NonFinite { index: usize, x: f32, y: f32, z: f32 },
+    NonFinite {
+        /// Index of the offending point.
+        index: usize,
+        /// Its x coordinate.
+        x: f32,
+        /// Its y coordinate.
+        y: f32,
+        /// Its z coordinate.
+        z: f32,
+    },
+    /// The cloud has more points than the tree's `u32` item indices can address.
     #[error("{0} points exceed the u32 indices of the tree")]
     TooManyPoints(usize),
 }
@@ -22,7 +42,9 @@ pub enum KnnError {
 /// One neighbour: its index in the indexed slice and its squared distance to the query.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Neighbour {
+    /// Index of the neighbour in the indexed slice.
     pub index: usize,
+    /// Squared distance to the query, in the points' unit squared (m² for clouds).
     pub distance_squared: f32,
 }
 
@@ -40,6 +62,7 @@ pub struct KnnIndex {
 }
 
 impl KnnIndex {
+    /// Indexes the finite points of `points`; fails only past `u32::MAX` points.
     pub fn new(points: &[Point3<f32>]) -> Result<Self, KnnError> {
         if points.len() > u32::MAX as usize {
             return Err(KnnError::TooManyPoints(points.len()));
@@ -66,6 +89,7 @@ impl KnnIndex {
         self.len
     }
 
+    /// True when the index holds no finite point.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
@@ -108,6 +132,7 @@ impl KnnIndex {
 /// neighbours (distance 0; first unless it has exact duplicates), as in DGL's `knn_graph`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KnnGraph {
+    /// Neighbours per point.
     pub k: usize,
     /// `len * k` neighbour indices, row major.
     pub indices: Vec<u32>,
@@ -116,14 +141,17 @@ pub struct KnnGraph {
 }
 
 impl KnnGraph {
+    /// Number of points (rows) in the graph.
     pub fn len(&self) -> usize {
         self.indices.len() / self.k.max(1)
     }
 
+    /// True when the graph has no rows.
     pub fn is_empty(&self) -> bool {
         self.indices.is_empty()
     }
 
+    /// Point `i`'s `k` neighbour indices, nearest first.
     pub fn neighbours(&self, i: usize) -> &[u32] {
         &self.indices[i * self.k..(i + 1) * self.k]
     }

@@ -2,13 +2,17 @@
 
 use nalgebra::{Point3, Vector3};
 
+/// An indexed triangle mesh; vertices in metres, triangles counter-clockwise seen from outside.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TriMesh {
+    /// Vertex positions in metres.
     pub vertices: Vec<Point3<f32>>,
+    /// Vertex indices of each triangle, wound outward.
     pub triangles: Vec<[u32; 3]>,
 }
 
 impl TriMesh {
+    /// A mesh from its vertices and triangles, unchecked (see [`TriMesh::defect`]).
     pub fn new(vertices: Vec<Point3<f32>>, triangles: Vec<[u32; 3]>) -> Self {
         Self { vertices, triangles }
     }
@@ -64,6 +68,7 @@ impl TriMesh {
         (volume, moment)
     }
 
+    /// Total area of the triangles, in square metres.
     pub fn surface_area(&self) -> f64 {
         (0..self.triangles.len())
             .map(|t| {
@@ -79,6 +84,7 @@ impl TriMesh {
         self.vertices.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)))
     }
 
+    /// Moves every vertex by `offset` (metres).
     pub fn translate(&mut self, offset: Vector3<f32>) {
         for v in &mut self.vertices {
             *v += offset;

@@ -10,7 +10,9 @@ use super::knn::KnnIndex;
 /// 1/3 for isotropic scatter), which tells flat neighbourhoods from edges and noise.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NormalEstimate {
+    /// Unit normal, flipped to face the viewpoint.
     pub normal: Vector3<f32>,
+    /// Surface variation `l0 / (l0 + l1 + l2)` of the neighbourhood, from 0 (plane) to 1/3 (scatter); 1 when no normal could be fitted.
     pub variation: f32,
 }
 

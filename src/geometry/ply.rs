@@ -10,26 +10,43 @@ use nalgebra::{Point3, Vector3};
 
 use super::{PointCloud, TriMesh};
 
+/// Why a PLY file could not be read or written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlyError {
+    /// The file could not be opened, read or written.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The PLY file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The file is not valid PLY, or lacks the elements and properties asked for.
     #[error("{path}: {message}")]
-    Format { path: PathBuf, message: String },
+    Format {
+        /// The PLY file.
+        path: PathBuf,
+        /// What is wrong with its contents.
+        message: String,
+    },
 }
 
 /// Length unit of the coordinates in a PLY file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Unit {
+    /// Coordinates are in metres.
     #[default]
     #[serde(alias = "m")]
     Metres,
+    /// Coordinates are in millimetres.
     #[serde(alias = "mm")]
     Millimetres,
 }
 
 impl Unit {
+    /// The factor that turns a coordinate in this unit into metres.
     pub fn to_metres(self) -> f32 {
         match self {
             Unit::Metres => 1.0,
@@ -129,7 +146,7 @@ struct PlyData {
 
 impl PlyData {
     fn err(&self, message: impl Into<String>) -> PlyError {
-        PlyError::Format { path: self.path.clone(), message: message.into() }
+        malformed(&self.path, message)
     }
 
     fn vertex_column(&self, name: &str) -> Option<&[f64]> {
@@ -157,17 +174,19 @@ fn read_ply(path: &Path) -> Result<PlyData, PlyError> {
 }
 
 fn parse_ply(bytes: &[u8], path: &Path) -> Result<PlyData, PlyError> {
-    let err = |message: String| PlyError::Format { path: path.into(), message };
-    let header_end = find_header_end(bytes).ok_or_else(|| err("no `end_header` line: not a PLY file".into()))?;
-    let header = std::str::from_utf8(&bytes[..header_end]).map_err(|_| err("header is not ASCII text".into()))?;
-    let (encoding, headers) = parse_header(header).map_err(err)?;
+    let header_end = find_header_end(bytes).ok_or_else(|| malformed(path, "no `end_header` line: not a PLY file"))?;
+    let header = std::str::from_utf8(&bytes[..header_end]).map_err(|_| malformed(path, "header is not ASCII text"))?;
+    let (encoding, headers) = parse_header(header, path)?;
     let body = &bytes[header_end..];
     let elements = match encoding {
-        Encoding::Ascii => read_ascii(body, &headers),
-        Encoding::Binary { little_endian } => read_binary(body, &headers, little_endian),
-    }
-    .map_err(err)?;
+        Encoding::Ascii => read_ascii(body, &headers, path)?,
+        Encoding::Binary { little_endian } => read_binary(body, &headers, little_endian, path)?,
+    };
     Ok(PlyData { path: path.into(), elements })
+}
+
+fn malformed(path: &Path, message: impl Into<String>) -> PlyError {
+    PlyError::Format { path: path.into(), message: message.into() }
 }
 
 /// Byte offset just past the `end_header` line.
@@ -184,16 +203,16 @@ fn find_header_end(bytes: &[u8]) -> Option<usize> {
     Some(end)
 }
 
-fn parse_header(text: &str) -> Result<(Encoding, Vec<ElementHeader>), String> {
+fn parse_header(text: &str, path: &Path) -> Result<(Encoding, Vec<ElementHeader>), PlyError> {
     let mut lines = text.lines().map(str::trim);
     if lines.next() != Some("ply") {
-        return Err("first line is not `ply`".into());
+        return Err(malformed(path, "first line is not `ply`"));
     }
     let mut encoding = None;
     let mut elements: Vec<ElementHeader> = Vec::new();
     for (n, line) in lines.enumerate() {
         let words: Vec<&str> = line.split_whitespace().collect();
-        let bad = || format!("header line {}: cannot read `{line}`", n + 2);
+        let bad = || malformed(path, format!("header line {}: cannot read `{line}`", n + 2));
         match words.as_slice() {
             ["format", "ascii", _] => encoding = Some(Encoding::Ascii),
             ["format", "binary_little_endian", _] => encoding = Some(Encoding::Binary { little_endian: true }),
@@ -218,7 +237,7 @@ fn parse_header(text: &str) -> Result<(Encoding, Vec<ElementHeader>), String> {
             _ => return Err(bad()),
         }
     }
-    Ok((encoding.ok_or("header has no `format` line")?, elements))
+    Ok((encoding.ok_or_else(|| malformed(path, "header has no `format` line"))?, elements))
 }
 
 /// Empty columns for an element, reserving room for at most `capacity` rows (a bad count must not reserve more
@@ -250,7 +269,8 @@ fn read_binary(
     body: &[u8],
     headers: &[ElementHeader],
     little: bool,
-) -> Result<HashMap<String, (usize, ElementData)>, String> {
+    path: &Path,
+) -> Result<HashMap<String, (usize, ElementData)>, PlyError> {
     let mut at = 0usize;
     let mut out = HashMap::new();
     for header in headers {
@@ -271,10 +291,10 @@ fn read_binary(
         for row in 0..rows {
             for ((name, _), column) in header.properties.iter().zip(&mut columns) {
                 let what = || format!("{} {row} property {name}", header.name);
-                let mut take = |size: usize| -> Result<&[u8], String> {
-                    let slice = body
-                        .get(at..at + size)
-                        .ok_or_else(|| format!("file ends inside {} (byte {at} of the body)", what()))?;
+                let mut take = |size: usize| -> Result<&[u8], PlyError> {
+                    let slice = body.get(at..at + size).ok_or_else(|| {
+                        malformed(path, format!("file ends inside {} (byte {at} of the body)", what()))
+                    })?;
                     at += size;
                     Ok(slice)
                 };
@@ -282,7 +302,7 @@ fn read_binary(
                     Column::Scalars(s, values) => values.push(s.decode(take(s.size())?, little)),
                     Column::Lists { count, item, values } => {
                         let n = count.decode(take(count.size())?, little);
-                        let n = list_len(n).map_err(|e| format!("{}: {e}", what()))?;
+                        let n = list_len(n).ok_or_else(|| malformed(path, format!("{}: {}", what(), bad_list(n))))?;
                         let raw = take(n * item.size())?;
                         values.push(raw.chunks(item.size()).map(|b| item.decode(b, little) as u32).collect());
                     }
@@ -305,23 +325,37 @@ fn read_binary(
     Ok(out)
 }
 
-fn list_len(n: f64) -> Result<usize, String> {
-    if (0.0..=1024.0).contains(&n) { Ok(n as usize) } else { Err(format!("list length {n} is not in 0..=1024")) }
+/// A list's length read from the file, `None` outside 0..=1024.
+fn list_len(n: f64) -> Option<usize> {
+    (0.0..=1024.0).contains(&n).then_some(n as usize)
 }
 
-fn read_ascii(body: &[u8], headers: &[ElementHeader]) -> Result<HashMap<String, (usize, ElementData)>, String> {
-    let text = std::str::from_utf8(body).map_err(|_| "ASCII body is not text".to_string())?;
+fn bad_list(n: f64) -> String {
+    format!("list length {n} is not in 0..=1024")
+}
+
+fn read_ascii(
+    body: &[u8],
+    headers: &[ElementHeader],
+    path: &Path,
+) -> Result<HashMap<String, (usize, ElementData)>, PlyError> {
+    let text = std::str::from_utf8(body).map_err(|_| malformed(path, "ASCII body is not text"))?;
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
     let mut out = HashMap::new();
     for header in headers {
         // Every row is a line of two bytes at least.
         let mut data = new_element_data(header, body.len() / 2);
         for row in 0..header.count {
-            let line = lines.next().ok_or_else(|| format!("file ends before {} {row}", header.name))?;
+            let line =
+                lines.next().ok_or_else(|| malformed(path, format!("file ends before {} {row}", header.name)))?;
             let mut words = line.split_whitespace();
-            let mut next = |name: &str| -> Result<f64, String> {
-                let w = words.next().ok_or_else(|| format!("{} {row}: missing property {name}", header.name))?;
-                w.parse::<f64>().map_err(|_| format!("{} {row}: property {name} is `{w}`, not a number", header.name))
+            let mut next = |name: &str| -> Result<f64, PlyError> {
+                let w = words
+                    .next()
+                    .ok_or_else(|| malformed(path, format!("{} {row}: missing property {name}", header.name)))?;
+                w.parse::<f64>().map_err(|_| {
+                    malformed(path, format!("{} {row}: property {name} is `{w}`, not a number", header.name))
+                })
             };
             for (name, kind) in &header.properties {
                 match kind {
@@ -330,7 +364,9 @@ fn read_ascii(body: &[u8], headers: &[ElementHeader]) -> Result<HashMap<String, 
                         data.scalars.get_mut(name).expect("column created").push(v);
                     }
                     PropertyKind::List { .. } => {
-                        let n = list_len(next(name)?).map_err(|e| format!("{} {row}: {e}", header.name))?;
+                        let n = next(name)?;
+                        let n = list_len(n)
+                            .ok_or_else(|| malformed(path, format!("{} {row}: {}", header.name, bad_list(n))))?;
                         let values = (0..n).map(|_| next(name).map(|v| v as u32)).collect::<Result<_, _>>()?;
                         data.lists.get_mut(name).expect("column created").push(values);
                     }

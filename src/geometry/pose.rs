@@ -8,12 +8,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseSpec {
+    /// Translation in metres.
     pub xyz: [f64; 3],
+    /// Fixed-axis roll, pitch and yaw in degrees; zero when omitted.
     #[serde(default)]
     pub rpy_deg: [f64; 3],
 }
 
 impl PoseSpec {
+    /// A pure translation (metres), no rotation.
     pub fn from_xyz(xyz: [f64; 3]) -> Self {
         Self { xyz, rpy_deg: [0.0; 3] }
     }
@@ -25,6 +28,7 @@ impl PoseSpec {
         Self { xyz: [t.x, t.y, t.z], rpy_deg: [r, p, y].map(f64::to_degrees) }
     }
 
+    /// The rigid transform this spec describes.
     pub fn isometry(&self) -> Isometry3<f64> {
         let [r, p, y] = self.rpy_deg.map(f64::to_radians);
         Isometry3::from_parts(
@@ -33,6 +37,7 @@ impl PoseSpec {
         )
     }
 
+    /// True when every number is finite.
     pub fn is_finite(&self) -> bool {
         self.xyz.iter().chain(&self.rpy_deg).all(|v| v.is_finite())
     }
