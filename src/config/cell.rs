@@ -15,15 +15,25 @@ use crate::geometry::{CameraIntrinsics, PoseSpec};
 pub struct CellConfig {
     /// Object library folder (`index.yaml` inside), relative to this file.
     pub objects: PathBuf,
+    /// Seeds of scene sampling and scanner noise.
     pub seeds: SeedConfig,
+    /// The table the robot and the bin stand on.
     pub table: TableConfig,
+    /// The bin the objects are picked from.
     pub bin: BinConfig,
+    /// The fixed structured-light scanner over the bin.
     pub scanner: ScannerConfig,
+    /// Where carried objects are released.
     pub drop_zone: DropZoneConfig,
+    /// The simulation's time step, contact and settling parameters.
     pub physics: PhysicsConfig,
+    /// The UR5: URDF, tool offset, home pose and joint limits.
     pub robot: RobotConfig,
+    /// The Robotiq 2F-85's geometry and drive settings.
     pub gripper: GripperConfig,
+    /// The collision filter, evaluation gripper and annotation grid.
     pub grasping: GraspingConfig,
+    /// The pick-trial protocol.
     pub trials: TrialsConfig,
 }
 
@@ -74,6 +84,7 @@ pub struct RobotConfig {
     pub max_jerk_deg: [f64; 6],
 }
 
+/// Seeds of everything random in the cell: scene sampling and scanner noise.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SeedConfig {
@@ -83,6 +94,7 @@ pub struct SeedConfig {
     pub scanner: u64,
 }
 
+/// The table top, an axis-aligned box in the base frame; lengths in metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TableConfig {
@@ -92,6 +104,7 @@ pub struct TableConfig {
     pub centre_xy: [f64; 2],
     /// Extent in x, y.
     pub size: [f64; 2],
+    /// Thickness of the table top, metres.
     pub thickness: f64,
 }
 
@@ -99,14 +112,18 @@ pub struct TableConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BinConfig {
+    /// Pose of the bin frame (centre of the outer bottom face) in the base frame.
     pub pose: PoseSpec,
     /// Inner length (x), width (y) and depth (z).
     pub inner_size: [f64; 3],
+    /// Thickness of the four walls, metres.
     pub wall_thickness: f64,
+    /// Thickness of the floor, metres.
     pub floor_thickness: f64,
 }
 
 impl BinConfig {
+    /// The bin frame in the base frame.
     pub fn isometry(&self) -> Isometry3<f64> {
         self.pose.isometry()
     }
@@ -162,6 +179,7 @@ pub struct ScannerConfig {
     /// Horizontal field of view (square pixels, centred principal point); or give `intrinsics`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fov_deg: Option<f64>,
+    /// Explicit pinhole intrinsics in pixels, instead of `fov_deg`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub intrinsics: Option<CameraIntrinsics>,
     /// Nearest and farthest measurable distance along the ray.
@@ -178,12 +196,14 @@ pub struct ScannerConfig {
 }
 
 impl ScannerConfig {
+    /// The camera's intrinsics: `intrinsics` if given, else square pixels from `fov_deg`.
     pub fn camera(&self) -> CameraIntrinsics {
         self.intrinsics.unwrap_or_else(|| {
             CameraIntrinsics::from_fov(self.resolution[0], self.resolution[1], self.fov_deg.unwrap_or(50.0))
         })
     }
 
+    /// The camera's optical frame in the base frame.
     pub fn isometry(&self) -> Isometry3<f64> {
         self.pose.isometry()
     }
@@ -205,10 +225,13 @@ impl ScannerConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DropZoneConfig {
+    /// Centre of the box in the base frame, metres.
     pub centre: [f64; 3],
+    /// Extent of the box in x, y, z, metres.
     pub size: [f64; 3],
 }
 
+/// The rapier simulation: time step, contact coefficients and when a settle stops.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PhysicsConfig {
@@ -216,13 +239,16 @@ pub struct PhysicsConfig {
     pub time_step: f64,
     /// Coulomb friction coefficient of every contact.
     pub friction: f64,
+    /// Coefficient of restitution of every contact (0 no bounce, 1 elastic).
     pub restitution: f64,
     /// Damping of every object's spin (1/s): stands in for the rolling resistance rapier
     /// lacks, without which round objects roll forever on a flat floor.
     pub angular_damping: f64,
     /// Settling stops when every object is slower than these for `rest_time` seconds...
     pub rest_linear_speed: f64,
+    /// Angular speed below which an object counts as at rest, rad/s.
     pub rest_angular_speed: f64,
+    /// How long every object must stay below the rest speeds, seconds.
     pub rest_time: f64,
     /// ...or after this much simulated time.
     pub settle_time_cap: f64,
@@ -293,10 +319,13 @@ impl ConfigFile for CellConfig {
 /// A fixed obstacle of the cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Obstacle {
+    /// The table top.
     Table,
+    /// The bin's floor slab.
     BinFloor,
     /// A bin wall, named by the side of the bin (bin frame) it closes: `+x`, `-x`, `+y`, `-y`.
     BinWall(&'static str),
+    /// The scanner's housing over the bin.
     ScannerHousing,
 }
 

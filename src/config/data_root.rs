@@ -46,7 +46,9 @@ impl std::fmt::Display for DataOrigin {
 /// The folder the shipped data is read from, and why that one.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DataRoot {
+    /// The folder holding `config/`, `robots/`, `scenes/`, `models/`.
     pub path: PathBuf,
+    /// How that folder was chosen.
     pub origin: DataOrigin,
 }
 

@@ -7,11 +7,15 @@ use serde::{Deserialize, Serialize};
 
 use super::{Invalid, in_range, positive, resolve};
 
+/// How grasps are filtered, evaluated and labelled: the `grasping` section of the cell config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraspingConfig {
+    /// The model-free collision filter run before planning.
     pub filter: FilterConfig,
+    /// graspnetAPI's gripper model used to evaluate grasps and make labels.
     pub evaluation_gripper: EvaluationGripper,
+    /// The candidate grid and friction levels of the ground-truth labels.
     pub annotation: AnnotationConfig,
 }
 
@@ -32,6 +36,7 @@ pub enum FilterGripper {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FilterConfig {
+    /// Whose gripper volumes the filter tests.
     pub gripper: FilterGripper,
     /// Voxel edge the cloud is reduced to, metres.
     pub voxel: f64,
@@ -49,8 +54,11 @@ pub struct FilterConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EvaluationGripper {
+    /// Thickness of each finger, metres (graspnetAPI: 0.01).
     pub finger_width: f64,
+    /// Height of the gripper along the grasp's z axis, metres (graspnetAPI: 0.02).
     pub height: f64,
+    /// Depth of the gripper's base behind the fingers, metres (graspnetAPI: 0.02).
     pub base_depth: f64,
 }
 
@@ -77,10 +85,12 @@ pub struct AnnotationConfig {
 }
 
 impl GraspingConfig {
+    /// Makes the label cache folder absolute against `base` (the config file's folder).
     pub fn resolve_paths(&mut self, base: &Path) {
         resolve(base, &mut self.annotation.cache);
     }
 
+    /// Checks the filter, gripper and annotation values, naming the first that is wrong.
     pub fn validate(&self) -> Result<(), Invalid> {
         let f = &self.filter;
         in_range("grasping.filter.voxel", f.voxel, 0.001, 0.05)?;

@@ -21,26 +21,59 @@ use serde::de::DeserializeOwned;
 /// The default simulated cell, embedded so that `binpick` runs with no file at hand.
 pub const DEFAULT_SIM_YAML: &str = include_str!("../../config/sim.yaml");
 
+/// Why a config file could not be loaded; every variant names the file.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ConfigError {
+    /// The file could not be read.
     #[error("{path}: cannot read: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
-    #[error("{path}: {message}")]
-    Parse { path: PathBuf, message: String },
+    Io {
+        /// The config file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The file is not valid YAML for this config, or has an unknown field.
+    #[error("{path}: {error}")]
+    Parse {
+        /// The config file (or the name of embedded text).
+        path: PathBuf,
+        /// The YAML parser's error, with line and column.
+        error: yaml_serde::Error,
+    },
+    /// A value is out of range or inconsistent with another.
     #[error("{path}: {field} = {value}: {reason}")]
-    Invalid { path: PathBuf, field: String, value: String, reason: String },
+    Invalid {
+        /// The config file.
+        path: PathBuf,
+        /// Dotted path of the field, e.g. `bin.inner_size`.
+        field: String,
+        /// The value as written (Debug form).
+        value: String,
+        /// What the value must be.
+        reason: String,
+    },
+    /// The chosen data root lacks binpick's shipped files.
     #[error(
         "{path} ({origin}) does not hold binpick's data (config/, robots/, scenes/, models/): \
          pass --data DIR or set BINPICK_DATA to a checkout of the repository"
     )]
-    DataRoot { path: PathBuf, origin: DataOrigin },
+    DataRoot {
+        /// The folder that was searched.
+        path: PathBuf,
+        /// How that folder was chosen.
+        origin: DataOrigin,
+    },
 }
 
 /// A value check that failed: which field, its value, and why it is wrong.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Invalid {
+    /// Dotted path of the field, e.g. `scanner.range`.
     pub field: String,
+    /// The offending value in Debug form.
     pub value: String,
+    /// What the value must be.
     pub reason: String,
 }
 
@@ -51,6 +84,7 @@ impl std::fmt::Display for Invalid {
 }
 
 impl Invalid {
+    /// A failed check of `field`, recording `value` in Debug form.
     pub fn new(field: impl Into<String>, value: impl std::fmt::Debug, reason: impl Into<String>) -> Self {
         Self { field: field.into(), value: format!("{value:?}"), reason: reason.into() }
     }
@@ -60,6 +94,7 @@ impl Invalid {
 pub trait ConfigFile: DeserializeOwned {
     /// Makes every relative path absolute against `base` (the config file's folder).
     fn resolve_paths(&mut self, _base: &Path) {}
+    /// Checks every value, naming the first field that is wrong.
     fn validate(&self) -> Result<(), Invalid>;
 }
 
@@ -72,8 +107,7 @@ pub fn load<T: ConfigFile>(path: &Path) -> Result<T, ConfigError> {
 
 /// Parses YAML text that came from `origin` (named in errors), resolving paths against `base`.
 pub fn parse<T: ConfigFile>(text: &str, origin: &Path, base: &Path) -> Result<T, ConfigError> {
-    let mut value: T =
-        yaml_serde::from_str(text).map_err(|e| ConfigError::Parse { path: origin.into(), message: e.to_string() })?;
+    let mut value: T = yaml_serde::from_str(text).map_err(|e| ConfigError::Parse { path: origin.into(), error: e })?;
     value.resolve_paths(base);
     value.validate().map_err(|Invalid { field, value, reason }| ConfigError::Invalid {
         path: origin.into(),

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Invalid, in_range};
 
+/// The pick-trial protocol: when a scene ends, and how the loop crops and feeds the cloud.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrialsConfig {
@@ -32,6 +33,7 @@ fn on() -> bool {
 }
 
 impl TrialsConfig {
+    /// Checks the protocol's values, naming the first that is wrong.
     pub fn validate(&self) -> Result<(), Invalid> {
         if !(1..=1000).contains(&self.max_attempts) {
             return Err(Invalid::new("trials.max_attempts", self.max_attempts, "must be 1..=1000"));

@@ -19,21 +19,26 @@ pub enum Layout {
     Packed,
 }
 
+/// Draw objects at random from one split of the library.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SampleRule {
+    /// The split the objects are drawn from.
     pub split: Split,
     /// Inclusive range of the object count.
     pub count: [usize; 2],
 }
 
+/// One scene: its objects (listed or sampled), its seed and its layout.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
+    /// Unique name of the scene within its set.
     pub name: String,
     /// Seed of every random choice of the scene; the cell's `seeds.scenes` when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    /// How the objects are put into the bin.
     #[serde(default)]
     pub layout: Layout,
     /// These library ids, in this order...
@@ -48,22 +53,32 @@ pub struct SceneSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeneratorSpec {
+    /// Scene names are `<prefix>-<i>`, `i` zero-padded to three digits.
     pub prefix: String,
+    /// How many scenes to generate.
     pub count: usize,
+    /// Seed of the first scene; scene `i` gets `seed + i`.
     pub seed: u64,
+    /// How every generated scene's objects are put into the bin.
     #[serde(default)]
     pub layout: Layout,
+    /// How every generated scene draws its objects.
     pub sample: SampleRule,
 }
 
+/// A named set of scenes in a YAML file: listed scenes and generators.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSet {
+    /// Name of the set, used in reports.
     pub name: String,
+    /// What the set is for, free text.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub description: String,
+    /// Scenes listed one by one.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub scenes: Vec<SceneSpec>,
+    /// Generators of seeded scene series.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub generate: Vec<GeneratorSpec>,
 }
@@ -119,6 +134,7 @@ fn check_count(field: &str, rule: &SampleRule) -> Result<(), Invalid> {
 }
 
 impl SceneSet {
+    /// Reads and validates a scene set file.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         config::load(path)
     }

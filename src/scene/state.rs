@@ -14,7 +14,9 @@ use crate::geometry::BACKGROUND;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseRecord {
+    /// Translation in metres.
     pub xyz: [f64; 3],
+    /// Unit quaternion `[x, y, z, w]`.
     pub quat_xyzw: [f64; 4],
 }
 
@@ -27,6 +29,7 @@ impl From<&Isometry3<f64>> for PoseRecord {
 }
 
 impl PoseRecord {
+    /// The rigid transform, renormalising a quaternion that is not unit.
     pub fn isometry(&self) -> Isometry3<f64> {
         let [x, y, z, w] = self.quat_xyzw;
         let q = Quaternion::new(w, x, y, z);
@@ -45,8 +48,11 @@ impl PoseRecord {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlacedObject {
+    /// Label of the object's points in scans (object instance index + 1, never `BACKGROUND`).
     pub label: u32,
+    /// Library id of the object.
     pub id: String,
+    /// Pose of the object's mesh frame in the base frame.
     pub pose: PoseRecord,
 }
 
@@ -54,7 +60,9 @@ pub struct PlacedObject {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LostObject {
+    /// Library id of the object.
     pub id: String,
+    /// Why it was taken out.
     pub reason: String,
 }
 
@@ -62,12 +70,19 @@ pub struct LostObject {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneState {
+    /// Name of the scene it was settled from.
     pub name: String,
+    /// Seed the scene was settled with.
     pub seed: u64,
+    /// How the objects were put into the bin.
     pub layout: Layout,
+    /// The objects at rest in the bin.
     pub objects: Vec<PlacedObject>,
+    /// Objects taken out because they would not stay in the bin.
     pub lost: Vec<LostObject>,
+    /// How many objects were dropped again after landing outside the bin.
     pub redrops: u32,
+    /// How the final settle ended.
     pub settle: SettleStats,
 }
 
@@ -75,7 +90,9 @@ pub struct SceneState {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SettleStats {
+    /// Physics steps taken.
     pub steps: u32,
+    /// Simulated time, seconds.
     pub sim_time: f64,
     /// False when the time cap ended it before everything came to rest.
     pub at_rest: bool,
