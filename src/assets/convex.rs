@@ -5,31 +5,44 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use nalgebra::{Point3, Vector3};
 use rapier3d::parry::math::Vector;
-use rapier3d::parry::transformation::try_convex_hull;
 use rapier3d::parry::transformation::vhacd::{VHACD, VHACDParameters};
+use rapier3d::parry::transformation::{ConvexHullError, try_convex_hull};
 
 use super::meshops::is_closed;
 use crate::geometry::TriMesh;
 
 /// Why no convex hull or decomposition came out of a mesh.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ConvexError {
     /// parry's hull failed on the points.
     #[error("convex hull failed: {0}")]
-    Hull(String),
+    Hull(ConvexHullError),
     /// The hull has no volume (fewer than 4 vertices) or is not closed.
     #[error("convex hull of {points} points is flat or open")]
-    Flat { points: usize },
+    Flat {
+        /// Number of input points.
+        points: usize,
+    },
     /// Group labels and triangles do not pair up.
     #[error("{groups} group labels for {triangles} triangles")]
-    Groups { groups: usize, triangles: usize },
+    Groups {
+        /// Number of group labels given.
+        groups: usize,
+        /// Number of triangles in the mesh.
+        triangles: usize,
+    },
     /// parry's VHACD panicked (it unwraps internally on degenerate geometry).
     #[error("VHACD panicked on this mesh")]
     VhacdPanicked,
     /// Every piece failed or was negligible.
     #[error("no usable convex piece out of {total}{}", first.as_ref().map(|e| format!(" (first failure: {e})")).unwrap_or_default())]
-    NoPiece { total: usize, first: Option<Box<ConvexError>> },
+    NoPiece {
+        /// Pieces tried.
+        total: usize,
+        /// Why the first piece failed, when one failed rather than being negligible.
+        first: Option<Box<ConvexError>>,
+    },
 }
 
 /// VHACD settings the importer exposes; the rest are parry's defaults.
@@ -59,7 +72,9 @@ const MIN_PIECE_FRACTION: f64 = 1e-3;
 /// A decomposition and how many degenerate or negligible pieces it dropped.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Decomposition {
+    /// Closed, outward convex pieces, in the frame of the source mesh.
     pub pieces: Vec<TriMesh>,
+    /// Degenerate or negligible pieces left out.
     pub dropped: usize,
 }
 
@@ -80,6 +95,7 @@ impl Decomposition {
         Point3::from(moment / volume)
     }
 
+    /// Moves every piece by `offset` (metres).
     pub fn translate(&mut self, offset: Vector3<f32>) {
         self.pieces.iter_mut().for_each(|p| p.translate(offset));
     }
@@ -144,7 +160,7 @@ impl Decomposition {
 /// The closed, outward-facing convex hull of `points`; an error for flat or degenerate sets.
 pub fn hull(points: &[Point3<f32>]) -> Result<TriMesh, ConvexError> {
     let input: Vec<Vector> = points.iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
-    let (vertices, triangles) = try_convex_hull(&input).map_err(|e| ConvexError::Hull(format!("{e:?}")))?;
+    let (vertices, triangles) = try_convex_hull(&input).map_err(ConvexError::Hull)?;
     let mut mesh = TriMesh::new(vertices.iter().map(|v| Point3::new(v.x, v.y, v.z)).collect(), triangles);
     if mesh.vertices.len() < 4 || !is_closed(&mesh) {
         return Err(ConvexError::Flat { points: points.len() });

@@ -7,22 +7,51 @@ use nalgebra::Point3;
 
 use crate::geometry::TriMesh;
 
+/// Why a source mesh file (STL or OBJ) could not be read.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum MeshFileError {
+    /// The file could not be read.
     #[error("{path}: cannot read: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The mesh file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// A line of an ASCII STL or OBJ file could not be parsed.
     #[error("{path}:{line}: {message}")]
-    Parse { path: PathBuf, line: usize, message: String },
+    Parse {
+        /// The mesh file.
+        path: PathBuf,
+        /// Line number, from 1.
+        line: usize,
+        /// What is wrong with the line.
+        message: String,
+    },
+    /// The file as a whole is not a mesh of its format (not UTF-8, truncated).
     #[error("{path}: {message}")]
-    Format { path: PathBuf, message: String },
+    Format {
+        /// The mesh file.
+        path: PathBuf,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// The extension is neither `.stl` nor `.obj`.
     #[error("{path}: unknown mesh format `{extension}` (expected .stl or .obj)")]
-    UnknownFormat { path: PathBuf, extension: String },
+    UnknownFormat {
+        /// The mesh file.
+        path: PathBuf,
+        /// Its extension, lower case.
+        extension: String,
+    },
 }
 
 /// A mesh as read from a file: a triangle soup or indexed mesh, and for OBJ files the
 /// group (`o`/`g` section) of each triangle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SourceMesh {
+    /// The triangles, in metres after scaling.
     pub mesh: TriMesh,
     /// Group index of each triangle, numbered 0.. in file order; `None` for STL.
     pub groups: Option<Vec<u32>>,
@@ -88,7 +117,7 @@ fn parse_ascii_stl(text: &str, path: &Path) -> Result<TriMesh, MeshFileError> {
         let mut words = line.split_whitespace();
         match words.next() {
             Some("vertex") => {
-                mesh.vertices.push(parse_point(&mut words).map_err(err)?);
+                mesh.vertices.push(parse_point(&mut words, err)?);
                 in_facet += 1;
             }
             Some("endfacet") => {
@@ -121,16 +150,13 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<SourceMesh, MeshFileError>
         let err = |message: String| MeshFileError::Parse { path: path.into(), line: n + 1, message };
         let mut words = line.split_whitespace();
         match words.next() {
-            Some("v") => mesh.vertices.push(parse_point(&mut words).map_err(err)?),
+            Some("v") => mesh.vertices.push(parse_point(&mut words, err)?),
             Some("o" | "g") if group_has_faces => {
                 next_group += 1;
                 group_has_faces = false;
             }
             Some("f") => {
-                let corners = words
-                    .map(|w| obj_index(w, mesh.vertices.len()))
-                    .collect::<Result<Vec<u32>, String>>()
-                    .map_err(err)?;
+                let corners = words.map(|w| obj_index(w, mesh.vertices.len(), err)).collect::<Result<Vec<u32>, _>>()?;
                 if corners.len() < 3 {
                     return Err(err(format!("face has {} vertices", corners.len())));
                 }
@@ -147,23 +173,26 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<SourceMesh, MeshFileError>
 }
 
 /// The 0-based vertex index of an OBJ face corner (`7`, `7/1`, `7//3`, `-1`), checked
-/// against the `count` vertices defined so far.
-fn obj_index(word: &str, count: usize) -> Result<u32, String> {
+/// against the `count` vertices defined so far; `err` places a message in the file.
+fn obj_index(word: &str, count: usize, err: impl Fn(String) -> MeshFileError) -> Result<u32, MeshFileError> {
     let first = word.split('/').next().unwrap_or("");
-    let index: i64 = first.parse().map_err(|_| format!("bad face corner `{word}`"))?;
+    let index: i64 = first.parse().map_err(|_| err(format!("bad face corner `{word}`")))?;
     let resolved = if index < 0 { count as i64 + index } else { index - 1 };
     if index == 0 || resolved < 0 || resolved >= count as i64 {
-        return Err(format!("face corner `{word}` does not name one of the {count} vertices defined so far"));
+        return Err(err(format!("face corner `{word}` does not name one of the {count} vertices defined so far")));
     }
     Ok(resolved as u32)
 }
 
 /// Three coordinates; NaN and infinities parse (the importer rejects them with the vertex named).
-fn parse_point<'a>(words: &mut impl Iterator<Item = &'a str>) -> Result<Point3<f32>, String> {
+fn parse_point<'a>(
+    words: &mut impl Iterator<Item = &'a str>,
+    err: impl Fn(String) -> MeshFileError,
+) -> Result<Point3<f32>, MeshFileError> {
     let mut c = [0.0f32; 3];
     for value in &mut c {
-        let word = words.next().ok_or("expected 3 coordinates")?;
-        *value = word.parse().map_err(|_| format!("bad coordinate `{word}`"))?;
+        let word = words.next().ok_or_else(|| err("expected 3 coordinates".into()))?;
+        *value = word.parse().map_err(|_| err(format!("bad coordinate `{word}`")))?;
     }
     Ok(Point3::from(c))
 }

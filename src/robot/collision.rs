@@ -28,16 +28,34 @@ pub const RESOLUTION: f64 = 0.004;
 /// Position error (m) of parry's f32 poses and hulls within the UR5's reach.
 const F32_ROUNDING: f64 = 1e-5;
 
+/// Why the arm's collision model could not be built.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CollisionError {
+    /// A convex piece of a link, the gripper or a held object spans no volume.
     #[error("link `{link}`: a convex piece of {points} points has no 3D hull")]
-    DegeneratePiece { link: String, points: usize },
+    DegeneratePiece {
+        /// The link or part the piece belongs to.
+        link: String,
+        /// Number of points of the piece.
+        points: usize,
+    },
+    /// The URDF has no `tool0` link.
     #[error("the robot model has no `{FLANGE_LINK}` link to attach the gripper to")]
     NoFlange,
+    /// The TCP is so close to the flange that the fingers would have no length.
     #[error("the TCP lies {tcp_z:.3} m out of the flange, inside the gripper palm")]
-    TcpInsidePalm { tcp_z: f64 },
+    TcpInsidePalm {
+        /// Distance of the TCP from the flange along its z axis, metres.
+        tcp_z: f64,
+    },
+    /// An arm joint moves no link, so the motion bound of the links outboard of it is unknown.
     #[error("joint {joint} moves no link: cannot bound the motion of the links outboard of it")]
-    NoLinkOnJoint { joint: usize },
+    NoLinkOnJoint {
+        /// Index of the joint, 0 (base) to 5 (wrist 3).
+        joint: usize,
+    },
+    /// The gripper's geometry file could not be loaded.
     #[error(transparent)]
     Geometry(#[from] ConfigError),
 }
@@ -47,6 +65,7 @@ pub enum CollisionError {
 pub struct Contact {
     /// A URDF link name, or `gripper palm` / `gripper finger +y` / `gripper finger -y`.
     pub link: String,
+    /// The cell obstacle it touches.
     pub obstacle: Obstacle,
 }
 
@@ -61,7 +80,9 @@ impl std::fmt::Display for Contact {
 pub struct SegmentContact {
     /// Fraction of the segment, 0 at its start, 1 at its end.
     pub s: f64,
+    /// The colliding configuration, rad.
     pub q: [f64; DOF],
+    /// The part that collides and what it touches.
     pub contact: Contact,
 }
 
@@ -159,6 +180,7 @@ impl ArmCollision {
         Ok(HeldObject { pieces })
     }
 
+    /// The robot model the checks use.
     pub fn model(&self) -> &RobotModel {
         &self.model
     }

@@ -11,7 +11,8 @@ use nalgebra::Point3;
 
 use super::model::{ModelError, RobotModel};
 use crate::assets::convex::{self, ConvexError, Decomposition, VhacdOptions};
-use crate::assets::{meshio, meshops};
+use crate::assets::meshio::{self, MeshFileError};
+use crate::assets::meshops;
 use crate::geometry::TriMesh;
 use crate::geometry::ply::{self, PlyError};
 
@@ -37,38 +38,102 @@ pub struct RobotImportOptions {
     pub source: String,
 }
 
+/// Why a robot description could not be converted.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum DescriptionError {
+    /// A file or folder could not be read, written or created.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
-    #[error("{path}: not a valid URDF: {message}")]
-    Parse { path: PathBuf, message: String },
-    #[error("{urdf}: link `{link}`: mesh `{filename}`: {message}")]
-    Mesh { urdf: PathBuf, link: String, filename: String, message: String },
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The source URDF is not valid URDF XML.
+    #[error("{path}: not a valid URDF: {error}")]
+    Parse {
+        /// The source URDF.
+        path: PathBuf,
+        /// The URDF parser's error.
+        error: urdf_rs::UrdfError,
+    },
+    /// A collision mesh of the source could not be found, read, decomposed or replaced.
+    #[error("{urdf}: link `{link}`: mesh `{filename}`: {defect}")]
+    Mesh {
+        /// The source URDF.
+        urdf: PathBuf,
+        /// The link the mesh belongs to.
+        link: String,
+        /// The mesh's filename as the URDF writes it.
+        filename: String,
+        /// What went wrong.
+        defect: MeshDefect,
+    },
+    /// A command-line option has an unusable value.
     #[error("--{option} {value}: {reason}")]
-    Option { option: &'static str, value: String, reason: String },
+    Option {
+        /// The option's name, without `--`.
+        option: &'static str,
+        /// The value given.
+        value: String,
+        /// What the value must be.
+        reason: String,
+    },
+    /// A convex piece file could not be written.
     #[error(transparent)]
     Ply(#[from] PlyError),
+    /// The written description does not load back as a robot model.
     #[error("the written description does not load back: {0}")]
     Output(#[from] ModelError),
+}
+
+/// Why one collision mesh of the source could not be converted.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshDefect {
+    /// A `package://` URI without a path after the package name.
+    #[error("a package URI needs a path after the package name")]
+    NoPathInPackage,
+    /// A `package://NAME/` URI whose package was not given with `--package NAME=DIR`.
+    #[error("package `{0}` is not given (--package {0}=DIR)")]
+    UnknownPackage(String),
+    /// The mesh file could not be read.
+    #[error(transparent)]
+    Read(#[from] MeshFileError),
+    /// VHACD, or growing its pieces over the mesh, failed.
+    #[error(transparent)]
+    Convex(#[from] ConvexError),
+    /// The filename does not occur verbatim in the URDF text (an escaped spelling, say), so
+    /// it cannot be replaced by the converted file's.
+    #[error("not found verbatim in the URDF text")]
+    NotVerbatim,
 }
 
 /// One converted collision mesh.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvertedMesh {
+    /// The link the mesh belongs to.
     pub link: String,
+    /// The PLY file of its convex pieces.
     pub file: PathBuf,
+    /// Triangles of the source mesh.
     pub source_triangles: usize,
+    /// Convex pieces written.
     pub pieces: usize,
+    /// Hull vertices of all pieces together.
     pub hull_vertices: usize,
     /// Farthest a source vertex lies outside every piece, metres (0 after covering, up to
     /// the hull tolerance).
     pub worst_outside: f64,
 }
 
+/// What a robot description import wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotImportSummary {
+    /// The written URDF.
     pub urdf: PathBuf,
+    /// Every converted collision mesh, in link order.
     pub meshes: Vec<ConvertedMesh>,
 }
 
@@ -100,8 +165,8 @@ pub fn run(options: &RobotImportOptions) -> Result<RobotImportSummary, Descripti
         move |error| DescriptionError::Io { path, error }
     };
     let text = std::fs::read_to_string(source).map_err(io(source))?;
-    let robot = urdf_rs::read_from_string(&text)
-        .map_err(|e| DescriptionError::Parse { path: source.clone(), message: e.to_string() })?;
+    let robot =
+        urdf_rs::read_from_string(&text).map_err(|error| DescriptionError::Parse { path: source.clone(), error })?;
     let collision_dir = options.out.join("collision");
     std::fs::create_dir_all(&collision_dir).map_err(io(&collision_dir))?;
 
@@ -118,17 +183,17 @@ pub fn run(options: &RobotImportOptions) -> Result<RobotImportSummary, Descripti
             if converted.contains_key(filename) {
                 continue;
             }
-            let fail = |message: String| DescriptionError::Mesh {
+            let fail = |defect: MeshDefect| DescriptionError::Mesh {
                 urdf: source.clone(),
                 link: link.name.clone(),
                 filename: filename.clone(),
-                message,
+                defect,
             };
             let mesh_path = resolve(filename, source, &options.packages).map_err(fail)?;
-            let mesh = meshio::read(&mesh_path, 1.0).map_err(|e| fail(e.to_string()))?.mesh;
+            let mesh = meshio::read(&mesh_path, 1.0).map_err(|e| fail(e.into()))?.mesh;
             let welded = meshops::weld(&mesh);
-            let mut pieces = convex::vhacd(&welded, &vhacd).map_err(|e| fail(e.to_string()))?;
-            cover(&mut pieces, &welded.vertices).map_err(|e| fail(e.to_string()))?;
+            let mut pieces = convex::vhacd(&welded, &vhacd).map_err(|e| fail(e.into()))?;
+            cover(&mut pieces, &welded.vertices).map_err(|e| fail(e.into()))?;
             let relative = if i == 0 {
                 format!("collision/{}.ply", link.name)
             } else {
@@ -187,13 +252,11 @@ fn vhacd_options(options: &RobotImportOptions) -> Result<VhacdOptions, Descripti
 
 /// A mesh filename as a path: `package://NAME/...` through the given packages, `file://`
 /// and plain paths relative to the URDF's folder.
-fn resolve(filename: &str, urdf: &Path, packages: &[(String, PathBuf)]) -> Result<PathBuf, String> {
+fn resolve(filename: &str, urdf: &Path, packages: &[(String, PathBuf)]) -> Result<PathBuf, MeshDefect> {
     if let Some(rest) = filename.strip_prefix("package://") {
-        let (name, inside) = rest.split_once('/').ok_or("a package URI needs a path after the package name")?;
-        let (_, dir) = packages
-            .iter()
-            .find(|(n, _)| n == name)
-            .ok_or_else(|| format!("package `{name}` is not given (--package {name}=DIR)"))?;
+        let (name, inside) = rest.split_once('/').ok_or(MeshDefect::NoPathInPackage)?;
+        let (_, dir) =
+            packages.iter().find(|(n, _)| n == name).ok_or_else(|| MeshDefect::UnknownPackage(name.into()))?;
         return Ok(dir.join(inside));
     }
     let plain = filename.strip_prefix("file://").unwrap_or(filename);
@@ -221,12 +284,12 @@ fn drop_elements(text: &str, tag: &str) -> String {
 
 /// Replaces the attribute value `old` (in either quote style) by `new`; an error when it
 /// does not occur (an escaped spelling in the source, say).
-fn replace_attribute_value(text: &str, old: &str, new: &str) -> Result<String, String> {
+fn replace_attribute_value(text: &str, old: &str, new: &str) -> Result<String, MeshDefect> {
     let mut out = text.to_owned();
     for q in ['"', '\''] {
         out = out.replace(&format!("{q}{old}{q}"), &format!("{q}{new}{q}"));
     }
-    if out == text { Err("not found verbatim in the URDF text".into()) } else { Ok(out) }
+    if out == text { Err(MeshDefect::NotVerbatim) } else { Ok(out) }
 }
 
 /// A comment saying where the file comes from, after the XML declaration.
@@ -319,7 +382,7 @@ mod tests {
         let urdf = Path::new("/d/r.urdf");
         assert_eq!(resolve("package://p/m/a.stl", urdf, &packages).unwrap(), Path::new("/pkg/m/a.stl"));
         assert_eq!(resolve("m/a.stl", urdf, &packages).unwrap(), Path::new("/d/m/a.stl"));
-        assert!(resolve("package://q/a.stl", urdf, &packages).unwrap_err().contains("--package q=DIR"));
+        assert!(resolve("package://q/a.stl", urdf, &packages).unwrap_err().to_string().contains("--package q=DIR"));
     }
 
     #[test]

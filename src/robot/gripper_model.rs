@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{self, ConfigError, ConfigFile, Invalid};
 
+/// The 2F-85 as boxes for collision checks and the simulated gripper (`gripper.yaml`); lengths in metres, in the flange frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GripperGeometry {
@@ -39,8 +40,11 @@ pub struct PadGeometry {
 /// A box of the gripper in the flange frame: half extents and centre.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GripperBox {
+    /// The part's name in contacts, e.g. `gripper palm`.
     pub name: &'static str,
+    /// Half extents, metres.
     pub half: Vector3<f64>,
+    /// Centre in the flange frame, metres (the box is axis-aligned in that frame).
     pub centre: Vector3<f64>,
 }
 
@@ -62,10 +66,12 @@ impl ConfigFile for GripperGeometry {
 }
 
 impl GripperGeometry {
+    /// Reads and validates a gripper geometry file.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         config::load(path)
     }
 
+    /// The palm: a box on the flange, centred on its axis.
     pub fn palm(&self) -> GripperBox {
         let [x, y, z] = self.palm_size;
         GripperBox { name: "gripper palm", half: Vector3::new(x, y, z) / 2.0, centre: Vector3::new(0.0, 0.0, z / 2.0) }

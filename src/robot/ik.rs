@@ -18,11 +18,17 @@ const ZERO: f64 = 1e-9;
 /// alpha = [pi/2, 0, 0, pi/2, -pi/2, 0]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DhParams {
+    /// Shoulder height: base to shoulder axis along z, metres.
     pub d1: f64,
+    /// Upper arm length, metres (negative in the UR convention).
     pub a2: f64,
+    /// Forearm length, metres (negative in the UR convention).
     pub a3: f64,
+    /// Offset along the joint 4 axis (the wrist 1 link's sideways offset), metres.
     pub d4: f64,
+    /// Offset along the joint 5 axis (wrist 1 to wrist 2), metres.
     pub d5: f64,
+    /// Offset along the joint 6 axis (wrist 2 to the flange), metres.
     pub d6: f64,
 }
 
@@ -44,14 +50,17 @@ impl Solutions {
         }
     }
 
+    /// Number of solutions found, 0 to 8.
     pub fn len(&self) -> usize {
         self.len
     }
 
+    /// True when no solution was found.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
 
+    /// The solutions, joint vectors in rad.
     pub fn as_slice(&self) -> &[[f64; 6]] {
         &self.q[..self.len]
     }
@@ -146,7 +155,9 @@ pub fn wrap_pi(x: f64) -> f64 {
 /// Position limits of the six joints.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointRange {
+    /// Lower limit of each joint, rad.
     pub lower: [f64; 6],
+    /// Upper limit of each joint, rad.
     pub upper: [f64; 6],
 }
 
@@ -197,12 +208,16 @@ pub fn solution_cost(q: &[f64; 6], current: &[f64; 6], margins: &SingularityMarg
 /// The UR5 with its joint limits and singularity margins.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ur5 {
+    /// The DH parameters (the UR5's).
     pub dh: DhParams,
+    /// Position limits the solutions are wrapped into.
     pub limits: JointRange,
+    /// Singularity margins of the solution choice.
     pub margins: SingularityMargins,
 }
 
 impl Ur5 {
+    /// The UR5 with these joint limits and the default singularity margins.
     pub fn new(limits: JointRange) -> Self {
         Self { dh: UR5, limits, margins: SingularityMargins::default() }
     }

@@ -37,12 +37,17 @@ pub const MAX_REFINEMENTS: usize = 6;
 /// Controller rate the timed trajectory is verified at (a CB3's 125 Hz).
 pub const VERIFY_RATE_HZ: f64 = 125.0;
 
+/// Why a pick planner could not be built for the cell.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlannerError {
+    /// The robot's URDF could not be loaded.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// The collision model could not be built.
     #[error(transparent)]
     Collision(#[from] CollisionError),
+    /// The cell's joint limits are unusable.
     #[error(transparent)]
     Timing(#[from] TimingError),
 }
@@ -50,14 +55,19 @@ pub enum PlannerError {
 /// What a waypoint of a pick is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WaypointKind {
+    /// The configuration the arm is in when the pick starts.
     Current,
+    /// The grasp backed off along its approach by [`PRE_GRASP_BACKOFF`].
     PreGrasp,
     /// Step `k` of the straight approach (k cm from the pre-grasp).
     Approach(usize),
+    /// The grasp: the TCP at the grasp pose, where the gripper closes.
     Grasp,
     /// Step `k` of the straight lift (k cm above the grasp).
     Lift(usize),
+    /// The end of the straight lift, [`LIFT_HEIGHT`] above the grasp.
     Lifted,
+    /// Over the drop zone, where the gripper opens.
     Drop,
     /// Back to the start configuration.
     Return,
@@ -84,15 +94,20 @@ impl std::fmt::Display for WaypointKind {
 /// Where a collision was found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Location {
+    /// At a waypoint.
     Waypoint(WaypointKind),
     /// On the straight joint-space path, at fraction `s` of it.
     Segment {
+        /// The waypoint the segment starts at.
         from: WaypointKind,
+        /// The waypoint the segment ends at.
         to: WaypointKind,
+        /// Fraction of the segment, 0 at its start, 1 at its end.
         s: f64,
     },
     /// On the timed trajectory at `t` s.
     Trajectory {
+        /// Time from the start of the trajectory, seconds.
         t: f64,
     },
 }
@@ -109,18 +124,46 @@ impl std::fmt::Display for Location {
 
 /// Why a grasp cannot be executed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlanRejection {
+    /// No IK solution within the joint limits reaches a waypoint's pose.
     #[error("no joint solution within the limits reaches the {waypoint} pose")]
-    NoIk { waypoint: WaypointKind },
+    NoIk {
+        /// The waypoint that cannot be reached.
+        waypoint: WaypointKind,
+    },
+    /// A straight Cartesian move would make a joint jump: it passes a singularity or changes IK branch.
     #[error(
         "{waypoint}: joint {} would jump {jump:.3} rad from the previous step (limit {MAX_JOINT_JUMP} rad): the straight line passes a singularity",
         .joint + 1
     )]
-    JointJump { waypoint: WaypointKind, joint: usize, jump: f64 },
+    JointJump {
+        /// The step where the jump happens.
+        waypoint: WaypointKind,
+        /// Index of the joint, 0 (base) to 5 (wrist 3).
+        joint: usize,
+        /// The joint change from the previous step, rad.
+        jump: f64,
+    },
+    /// The arm, gripper or held object would collide with the cell.
     #[error("{at}: {link} collides with the {obstacle}")]
-    Collision { at: Location, link: String, obstacle: Obstacle },
+    Collision {
+        /// Where on the pick the contact is.
+        at: Location,
+        /// The part that collides.
+        link: String,
+        /// What it collides with.
+        obstacle: Obstacle,
+    },
+    /// The timed trajectory leaves the joint limits.
     #[error("timed trajectory at t = {t:.3} s: {error}")]
-    OutOfLimits { t: f64, error: ModelError },
+    OutOfLimits {
+        /// Time of the first sample outside them, seconds.
+        t: f64,
+        /// The joint and limit exceeded.
+        error: ModelError,
+    },
+    /// Ruckig could not time the path.
     #[error("timing failed: {0}")]
     Timing(#[from] TimingError),
 }
@@ -128,11 +171,13 @@ pub enum PlanRejection {
 /// An executable pick: waypoints, where the arm stops, and the verified timed trajectory.
 #[derive(Debug, Clone)]
 pub struct PickPlan {
+    /// Joint configurations the trajectory passes through, rad, in order.
     pub waypoints: Vec<[f64; DOF]>,
     /// What each waypoint is, in the same order.
     pub kinds: Vec<WaypointKind>,
     /// Waypoint indices where the arm stops: the grasp (gripper closes) and the drop (opens).
     pub stops: Vec<usize>,
+    /// The jerk-limited timing of the waypoints, verified collision-free.
     pub trajectory: TimedTrajectory,
     /// Wall time spent planning.
     pub plan_time: Duration,
@@ -149,8 +194,11 @@ impl PickPlan {
 /// The first executable grasp of a list, and why the ones before it were rejected.
 #[derive(Debug)]
 pub struct Picked {
+    /// Index of the executed grasp in the list given.
     pub index: usize,
+    /// Its pick plan.
     pub plan: PickPlan,
+    /// The grasps tried before it, by index, and why each was rejected.
     pub rejected: Vec<(usize, PlanRejection)>,
 }
 
@@ -175,10 +223,12 @@ impl PickPlanner {
         Ok(Self { collision, ur5, limits, drop_point })
     }
 
+    /// The collision model the plans are checked with.
     pub fn collision(&self) -> &ArmCollision {
         &self.collision
     }
 
+    /// The robot model the plans are made for.
     pub fn model(&self) -> &RobotModel {
         self.collision.model()
     }

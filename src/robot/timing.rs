@@ -43,24 +43,76 @@ const PASS_THROUGH_GAIN: f64 = 2.0;
 /// Upper bound on [`TimedTrajectory::sample`]'s output (~1.5 GB): a guard against a rate typo.
 const MAX_SAMPLES: f64 = 1e7;
 
+/// Why a path could not be timed, or its samples not produced or written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum TimingError {
+    /// A path needs two waypoints or more.
     #[error("a trajectory needs at least 2 waypoints, got {count}")]
-    TooFewWaypoints { count: usize },
+    TooFewWaypoints {
+        /// Waypoints given.
+        count: usize,
+    },
+    /// A waypoint holds a NaN or infinite angle.
     #[error("waypoint {waypoint}: joint {} is {value}, not a finite angle", .joint + 1)]
-    NonFiniteWaypoint { waypoint: usize, joint: usize, value: f64 },
+    NonFiniteWaypoint {
+        /// Index of the waypoint.
+        waypoint: usize,
+        /// Index of the joint, 0 to 5.
+        joint: usize,
+        /// The angle given.
+        value: f64,
+    },
+    /// A joint limit is not finite, not positive or beyond Ruckig's numerical range.
     #[error("joint {}: {quantity} limit {value} must be finite, > 0 and < {MAX_LIMIT:e}", .joint + 1)]
-    BadLimit { quantity: &'static str, joint: usize, value: f64 },
+    BadLimit {
+        /// `velocity`, `acceleration` or `jerk`.
+        quantity: &'static str,
+        /// Index of the joint, 0 to 5.
+        joint: usize,
+        /// The limit given.
+        value: f64,
+    },
+    /// A speed scale outside (0, 1].
     #[error("speed scale {value} is outside (0, 1]")]
-    BadSpeedScale { value: f64 },
+    BadSpeedScale {
+        /// The scale given.
+        value: f64,
+    },
+    /// A stop index past the last waypoint.
     #[error("stop at waypoint {index}, but the path has only {count} waypoints")]
-    StopOutOfRange { index: usize, count: usize },
+    StopOutOfRange {
+        /// The stop index given.
+        index: usize,
+        /// Waypoints in the path.
+        count: usize,
+    },
+    /// Ruckig could not plan a segment.
     #[error("segment {segment} (waypoint {segment} -> {}): Ruckig result code {code}: {detail}", .segment + 1)]
-    Ruckig { segment: usize, code: i32, detail: String },
+    Ruckig {
+        /// Index of the segment, from waypoint `segment` to `segment + 1`.
+        segment: usize,
+        /// Ruckig's result code.
+        code: i32,
+        /// Ruckig's result or error message.
+        detail: String,
+    },
+    /// A sample rate that is not positive or would give too many samples.
     #[error("sample rate {rate_hz} Hz must be finite, > 0 and give at most {MAX_SAMPLES:e} samples over {duration} s")]
-    BadSampleRate { rate_hz: f64, duration: f64 },
+    BadSampleRate {
+        /// The rate asked for, Hz.
+        rate_hz: f64,
+        /// Duration of the trajectory, seconds.
+        duration: f64,
+    },
+    /// The CSV file could not be written.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The CSV file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
 }
 
 /// Per-joint kinematic limits of a timed trajectory.
@@ -69,8 +121,11 @@ pub enum TimingError {
 /// rad/s, rad/s^2, rad/s^3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointLimits {
+    /// Largest speed of each joint, rad/s.
     pub velocity: Joints,
+    /// Largest acceleration of each joint, rad/s^2.
     pub acceleration: Joints,
+    /// Largest jerk of each joint, rad/s^3.
     pub jerk: Joints,
 }
 
@@ -112,9 +167,13 @@ impl JointLimits {
 /// s, rad, rad/s, rad/s^2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
+    /// Time from the start, seconds.
     pub t: f64,
+    /// Joint angles, rad.
     pub q: Joints,
+    /// Joint velocities, rad/s.
     pub qd: Joints,
+    /// Joint accelerations, rad/s^2.
     pub qdd: Joints,
 }
 
@@ -311,6 +370,7 @@ impl TimedTrajectory {
         &self.times
     }
 
+    /// The waypoints, rad, in order.
     pub fn waypoints(&self) -> &[Joints] {
         &self.waypoints
     }

@@ -51,39 +51,104 @@ pub struct ImportOptions {
     pub pybullet_package: String,
 }
 
+/// Why an import, or one object of it, failed; an object whose mesh cannot be read or is
+/// rejected is skipped, its error recorded in [`ImportSummary::skipped`].
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ImportError {
+    /// A source mesh could not be read.
     #[error(transparent)]
     MeshFile(#[from] MeshFileError),
+    /// A source mesh failed the importer's checks.
     #[error("{path}: {reason}")]
-    Rejected { path: PathBuf, reason: ImportRejection },
+    Rejected {
+        /// The source mesh.
+        path: PathBuf,
+        /// Why it was rejected.
+        reason: ImportRejection,
+    },
+    /// A source folder or URDF does not hold what the importer expects.
     #[error("{path}: {message}")]
-    Source { path: PathBuf, message: String },
+    Source {
+        /// The folder or file.
+        path: PathBuf,
+        /// What is missing or malformed.
+        message: String,
+    },
+    /// A command-line option has an unusable value.
     #[error("option --{option} = {value}: {reason}")]
-    Option { option: &'static str, value: String, reason: String },
+    Option {
+        /// The option's name, without `--`.
+        option: &'static str,
+        /// The value given.
+        value: String,
+        /// What the value must be.
+        reason: String,
+    },
+    /// A file or folder could not be read, written or created.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// A written mesh could not be written as PLY.
     #[error(transparent)]
     Ply(#[from] ply::PlyError),
-    #[error("{path}: cannot serialise the index: {message}")]
-    Index { path: PathBuf, message: String },
+    /// The library index could not be serialised.
+    #[error("{path}: cannot serialise the index: {error}")]
+    Index {
+        /// The index file that was to be written.
+        path: PathBuf,
+        /// The YAML serialiser's error.
+        error: yaml_serde::Error,
+    },
+    /// The written library failed to load back, so it is not usable.
     #[error("written library does not load back: {0}")]
     Reload(#[from] AssetError),
 }
 
 /// Why an object is left out of the library.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ImportRejection {
+    /// The mesh is broken: no triangles, non-finite vertices, bad indices or flat.
     #[error("broken mesh: {0}")]
     Defect(String),
+    /// The smallest width exceeds what the open gripper spans.
     #[error("too wide for the gripper: min_width {min_width:.3} m > {limit:.3} m")]
-    TooWide { min_width: f64, limit: f64 },
+    TooWide {
+        /// Smallest width across the object, metres.
+        min_width: f64,
+        /// Widest accepted, metres.
+        limit: f64,
+    },
+    /// The object is a sheet the fingers cannot get around.
     #[error("too thin to grasp sensibly: min_width {min_width:.4} m < {limit:.4} m")]
-    TooThin { min_width: f64, limit: f64 },
+    TooThin {
+        /// Smallest width across the object, metres.
+        min_width: f64,
+        /// Thinnest accepted, metres.
+        limit: f64,
+    },
+    /// The object is too small for the fingers and the scanner.
     #[error("too small: largest extent {extent:.4} m < {limit:.4} m")]
-    TooSmall { extent: f64, limit: f64 },
+    TooSmall {
+        /// Largest extent of the object, metres.
+        extent: f64,
+        /// Smallest accepted, metres.
+        limit: f64,
+    },
+    /// The object encloses almost no volume (a wire frame).
     #[error("too little material: volume {volume:.2e} m^3 < {limit:.2e} m^3")]
-    TooLittle { volume: f64, limit: f64 },
+    TooLittle {
+        /// Enclosed volume, cubic metres.
+        volume: f64,
+        /// Smallest accepted, cubic metres.
+        limit: f64,
+    },
+    /// No convex pieces could be made for physics.
     #[error("convex decomposition failed: {0}")]
     Decomposition(#[from] crate::assets::convex::ConvexError),
     /// `pieces: groups` for a mesh without groups.
@@ -94,6 +159,7 @@ pub enum ImportRejection {
 /// What an import wrote, and what it left out.
 #[derive(Debug, Clone)]
 pub struct ImportSummary {
+    /// The objects written to the library, in index order.
     pub objects: Vec<ObjectInfo>,
     /// Object id and why it was skipped.
     pub skipped: Vec<(String, String)>,

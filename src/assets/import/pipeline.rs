@@ -44,8 +44,11 @@ pub enum PieceSource {
 /// Processing knobs, independent of where the meshes come from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProcessParams {
+    /// Surface meshes with over 1.5 x this many triangles are decimated to about this many.
     pub target_triangles: usize,
+    /// VHACD settings for meshes whose pieces come from VHACD.
     pub vhacd: VhacdOptions,
+    /// Which objects are kept, by size.
     pub limits: SizeLimits,
 }
 
@@ -54,9 +57,11 @@ pub struct ProcessParams {
 pub struct ProcessedObject {
     /// Decimated surface mesh.
     pub mesh: TriMesh,
+    /// Convex pieces for physics, in the object frame.
     pub decomposition: Decomposition,
     /// Volume of the closed mesh, or of the convex pieces when the mesh is not closed.
     pub volume: f64,
+    /// Whether the cleaned mesh is closed (every edge shared by two triangles).
     pub watertight: bool,
     /// Axis-aligned extent.
     pub size: [f64; 3],

@@ -61,8 +61,7 @@ pub(super) fn write_library(
     }
     let index_path = ObjectLibrary::index_path(out);
     let index = LibraryIndex { version: LIBRARY_VERSION, objects };
-    let yaml = yaml_serde::to_string(&index)
-        .map_err(|e| ImportError::Index { path: index_path.clone(), message: e.to_string() })?;
+    let yaml = yaml_serde::to_string(&index).map_err(|error| ImportError::Index { path: index_path.clone(), error })?;
     let text = format!("# Written by `binpick assets import`; sources and licences in ATTRIBUTION.md.\n{yaml}");
     crate::atomic_file::write_bytes(&index_path, text.as_bytes())
         .map_err(|e| ImportError::Io { path: e.path, error: e.error })?;

@@ -1,12 +1,67 @@
 //! Link geometry: each URDF collision element (primitive or mesh) as convex point pieces in the link frame.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{Point3, Vector3};
 
 use super::ModelError;
 use super::urdf::pose_from;
-use crate::geometry::ply;
+use crate::assets::meshio::MeshFileError;
+use crate::geometry::ply::{self, PlyError};
+
+/// What is wrong with one collision element of a URDF link.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CollisionDefect {
+    /// The element's origin has a NaN or infinite value.
+    #[error("origin xyz {xyz:?} rpy {rpy:?} is not finite")]
+    NonFiniteOrigin {
+        /// Translation, metres.
+        xyz: [f64; 3],
+        /// Roll, pitch, yaw, rad.
+        rpy: [f64; 3],
+    },
+    /// A primitive's size is zero, negative or not finite.
+    #[error("{what} {value} is not positive")]
+    NotPositive {
+        /// Which dimension, e.g. `cylinder radius`.
+        what: &'static str,
+        /// The value given, metres.
+        value: f64,
+    },
+    /// A mesh is named by a URI (`package://`), which is not resolved here.
+    #[error("mesh `{filename}`: URIs are not resolved; give a path relative to the URDF (see `binpick assets robot`)")]
+    Uri {
+        /// The filename as the URDF writes it.
+        filename: String,
+    },
+    /// A PLY collision mesh could not be read.
+    #[error(transparent)]
+    Ply(#[from] PlyError),
+    /// An STL or OBJ collision mesh could not be read.
+    #[error(transparent)]
+    MeshFile(#[from] MeshFileError),
+    /// A mesh's scale has a zero or non-finite factor.
+    #[error("mesh `{filename}`: scale {scale:?} is degenerate")]
+    DegenerateScale {
+        /// The filename as the URDF writes it.
+        filename: String,
+        /// The scale per axis.
+        scale: [f64; 3],
+    },
+    /// A mesh file holds no vertices.
+    #[error("mesh `{file}` has no vertices")]
+    NoVertices {
+        /// The mesh file.
+        file: PathBuf,
+    },
+    /// A convex piece has fewer than 4 points, or non-finite ones: it spans no volume.
+    #[error("a convex piece has {points} points or non-finite ones (need 4 or more)")]
+    BadPiece {
+        /// Points of the piece.
+        points: usize,
+    },
+}
 
 /// Collision pieces of one link in the link frame.
 pub(super) fn link_pieces(
@@ -16,20 +71,21 @@ pub(super) fn link_pieces(
 ) -> Result<Vec<Vec<Point3<f32>>>, ModelError> {
     let mut pieces = Vec::new();
     for (index, c) in link.collision.iter().enumerate() {
-        let fail =
-            |message: String| ModelError::Collision { path: path.into(), link: link.name.clone(), index, message };
+        let fail = |defect: CollisionDefect| ModelError::Collision {
+            path: path.into(),
+            link: link.name.clone(),
+            index,
+            defect,
+        };
         let (xyz, rpy) = (&c.origin.xyz.0, &c.origin.rpy.0);
         if !xyz.iter().chain(rpy).all(|v| v.is_finite()) {
-            return Err(fail(format!("origin xyz {xyz:?} rpy {rpy:?} is not finite")));
+            return Err(fail(CollisionDefect::NonFiniteOrigin { xyz: *xyz, rpy: *rpy }));
         }
         let origin = pose_from(xyz, rpy);
         let local = geometry_pieces(&c.geometry, base_dir).map_err(fail)?;
         for piece in local {
             if piece.len() < 4 || !piece.iter().all(|p| p.coords.iter().all(|v| v.is_finite())) {
-                return Err(fail(format!(
-                    "a convex piece has {} points or non-finite ones (need 4 or more)",
-                    piece.len()
-                )));
+                return Err(fail(CollisionDefect::BadPiece { points: piece.len() }));
             }
             pieces.push(piece.iter().map(|p| (origin * p).cast::<f32>()).collect());
         }
@@ -39,10 +95,10 @@ pub(super) fn link_pieces(
 
 /// Pieces of one collision geometry in its own frame: a PLY's `piece` groups (one piece
 /// without them), the whole of an STL/OBJ mesh, or hull points of a primitive.
-fn geometry_pieces(geometry: &urdf_rs::Geometry, base_dir: &Path) -> Result<Vec<Vec<Point3<f64>>>, String> {
+fn geometry_pieces(geometry: &urdf_rs::Geometry, base_dir: &Path) -> Result<Vec<Vec<Point3<f64>>>, CollisionDefect> {
     use urdf_rs::Geometry::{Box, Capsule, Cylinder, Mesh, Sphere};
-    let positive = |what: &str, v: f64| {
-        if v > 0.0 && v.is_finite() { Ok(v) } else { Err(format!("{what} {v} is not positive")) }
+    let positive = |what: &'static str, value: f64| {
+        if value > 0.0 && value.is_finite() { Ok(value) } else { Err(CollisionDefect::NotPositive { what, value }) }
     };
     Ok(vec![match geometry {
         Box { size } => {
@@ -93,24 +149,26 @@ fn sphere_points(r: f64, h: f64) -> Vec<Point3<f64>> {
 }
 
 /// Pieces of a mesh file, relative to the URDF's folder, scaled per axis.
-fn mesh_pieces(filename: &str, scale: Option<[f64; 3]>, base_dir: &Path) -> Result<Vec<Vec<Point3<f64>>>, String> {
+fn mesh_pieces(
+    filename: &str,
+    scale: Option<[f64; 3]>,
+    base_dir: &Path,
+) -> Result<Vec<Vec<Point3<f64>>>, CollisionDefect> {
     if filename.contains("://") {
-        return Err(format!(
-            "mesh `{filename}`: URIs are not resolved; give a path relative to the URDF (see `binpick assets robot`)"
-        ));
+        return Err(CollisionDefect::Uri { filename: filename.into() });
     }
     let file = base_dir.join(filename);
     let extension = file.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     let (vertices, piece_of) = if extension == "ply" {
-        let (mesh, pieces) = ply::read_mesh(&file).map_err(|e| e.to_string())?;
+        let (mesh, pieces) = ply::read_mesh(&file)?;
         (mesh.vertices, pieces)
     } else {
-        let source = crate::assets::meshio::read(&file, 1.0).map_err(|e| e.to_string())?;
+        let source = crate::assets::meshio::read(&file, 1.0)?;
         (source.mesh.vertices, None)
     };
     let scale = Vector3::from(scale.unwrap_or([1.0; 3]));
     if !scale.iter().all(|s| s.is_finite() && *s != 0.0) {
-        return Err(format!("mesh `{filename}`: scale {:?} is degenerate", scale.as_slice()));
+        return Err(CollisionDefect::DegenerateScale { filename: filename.into(), scale: scale.into() });
     }
     let count = piece_of.as_ref().and_then(|p| p.iter().max()).map_or(1, |&m| m as usize + 1);
     let mut pieces = vec![Vec::new(); count];
@@ -120,7 +178,7 @@ fn mesh_pieces(filename: &str, scale: Option<[f64; 3]>, base_dir: &Path) -> Resu
     }
     pieces.retain(|p| !p.is_empty());
     if pieces.is_empty() {
-        return Err(format!("mesh `{}` has no vertices", file.display()));
+        return Err(CollisionDefect::NoVertices { file });
     }
     Ok(pieces)
 }
@@ -143,6 +201,6 @@ mod tests {
         let top = capsule.iter().map(|p| p.z).fold(f64::MIN, f64::max);
         assert!((0.3..0.305).contains(&top), "capsule reaches z {top}");
         let bad = geometry_pieces(&urdf_rs::Geometry::Cylinder { radius: -1.0, length: 1.0 }, dir);
-        assert!(bad.unwrap_err().contains("cylinder radius -1"));
+        assert!(bad.unwrap_err().to_string().contains("cylinder radius -1"));
     }
 }

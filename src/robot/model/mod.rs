@@ -18,6 +18,8 @@ mod kinematics;
 mod link_geometry;
 mod urdf;
 
+pub use link_geometry::CollisionDefect;
+
 /// The flange frame (ROS-Industrial's `tool0`, z out of the flange).
 pub const FLANGE_LINK: &str = "tool0";
 
@@ -28,30 +30,90 @@ pub const BASE_LINK: &str = "base";
 /// Number of arm joints.
 pub const DOF: usize = 6;
 
+/// Why the arm's URDF could not be loaded, or a query of the model failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ModelError {
+    /// The URDF could not be read.
     #[error("{path}: cannot read: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
-    #[error("{path}: not a valid URDF: {message}")]
-    Parse { path: PathBuf, message: String },
+    Io {
+        /// The URDF file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The file is not valid URDF XML.
+    #[error("{path}: not a valid URDF: {error}")]
+    Parse {
+        /// The URDF file.
+        path: PathBuf,
+        /// The URDF parser's error.
+        error: urdf_rs::UrdfError,
+    },
+    /// The URDF does not describe a 6-joint arm from `base` to `tool0`.
     #[error("{path}: {message}")]
-    Structure { path: PathBuf, message: String },
+    Structure {
+        /// The URDF file.
+        path: PathBuf,
+        /// What is missing or extra.
+        message: String,
+    },
+    /// A joint of the arm has an unusable type, axis, origin or limits.
     #[error("{path}: joint `{joint}`: {message}")]
-    Joint { path: PathBuf, joint: String, message: String },
-    #[error("{path}: link `{link}`: collision {index}: {message}")]
-    Collision { path: PathBuf, link: String, index: usize, message: String },
+    Joint {
+        /// The URDF file.
+        path: PathBuf,
+        /// The joint's name.
+        joint: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A collision element of a link cannot be turned into convex pieces.
+    #[error("{path}: link `{link}`: collision {index}: {defect}")]
+    Collision {
+        /// The URDF file.
+        path: PathBuf,
+        /// The link's name.
+        link: String,
+        /// Index of the collision element within the link.
+        index: usize,
+        /// What is wrong with it.
+        defect: CollisionDefect,
+    },
+    /// `k`'s Jacobian solver did not converge to the asked pose.
     #[error("{path}: the Jacobian solver did not reach the pose from {seed:?}: {message}")]
-    NoNumericSolution { path: PathBuf, seed: [f64; DOF], message: String },
+    NoNumericSolution {
+        /// The URDF file.
+        path: PathBuf,
+        /// Joint angles the solver started from, rad.
+        seed: [f64; DOF],
+        /// The solver's message (its error type carries `k`'s nalgebra, which stays in this module).
+        message: String,
+    },
+    /// A joint angle lies outside the URDF's position limits.
     #[error("joint {index} ({joint}) at {value:.4} rad is outside its limits [{lower:.4}, {upper:.4}]")]
-    OutOfLimits { index: usize, joint: String, value: f64, lower: f64, upper: f64 },
+    OutOfLimits {
+        /// Index of the joint, 0 (base) to 5 (wrist 3).
+        index: usize,
+        /// The joint's name.
+        joint: String,
+        /// The angle, rad.
+        value: f64,
+        /// Lower limit, rad.
+        lower: f64,
+        /// Upper limit, rad.
+        upper: f64,
+    },
 }
 
 /// One arm joint as the URDF gives it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointInfo {
+    /// The joint's name in the URDF.
     pub name: String,
     /// Position limits, rad (infinite for a continuous joint).
     pub lower: f64,
+    /// Upper position limit, rad (infinite for a continuous joint).
     pub upper: f64,
     /// Speed limit, rad/s.
     pub velocity: f64,
@@ -63,9 +125,11 @@ pub struct JointInfo {
 /// piece, in the link frame (the URDF collision origin and mesh scale already applied).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinkCollision {
+    /// The link's name in the URDF.
     pub link: String,
     /// Position of the link in [`RobotModel::link_names`] and [`RobotModel::link_poses`].
     pub index: usize,
+    /// Convex pieces: point sets in the link frame, metres, whose hulls are the pieces.
     pub pieces: Vec<Vec<Point3<f32>>>,
 }
 
@@ -105,11 +169,13 @@ impl RobotModel {
         Ok(Self::load(&cell.robot.urdf)?.with_flange_to_tcp(cell.robot.flange_to_tcp.isometry()))
     }
 
+    /// The model with the TCP at `flange_to_tcp` in the flange frame (the default is the flange itself).
     pub fn with_flange_to_tcp(mut self, flange_to_tcp: Isometry3<f64>) -> Self {
         self.flange_to_tcp = flange_to_tcp;
         self
     }
 
+    /// The URDF file the model was loaded from.
     pub fn path(&self) -> &Path {
         &self.path
     }
@@ -129,6 +195,7 @@ impl RobotModel {
         self.links.iter().map(|(name, _)| name.as_str())
     }
 
+    /// Pose of the TCP in the flange frame (`tool0`).
     pub fn flange_to_tcp(&self) -> &Isometry3<f64> {
         &self.flange_to_tcp
     }

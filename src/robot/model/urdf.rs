@@ -14,8 +14,7 @@ impl RobotModel {
     /// joints, all between the root and `tool0`, and readable collision geometry.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
         let text = std::fs::read_to_string(path).map_err(|error| ModelError::Io { path: path.into(), error })?;
-        let robot = urdf_rs::read_from_string(&text)
-            .map_err(|e| ModelError::Parse { path: path.into(), message: e.to_string() })?;
+        let robot = urdf_rs::read_from_string(&text).map_err(|error| ModelError::Parse { path: path.into(), error })?;
         let tree = Tree::check(&robot, path)?;
         let to_flange = tree.path_to(FLANGE_LINK, path)?;
         let Arm { joints, steps, flange_tail } = arm_joints(&robot, &to_flange, path)?;
