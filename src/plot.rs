@@ -11,10 +11,21 @@ use std::path::{Path, PathBuf};
 use crate::robot::timing::{Joints, TimedTrajectory};
 use crate::sim::trace::PickTrace;
 
+/// Why a plot or chart could not be written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlotError {
+    /// The asked size is outside what the plotter draws.
     #[error("{path}: plot size {width} x {height} is outside {MIN_SIDE}..={MAX_SIDE} per side")]
-    BadSize { path: PathBuf, width: u32, height: u32 },
+    BadSize {
+        /// The file that was to be written.
+        path: PathBuf,
+        /// Width asked for, pixels.
+        width: u32,
+        /// Height asked for, pixels.
+        height: u32,
+    },
+    /// The file could not be written.
     #[error(transparent)]
     Write(#[from] crate::atomic_file::WriteError),
 }
@@ -38,15 +49,20 @@ const BOTTOM: i64 = 56;
 /// One curve: its colour and its (x, y) points in data units, in x order.
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// Name in the legend.
     pub label: String,
+    /// Line colour, RGB.
     pub colour: [u8; 3],
+    /// Points `[x, y]` in data units, in x order.
     pub points: Vec<[f64; 2]>,
 }
 
 /// One panel: a title drawn inside its top-left corner and its curves.
 #[derive(Debug, Clone)]
 pub struct Panel {
+    /// Title drawn inside the panel's top-left corner.
     pub title: String,
+    /// The panel's curves.
     pub series: Vec<Series>,
 }
 
@@ -54,8 +70,11 @@ pub struct Panel {
 /// panel's series) runs along the top; `markers` are x positions drawn as dashed lines.
 #[derive(Debug, Clone)]
 pub struct Figure {
+    /// The panels, top to bottom.
     pub panels: Vec<Panel>,
+    /// Label of the shared x axis.
     pub x_label: String,
+    /// x positions drawn as dashed vertical lines.
     pub markers: Vec<f64>,
 }
 

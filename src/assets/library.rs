@@ -98,7 +98,7 @@ pub struct ObjectInfo {
 /// The library's `index.yaml`: format version and every object's metadata.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct LibraryIndex {
+pub(crate) struct LibraryIndex {
     /// Format version; must be [`LIBRARY_VERSION`].
     pub version: u32,
     /// The objects, in library order.
@@ -144,7 +144,7 @@ pub struct ObjectLibrary {
 
 impl ObjectLibrary {
     /// Path of the index file in library folder `root`.
-    pub fn index_path(root: &Path) -> PathBuf {
+    pub(crate) fn index_path(root: &Path) -> PathBuf {
         root.join("index.yaml")
     }
 

@@ -86,7 +86,7 @@ pub struct AnnotationConfig {
 
 impl GraspingConfig {
     /// Makes the label cache folder absolute against `base` (the config file's folder).
-    pub fn resolve_paths(&mut self, base: &Path) {
+    pub(crate) fn resolve_paths(&mut self, base: &Path) {
         resolve(base, &mut self.annotation.cache);
     }
 

@@ -38,16 +38,39 @@ const MAX_CELLS: usize = 1 << 21;
 pub enum CollisionRejection {
     /// More cloud points inside the gripper than `allowed`; `part` held the most (counting
     /// stops once the limit is passed).
-    Cloud { points: usize, allowed: f64, part: Part },
+    Cloud {
+        /// Points counted inside the gripper before counting stopped.
+        points: usize,
+        /// Points allowed: `threshold` times the gripper's volume in voxels.
+        allowed: f64,
+        /// The part holding the most points.
+        part: Part,
+    },
     /// A gripper box intersects a fixed obstacle.
-    Obstacle { part: Part, obstacle: String },
+    Obstacle {
+        /// The gripper part that hits it.
+        part: Part,
+        /// The obstacle's name, e.g. `bin wall +x`.
+        obstacle: String,
+    },
     /// The closing region (between the fingers, fingertips to palm) holds a fixed obstacle: the
     /// fingers would close on the bin or the table.
-    ClosesOnCell { obstacle: String },
+    ClosesOnCell {
+        /// The obstacle's name.
+        obstacle: String,
+    },
     /// Fewer points between the fingers than the empty threshold asks.
-    Empty { points: usize, needed: f64 },
+    Empty {
+        /// Points between the fingers.
+        points: usize,
+        /// Points asked for: `empty_threshold` times the closing volume in voxels.
+        needed: f64,
+    },
     /// The grasp itself is malformed (non-finite pose, negative width).
-    Invalid { reason: String },
+    Invalid {
+        /// What is malformed.
+        reason: String,
+    },
 }
 
 impl std::fmt::Display for CollisionRejection {
@@ -71,7 +94,9 @@ impl std::fmt::Display for CollisionRejection {
 /// Grasps the filter kept, and the rest with their reasons, both in input order.
 #[derive(Debug, Clone, Default)]
 pub struct Filtered {
+    /// Grasps that passed, in input order.
     pub kept: Vec<Grasp>,
+    /// Grasps that did not, with why, in input order.
     pub rejected: Vec<(Grasp, CollisionRejection)>,
 }
 
@@ -101,6 +126,7 @@ struct Cavity {
     floor_z: f64,
 }
 
+/// The collision filter for one cloud: voxelised points in a grid plus the cell's obstacles.
 pub struct CollisionFilter {
     grid: PointGrid,
     gripper: JawGripper,
@@ -141,6 +167,7 @@ impl CollisionFilter {
         Ok(Self::new(cloud, gripper, &cell.grasping.filter, Some(cell)))
     }
 
+    /// The gripper whose volumes are tested.
     pub fn gripper(&self) -> &JawGripper {
         &self.gripper
     }
@@ -150,6 +177,7 @@ impl CollisionFilter {
         self.grid.points.len()
     }
 
+    /// Checks one grasp against the cloud and the cell.
     pub fn check(&self, grasp: &Grasp) -> Result<(), CollisionRejection> {
         let finite =
             grasp.pose.translation.vector.iter().chain(grasp.pose.rotation.coords.iter()).all(|v| v.is_finite());
@@ -188,6 +216,7 @@ impl CollisionFilter {
         grasps.par_iter().with_min_len(16).map(|g| self.check(g)).collect()
     }
 
+    /// Splits `grasps` into those that pass and those that do not.
     pub fn filter(&self, grasps: Vec<Grasp>) -> Filtered {
         let verdicts = self.check_all(&grasps);
         let mut out = Filtered::default();

@@ -19,16 +19,19 @@ use crate::geometry::ply::write_scan;
 /// How long one call may run before it is killed.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(300);
 
+/// A grasp predictor that runs an external program per call (see the module doc).
 pub struct CommandPredictor {
     template: String,
     timeout: Duration,
 }
 
 impl CommandPredictor {
+    /// A predictor running the command line `template`, killed after [`DEFAULT_TIMEOUT`].
     pub fn new(template: &str) -> Self {
         Self { template: template.into(), timeout: DEFAULT_TIMEOUT }
     }
 
+    /// The predictor with another time limit per call.
     pub fn with_timeout(mut self, timeout: Duration) -> Self {
         self.timeout = timeout;
         self

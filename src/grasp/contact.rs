@@ -16,16 +16,24 @@
 use nalgebra::{Point3, Vector3};
 use rapier3d::math::Vector;
 use rapier3d::parry::query::{Ray, RayCast};
-use rapier3d::parry::shape::TriMesh as ParryMesh;
+use rapier3d::parry::shape::{TriMesh as ParryMesh, TriMeshBuilderError};
 
 use crate::geometry::TriMesh;
 
 /// Contacts closer than this are one point: no grasp.
 const MIN_WIDTH: f64 = 1e-4;
 
+/// Why a mesh cannot be ray cast.
 #[derive(Debug, thiserror::Error)]
-#[error("mesh cannot be ray cast: {0}")]
-pub struct MeshShapeError(String);
+#[non_exhaustive]
+pub enum MeshShapeError {
+    /// No triangles, a non-finite vertex or an index past the vertices ([`TriMesh::defect`]).
+    #[error("mesh cannot be ray cast: {0}")]
+    Defect(String),
+    /// parry refused to build its triangle mesh.
+    #[error("mesh cannot be ray cast: {0}")]
+    Parry(TriMeshBuilderError),
+}
 
 /// An object's surface ready for ray casting, with outward face normals.
 pub struct MeshShape {
@@ -36,14 +44,17 @@ pub struct MeshShape {
 /// Where the two fingers touch: points and outward surface normals, in the mesh frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactPair {
+    /// The two contact points, mesh frame, metres.
     pub points: [Point3<f64>; 2],
+    /// Outward unit surface normals at the contacts, mesh frame.
     pub normals: [Vector3<f64>; 2],
 }
 
 impl MeshShape {
+    /// The mesh ready for ray casting, with its face normals.
     pub fn new(mesh: &TriMesh) -> Result<Self, MeshShapeError> {
         if let Some(defect) = mesh.defect() {
-            return Err(MeshShapeError(defect));
+            return Err(MeshShapeError::Defect(defect));
         }
         let normals = (0..mesh.triangles.len())
             .map(|t| {
@@ -52,7 +63,7 @@ impl MeshShape {
             })
             .collect();
         let vertices = mesh.vertices.iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
-        let mesh = ParryMesh::new(vertices, mesh.triangles.clone()).map_err(|e| MeshShapeError(format!("{e:?}")))?;
+        let mesh = ParryMesh::new(vertices, mesh.triangles.clone()).map_err(MeshShapeError::Parry)?;
         Ok(Self { mesh, normals })
     }
 

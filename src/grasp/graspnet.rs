@@ -16,16 +16,40 @@ use serde::{Deserialize, Serialize};
 /// major), translation (3), object id.
 pub const GRASPNET_FLOATS: usize = 17;
 
+/// Why a grasp file could not be read or written, or a pose is not a grasp frame.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum GraspError {
+    /// The file could not be read or written.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The file is not a grasp array binpick reads.
     #[error("{path}: {message}")]
-    Format { path: PathBuf, message: String },
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// Grasps could not be serialised as JSON.
+    #[error("{path}: {error}")]
+    Json {
+        /// The file that was to be written.
+        path: PathBuf,
+        /// The serialiser's error.
+        error: serde_json::Error,
+    },
+    /// A 4x4 pose is not rigid (not orthonormal, a bad last row, or not finite); the matrix is given.
     #[error("grasp pose is not a rigid transform: {0}")]
     NotRigid(String),
 }
 
+/// A 6-DoF parallel-jaw grasp in GraspNet-1Billion's convention (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Grasp {
     /// Grasp frame in the cloud's frame (x approach, y closing).
@@ -36,16 +60,19 @@ pub struct Grasp {
     pub height: f64,
     /// How far the fingertips reach beyond the grasp point along the approach.
     pub depth: f64,
+    /// Confidence, higher is better; comparable within one prediction.
     pub score: f64,
     /// Object the grasp belongs to (scene label), `None` when unknown.
     pub object: Option<u32>,
 }
 
 impl Grasp {
+    /// The approach direction (the grasp frame's x) in the cloud's frame.
     pub fn approach(&self) -> Vector3<f64> {
         self.pose.rotation * Vector3::x()
     }
 
+    /// The closing direction between the fingers (the grasp frame's y) in the cloud's frame.
     pub fn closing(&self) -> Vector3<f64> {
         self.pose.rotation * Vector3::y()
     }
@@ -95,6 +122,7 @@ impl Grasp {
         row
     }
 
+    /// A grasp from one graspnetAPI row (object id -1 for none).
     pub fn from_graspnet(row: &[f64; GRASPNET_FLOATS]) -> Result<Self, GraspError> {
         let mut m = Matrix4::identity();
         for i in 0..3 {
@@ -117,8 +145,7 @@ impl Grasp {
 
 /// Grasps as a JSON array (what `serde_json` makes of [`Grasp`]).
 pub fn write_json(path: &Path, grasps: &[Grasp]) -> Result<(), GraspError> {
-    let text = serde_json::to_string_pretty(grasps)
-        .map_err(|e| GraspError::Format { path: path.into(), message: e.to_string() })?;
+    let text = serde_json::to_string_pretty(grasps).map_err(|error| GraspError::Json { path: path.into(), error })?;
     crate::atomic_file::write_bytes(path, text.as_bytes()).map_err(|e| GraspError::Io { path: e.path, error: e.error })
 }
 

@@ -21,6 +21,7 @@ pub enum Part {
 }
 
 impl Part {
+    /// The part's name in rejection messages, e.g. `finger -y`.
     pub fn name(self) -> &'static str {
         match self {
             Part::FingerMinusY => "finger -y",
@@ -34,24 +35,31 @@ impl Part {
 /// An axis-aligned box of the grasp frame, open on every side.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GraspBox {
+    /// The gripper part the box belongs to.
     pub part: Part,
+    /// Lower corner in the grasp frame, metres.
     pub min: Vector3<f64>,
+    /// Upper corner in the grasp frame, metres.
     pub max: Vector3<f64>,
 }
 
 impl GraspBox {
+    /// Whether `p` (grasp frame) lies strictly inside.
     pub fn contains(&self, p: &Vector3<f64>) -> bool {
         (0..3).all(|i| self.min[i] < p[i] && p[i] < self.max[i])
     }
 
+    /// Volume, cubic metres.
     pub fn volume(&self) -> f64 {
         (self.max - self.min).product()
     }
 
+    /// Half extents, metres.
     pub fn half(&self) -> Vector3<f64> {
         (self.max - self.min) / 2.0
     }
 
+    /// Centre in the grasp frame, metres.
     pub fn centre(&self) -> Vector3<f64> {
         (self.max + self.min) / 2.0
     }
@@ -67,6 +75,7 @@ pub struct JawGripper {
     pub finger_length: f64,
     /// Finger extent along z; `None` takes the grasp's own height.
     pub finger_height: Option<f64>,
+    /// Palm extent along the approach (x), behind the fingers.
     pub palm_depth: f64,
     /// Palm extent along y; `None` spans both fingers at the grasp's width.
     pub palm_span: Option<f64>,
@@ -77,6 +86,7 @@ pub struct JawGripper {
 /// The boxes of one grasp: two fingers, palm, approach corridor, and the space between the fingers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GripperBoxes {
+    /// The fingers (-y, +y), the palm and the approach corridor: what must not hold points.
     pub solid: [GraspBox; 4],
     /// Between the finger pads (graspnetAPI's "inner" region), which should hold the object.
     pub inner: GraspBox,
@@ -141,8 +151,11 @@ impl JawGripper {
 /// Where a point lies relative to graspnetAPI's evaluation gripper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Region {
+    /// Neither in a finger, the bottom, nor between the fingers.
     Outside,
+    /// In one of the fingers.
     Finger,
+    /// In the bottom (palm) behind the fingers.
     Bottom,
     /// Between the fingers: the points that make a grasp non-empty.
     Inner,

@@ -5,6 +5,7 @@ use super::Grasp;
 
 /// graspnetAPI's thresholds: 0.03 m and 30 degrees.
 pub const NMS_TRANSLATION: f64 = 0.03;
+/// graspnetAPI's NMS rotation threshold, degrees.
 pub const NMS_ROTATION_DEG: f64 = 30.0;
 
 /// The grasps that survive, best score first. NaN scores sort last.

@@ -47,25 +47,65 @@ impl<'a> Observation<'a> {
     }
 }
 
+/// Why a predictor gave no grasps.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PredictError {
+    /// The cloud has no points.
     #[error("the cloud has no points")]
     EmptyCloud,
+    /// Every point of the cloud is NaN or infinite.
     #[error("none of the cloud's {points} points is finite")]
-    NoFinitePoints { points: usize },
+    NoFinitePoints {
+        /// Points in the cloud.
+        points: usize,
+    },
+    /// Too few points remain for the predictor to work with.
     #[error("only {finite} finite points after sampling; the predictor needs at least {needed}")]
-    TooFewPoints { finite: usize, needed: usize },
+    TooFewPoints {
+        /// Finite points left after sampling.
+        finite: usize,
+        /// Points the predictor needs.
+        needed: usize,
+    },
+    /// The cloud's normals or labels are not one per point.
     #[error("the cloud's normals or labels do not match its {points} points")]
-    InconsistentCloud { points: usize },
+    InconsistentCloud {
+        /// Points in the cloud.
+        points: usize,
+    },
+    /// The viewpoint has a NaN or infinite coordinate.
     #[error("the viewpoint ({x}, {y}, {z}) is not finite")]
-    BadViewpoint { x: f64, y: f64, z: f64 },
+    BadViewpoint {
+        /// Its x coordinate.
+        x: f64,
+        /// Its y coordinate.
+        y: f64,
+        /// Its z coordinate.
+        z: f64,
+    },
+    /// The predictor could not index the cloud's points for neighbour queries.
+    #[error("predictor `{predictor}` failed: {error}")]
+    Index {
+        /// The predictor's name.
+        predictor: String,
+        /// Why the index could not be built.
+        error: crate::geometry::knn::KnnError,
+    },
+    /// The predictor itself failed (an external program, a network, a bad model).
     #[error("predictor `{predictor}` failed: {message}")]
-    Failed { predictor: String, message: String },
+    Failed {
+        /// The predictor's name.
+        predictor: String,
+        /// What went wrong.
+        message: String,
+    },
 }
 
 /// Cloud in, scored grasps out. Predictors are shared across threads (one per scene in a
 /// rayon pool), so `predict` takes `&self`.
 pub trait GraspPredictor: Send + Sync {
+    /// The predictor's name in logs and reports.
     fn name(&self) -> &str;
     /// Grasps in the cloud's frame, any order; scores comparable within one call.
     fn predict(&self, observation: &Observation) -> Result<Vec<Grasp>, PredictError>;
@@ -95,13 +135,16 @@ pub fn check_observation(observation: &Observation) -> Result<usize, PredictErro
 /// What a [`RecordingPredictor`] was shown (the observation's cloud, so never labels).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordedObservation {
+    /// The cloud it was given (no labels).
     pub cloud: PointCloud,
+    /// The sensor origin it was given, in the cloud's frame.
     pub viewpoint: Point3<f64>,
 }
 
 /// A test double: records every observation and answers with scripted grasps (or an error).
 #[derive(Debug, Default)]
 pub struct RecordingPredictor {
+    /// The grasps every call returns.
     pub answer: Vec<Grasp>,
     /// Fail every call with this error instead.
     pub fail_with: Option<PredictError>,
@@ -109,6 +152,7 @@ pub struct RecordingPredictor {
 }
 
 impl RecordingPredictor {
+    /// A double that answers every call with `answer`.
     pub fn answering(answer: Vec<Grasp>) -> Self {
         Self { answer, fail_with: None, observations: Mutex::new(Vec::new()) }
     }

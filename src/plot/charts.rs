@@ -17,7 +17,9 @@ const PAD: f64 = 20.0;
 /// Rates in [0, 1], one bar per series in every group (SR and CR per scene).
 #[derive(Debug, Clone)]
 pub struct RateBars {
+    /// Title above the chart.
     pub title: String,
+    /// Group names along the x axis (scenes).
     pub groups: Vec<String>,
     /// Series names and colours, drawn in this order within a group.
     pub series: Vec<(String, [u8; 3])>,
@@ -29,8 +31,11 @@ pub struct RateBars {
 /// ended, per predictor).
 #[derive(Debug, Clone)]
 pub struct StackedCounts {
+    /// Title above the chart.
     pub title: String,
+    /// Row names, top to bottom.
     pub rows: Vec<String>,
+    /// Category names and colours, stacked left to right.
     pub categories: Vec<(String, [u8; 3])>,
     /// `counts[row][category]`.
     pub counts: Vec<Vec<u32>>,
@@ -40,18 +45,24 @@ pub struct StackedCounts {
 /// median as a bar, the range as whiskers (stage times).
 #[derive(Debug, Clone)]
 pub struct Spreads {
+    /// Title above the chart.
     pub title: String,
+    /// Row names, top to bottom.
     pub rows: Vec<String>,
     /// `values[row]`; values that are not positive and finite are left out.
     pub values: Vec<Vec<f64>>,
+    /// Colour of the dots and boxes, RGB.
     pub colour: [u8; 3],
 }
 
 /// One of the charts.
 #[derive(Debug, Clone)]
 pub enum Chart {
+    /// Rates per group as bars.
     Rates(RateBars),
+    /// Counts per row as stacked shares.
     Stacked(StackedCounts),
+    /// Spreads of values per row on a log axis.
     Spreads(Spreads),
 }
 

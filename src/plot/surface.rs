@@ -10,8 +10,11 @@ pub const TEXT_SCALE: i64 = 2;
 /// How text sits on its point: its start, middle or end there.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Anchor {
+    /// The text starts at the point.
     Start,
+    /// The text is centred on the point.
     Middle,
+    /// The text ends at the point.
     End,
 }
 
@@ -55,7 +58,9 @@ fn offset(anchor: Anchor, width: f64) -> f64 {
 
 /// An RGB image.
 pub struct Raster {
+    /// Width, pixels.
     pub width: u32,
+    /// Height, pixels.
     pub height: u32,
     /// Row-major RGB bytes.
     pub rgb: Vec<u8>,

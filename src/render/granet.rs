@@ -15,10 +15,14 @@ use crate::granet::tensor::to_vec;
 
 const GREY: [u8; 3] = [200, 200, 200];
 
+/// Why a picture of GraNet's stages could not be made.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum StagePictureError {
+    /// GraNet failed on the cloud.
     #[error(transparent)]
     Granet(#[from] GranetError),
+    /// The cloud picture could not be drawn or written.
     #[error(transparent)]
     Render(#[from] RenderError),
 }

@@ -14,12 +14,27 @@ use crate::geometry::{BACKGROUND, PointCloud};
 use crate::grasp::Grasp;
 use crate::plot::font::{draw_text, text_height, text_width, wrap};
 
+/// Why a grasp picture could not be drawn or written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PictureError {
+    /// The cloud has no finite point to draw.
     #[error("{path}: the cloud has no finite points to draw")]
-    EmptyCloud { path: PathBuf },
+    EmptyCloud {
+        /// The picture that was to be written.
+        path: PathBuf,
+    },
+    /// The asked picture size is outside what the renderer draws.
     #[error("{path}: picture size {width} x {height} is outside {MIN_WIDTH}..={MAX_SIDE} x {MIN_HEIGHT}..={MAX_SIDE}")]
-    BadSize { path: PathBuf, width: u32, height: u32 },
+    BadSize {
+        /// The picture that was to be written.
+        path: PathBuf,
+        /// Width asked for, pixels.
+        width: u32,
+        /// Height asked for, pixels.
+        height: u32,
+    },
+    /// The PNG could not be written.
     #[error(transparent)]
     Write(#[from] crate::atomic_file::WriteError),
 }

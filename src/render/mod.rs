@@ -12,14 +12,35 @@ use nalgebra::{Rotation3, Vector3};
 
 use crate::geometry::{BACKGROUND, PointCloud};
 
+/// Why a cloud picture could not be drawn or written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RenderError {
+    /// The cloud has no finite point to draw.
     #[error("{path}: the cloud has no finite points to draw")]
-    EmptyCloud { path: PathBuf },
+    EmptyCloud {
+        /// The picture that was to be written.
+        path: PathBuf,
+    },
+    /// The cloud's normals or labels are not one per point.
     #[error("{path}: the cloud's normals or labels do not match its {points} points")]
-    InconsistentCloud { path: PathBuf, points: usize },
+    InconsistentCloud {
+        /// The picture that was to be written.
+        path: PathBuf,
+        /// Points in the cloud.
+        points: usize,
+    },
+    /// The asked image size is outside what the renderer draws.
     #[error("{path}: image size {width} x {height} is outside {MIN_WIDTH}..={MAX_SIDE} x {MIN_HEIGHT}..={MAX_SIDE}")]
-    BadSize { path: PathBuf, width: u32, height: u32 },
+    BadSize {
+        /// The picture that was to be written.
+        path: PathBuf,
+        /// Width asked for, pixels.
+        width: u32,
+        /// Height asked for, pixels.
+        height: u32,
+    },
+    /// The PNG could not be written.
     #[error(transparent)]
     Write(#[from] crate::atomic_file::WriteError),
 }
@@ -36,7 +57,9 @@ pub enum ColourBy {
     /// By label when the cloud has labels, else by height.
     #[default]
     Auto,
+    /// One colour per object label (background grey).
     Label,
+    /// A blue-to-red ramp over the cloud's height (z).
     Height,
 }
 
@@ -106,6 +129,7 @@ fn hsv_to_rgb(h: f32, s: f32, v: f32) -> [u8; 3] {
     [r, g, b].map(|c| (c * 255.0).round() as u8)
 }
 
+/// Per-point colours of `cloud`, one per point, as `by` asks (an empty cloud gives none).
 pub fn point_colours(cloud: &PointCloud, by: ColourBy) -> Vec<[u8; 3]> {
     match (by, &cloud.labels) {
         (ColourBy::Label | ColourBy::Auto, Some(labels)) => labels.iter().map(|&l| label_colour(l)).collect(),

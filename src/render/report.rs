@@ -12,14 +12,24 @@ use crate::plot::charts::{Chart, RateBars, Spreads, StackedCounts};
 use crate::plot::palette;
 use crate::plot::surface::escape_xml as escape;
 
+/// Why the campaign report could not be written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReportError {
+    /// A chart could not be drawn or written.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    /// A file of the report could not be written.
     #[error(transparent)]
     Write(#[from] crate::atomic_file::WriteError),
+    /// The report's chart folder could not be created.
     #[error("{path}: {error}")]
-    Create { path: PathBuf, error: std::io::Error },
+    Create {
+        /// The folder.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
 }
 
 /// The folder of the chart PNGs in a run directory.

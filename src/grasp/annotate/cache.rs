@@ -24,29 +24,62 @@ use super::object::annotate_object;
 use crate::atomic_file::write_bytes;
 use crate::geometry::TriMesh;
 
+/// First eight bytes of every label cache file.
 pub const MAGIC: &[u8; 8] = b"BPGLABEL";
+/// Version of the label file layout this build reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
 /// Bounds that keep a corrupt header from asking for absurd allocations.
 const MAX_POINTS: usize = 1_000_000;
 const MAX_RAW_BYTES: u64 = 1 << 34;
 
+/// Why a label cache file could not be used (the labels are then annotated afresh).
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CacheError {
+    /// The file could not be read or written.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The cache file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The file does not start with [`MAGIC`].
     #[error("{path}: not a binpick label file (bad magic)")]
-    Magic { path: PathBuf },
+    Magic {
+        /// The cache file.
+        path: PathBuf,
+    },
+    /// The file was written in another layout version.
     #[error("{path}: label format version {found}, this build reads {FORMAT_VERSION}")]
-    Version { path: PathBuf, found: u32 },
+    Version {
+        /// The cache file.
+        path: PathBuf,
+        /// The version it holds.
+        found: u32,
+    },
+    /// The file is truncated, fails its checksum or holds impossible counts.
     #[error("{path}: truncated or corrupt: {reason}")]
-    Corrupt { path: PathBuf, reason: String },
+    Corrupt {
+        /// The cache file.
+        path: PathBuf,
+        /// What does not parse.
+        reason: String,
+    },
+    /// The file holds labels made with another grid or friction levels.
     #[error("{path}: labels were made with other parameters ({reason})")]
-    Params { path: PathBuf, reason: String },
+    Params {
+        /// The cache file.
+        path: PathBuf,
+        /// Which parameter differs.
+        reason: String,
+    },
 }
 
 /// Where labels came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LoadedFrom {
+    /// Read from the cache file.
     Cache,
     /// Annotated now (no cache file, or the old one was unreadable: the reason is logged).
     Computed,

@@ -27,17 +27,21 @@ pub const DOV_CLASSES: usize = 10;
 /// A grasp point of a [`SceneLabels`]: object index and point index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct GraspPointRef {
+    /// Index of the object in the scene's labels.
     pub object: usize,
+    /// Index of the grasp point in that object's labels.
     pub point: usize,
 }
 
 /// Per cloud point labels.
 #[derive(Debug, Clone)]
 pub struct CloudLabels {
+    /// Whether the point lies on an object (not the background).
     pub objectness: Vec<bool>,
     /// The nearest visible annotated grasp point of the point's object (`None` for background
     /// and for objects none of whose grasp points is visible).
     pub grasp_point: Vec<Option<GraspPointRef>>,
+    /// GraNet's value: the mean of `ln(mu_max / mu)` over the point's candidate grid, 0 for background.
     pub value: Vec<f32>,
     /// Degree of value, 0..DOV_CLASSES.
     pub dov: Vec<u8>,
@@ -147,10 +151,12 @@ impl CloudLabels {
         })
     }
 
+    /// Number of cloud points labelled.
     pub fn len(&self) -> usize {
         self.objectness.len()
     }
 
+    /// True when no point is labelled.
     pub fn is_empty(&self) -> bool {
         self.objectness.is_empty()
     }

@@ -22,13 +22,21 @@ pub const SAMPLE_SEED: u64 = 0x0067_7261_7370;
 /// What determines an object's labels besides its mesh.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LabelParams {
+    /// Spacing of the grasp points sampled on the surface, metres.
     pub point_spacing: f64,
+    /// Upper bound on grasp points per object.
     pub max_points: usize,
+    /// Approach views per grasp point (Fibonacci sphere).
     pub views: usize,
+    /// In-plane angles per view, `i * pi / angles`.
     pub angles: usize,
+    /// Finger depths beyond the grasp point, metres.
     pub depths: Vec<f64>,
+    /// Widest opening a candidate may need, metres.
     pub max_width: f64,
+    /// Friction levels, ascending; a candidate's level is the first at which it is force-closure.
     pub friction: Vec<f64>,
+    /// Seed of the grasp-point sampling.
     pub seed: u64,
 }
 
@@ -107,6 +115,7 @@ pub fn quantise_width(w: f64) -> u8 {
 /// One object's labels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObjectLabels {
+    /// The grid the labels were made on.
     pub params: LabelParams,
     /// Grasp points in the object frame.
     pub points: Vec<Point3<f32>>,
@@ -117,10 +126,12 @@ pub struct ObjectLabels {
 }
 
 impl ObjectLabels {
+    /// Number of grasp points.
     pub fn len(&self) -> usize {
         self.points.len()
     }
 
+    /// True when the object has no grasp points.
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }
@@ -132,10 +143,12 @@ impl ObjectLabels {
         (&self.levels[range.clone()], &self.widths[range])
     }
 
+    /// Friction level of one candidate: 0 invalid, else 1 + index into `params.friction`.
     pub fn level(&self, point: usize, view: usize, angle: usize, depth: usize) -> u8 {
         self.levels[point * self.params.per_point() + self.params.cell(view, angle, depth)]
     }
 
+    /// Stored width of one candidate, metres (0 when invalid).
     pub fn width(&self, point: usize, view: usize, angle: usize, depth: usize) -> f64 {
         f64::from(self.widths[point * self.params.per_point() + self.params.cell(view, angle, depth)]) * WIDTH_STEP
     }

@@ -37,29 +37,72 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong while labelling.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum AnnotateError {
+    /// An annotation parameter is out of what the label format can store.
     #[error("annotation parameter {field} = {value}: {reason}")]
-    Params { field: &'static str, value: String, reason: String },
+    Params {
+        /// The parameter's name.
+        field: &'static str,
+        /// The value given.
+        value: String,
+        /// What it must be.
+        reason: String,
+    },
+    /// An object's mesh cannot be annotated.
     #[error("object `{id}`: {reason}")]
-    Mesh { id: String, reason: String },
+    Mesh {
+        /// The object's library id.
+        id: String,
+        /// What is wrong with the mesh.
+        reason: String,
+    },
+    /// An object's mesh cannot be ray cast.
+    #[error("object `{id}`: {error}")]
+    Shape {
+        /// The object's library id.
+        id: String,
+        /// Why the mesh cannot be ray cast.
+        error: crate::grasp::contact::MeshShapeError,
+    },
+    /// A label cache file is unusable.
     #[error(transparent)]
     Cache(#[from] CacheError),
+    /// A label file could not be written.
     #[error(transparent)]
     Write(#[from] crate::atomic_file::WriteError),
+    /// A file could not be read or written.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        error: std::io::Error,
+    },
+    /// The object library could not be read.
     #[error(transparent)]
     Asset(#[from] crate::assets::AssetError),
+    /// A config file could not be loaded.
     #[error(transparent)]
     Config(#[from] crate::config::ConfigError),
+    /// A scene cloud could not be read.
     #[error(transparent)]
     Ply(#[from] crate::geometry::ply::PlyError),
+    /// A grasp array could not be built or written.
     #[error(transparent)]
     Grasp(#[from] crate::grasp::GraspError),
+    /// The scene to label is unusable (no objects, bad poses or options).
     #[error("scene: {0}")]
     SceneInput(String),
+    /// The cloud to label lacks labels or they do not match its points.
     #[error("cloud: {0}")]
     Cloud(String),
+    /// A command-line option has an unusable value.
     #[error("option {option}: {reason}")]
-    Option { option: &'static str, reason: String },
+    Option {
+        /// The option's name.
+        option: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
 }

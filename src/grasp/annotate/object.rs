@@ -80,7 +80,7 @@ pub fn annotate_object(
     progress: Option<&ProgressBar>,
 ) -> Result<ObjectLabels, AnnotateError> {
     params.check()?;
-    let shape = MeshShape::new(mesh).map_err(|e| AnnotateError::Mesh { id: id.into(), reason: e.to_string() })?;
+    let shape = MeshShape::new(mesh).map_err(|error| AnnotateError::Shape { id: id.into(), error })?;
     let area = mesh.surface_area();
     if !(area.is_finite() && area > 0.0) {
         return Err(AnnotateError::Mesh {

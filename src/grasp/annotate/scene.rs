@@ -34,6 +34,7 @@ use crate::grasp::views::{grasp_angle, grasp_rotation, grasp_views};
 /// How a scene is labelled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneLabelOptions {
+    /// graspnetAPI's evaluation gripper the candidates are tested with.
     pub gripper: EvaluationGripper,
     /// Spacing of the scene model's points, metres. Finer than the 0.01 m finger so a finger
     /// inside a surface always holds a point.
@@ -48,6 +49,7 @@ pub struct SceneLabelOptions {
 }
 
 impl SceneLabelOptions {
+    /// Options with `gripper` and the defaults: 5 mm model spacing, width factor 1.2, 5 mm visibility radius, seed 0.
     pub fn new(gripper: EvaluationGripper) -> Self {
         Self { gripper, model_spacing: 0.005, width_factor: 1.2, visible_radius: 0.005, seed: 0 }
     }
@@ -58,20 +60,26 @@ impl SceneLabelOptions {
 pub struct SceneObject<'a> {
     /// Scene label (as in the cloud's labels).
     pub label: u32,
+    /// Library id of the object.
     pub id: String,
     /// Surface mesh in the object frame (for the scene model).
     pub mesh: &'a TriMesh,
     /// Object frame in the scene frame.
     pub pose: Isometry3<f64>,
+    /// The object's labels in its own frame.
     pub labels: Arc<ObjectLabels>,
 }
 
 /// One object's labels in a scene.
 #[derive(Debug, Clone)]
 pub struct SceneObjectLabels {
+    /// Scene label of the object (as in the cloud's labels).
     pub label: u32,
+    /// Library id of the object.
     pub id: String,
+    /// Object frame in the scene frame.
     pub pose: Isometry3<f64>,
+    /// The object's labels in its own frame.
     pub labels: Arc<ObjectLabels>,
     /// Grasp points in the scene frame.
     pub points: Vec<Point3<f64>>,
@@ -114,8 +122,11 @@ impl SceneObjectLabels {
 
 /// A scene's labels after collision.
 pub struct SceneLabels {
+    /// Every object's labels, in the order given.
     pub objects: Vec<SceneObjectLabels>,
+    /// The scene model the collisions were tested against.
     pub model: SceneModel,
+    /// The options the scene was labelled with.
     pub options: SceneLabelOptions,
     /// The largest friction coefficient among the scene's valid, collision-free candidates.
     pub mu_max: Option<f64>,

@@ -20,7 +20,9 @@ pub const BIN_LABEL: u32 = 0;
 /// Points on everything in the scene, in the scene frame, with the label of what they lie on.
 #[derive(Debug, Clone, Default)]
 pub struct SceneModel {
+    /// Points in the scene frame, metres.
     pub points: Vec<Point3<f64>>,
+    /// Label of what each point lies on: an object's scene label, or [`BIN_LABEL`] for the bin.
     pub labels: Vec<u32>,
 }
 
@@ -57,6 +59,7 @@ pub struct PointGrid {
 }
 
 impl PointGrid {
+    /// Buckets `points` in cubic cells of edge `cell` (metres).
     pub fn new(points: &[Point3<f64>], cell: f64) -> Self {
         let mut cells: HashMap<[i32; 3], Vec<u32>> = HashMap::new();
         for (i, p) in points.iter().enumerate() {

@@ -20,6 +20,7 @@ pub struct BaselineConfig {
     pub voxel: f64,
     /// Neighbours per PCA normal (16).
     pub normal_k: usize,
+    /// Where the normals come from.
     pub normals: NormalSource,
     /// Points drawn (seeded shuffle) as first contacts, among those that can pair (1500).
     pub max_seeds: usize,
@@ -82,6 +83,7 @@ pub struct BaselineConfig {
     pub edge_antipodal: f64,
     /// Most grasps returned, best first (3000).
     pub max_grasps: usize,
+    /// Seed of the seed-point shuffles.
     pub seed: u64,
 }
 
@@ -121,15 +123,20 @@ impl Default for BaselineConfig {
     }
 }
 
+/// A baseline parameter out of its range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("baseline config: {field} = {value}: {reason}")]
 pub struct BadBaselineConfig {
+    /// The parameter's name.
     pub field: &'static str,
+    /// The value given (Debug form).
     pub value: String,
+    /// What it must be.
     pub reason: &'static str,
 }
 
 impl BaselineConfig {
+    /// Checks every parameter, naming the first that is out of range.
     pub fn validate(&self) -> Result<(), BadBaselineConfig> {
         let bad = |field, value: &dyn std::fmt::Debug, reason| {
             Err(BadBaselineConfig { field, value: format!("{value:?}"), reason })

@@ -47,6 +47,7 @@ use edges::{LOOK_PAST_EDGE, deeper_within};
 /// One sampled grasp with what it was made from: the two contacts and the score's parts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Candidate {
+    /// The grasp, in the cloud's frame.
     pub grasp: Grasp,
     /// The contact pair, in the cloud's frame (downsampled points).
     pub contacts: [Point3<f64>; 2],
@@ -64,21 +65,31 @@ pub struct Candidate {
 /// How many points each stage kept, for the CLI's summary.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct SamplingStats {
+    /// Points in the observation's cloud.
     pub input_points: usize,
+    /// Voxel means after downsampling.
     pub downsampled: usize,
+    /// Seed points drawn for observed pairs.
     pub seeds: usize,
+    /// Contact pairs found from those seeds.
     pub pairs: usize,
+    /// Seed points drawn for edge grasps.
     pub edge_seeds: usize,
+    /// Edge grasps sampled.
     pub edge_grasps: usize,
+    /// Candidates of both kinds, before truncation to `max_grasps`.
     pub candidates: usize,
 }
 
+/// The antipodal baseline predictor: contact pairs and edge grasps sampled from the cloud.
 #[derive(Debug, Clone)]
 pub struct BaselinePredictor {
+    /// Its parameters.
     pub config: BaselineConfig,
 }
 
 impl BaselinePredictor {
+    /// A predictor with `config`, validated.
     pub fn new(config: BaselineConfig) -> Result<Self, BadBaselineConfig> {
         config.validate()?;
         Ok(Self { config })
@@ -93,8 +104,8 @@ impl BaselinePredictor {
             return Err(PredictError::TooFewPoints { finite: points.len(), needed: 3 });
         }
         let viewpoint = observation.viewpoint().cast::<f32>();
-        let index = KnnIndex::new(&points)
-            .map_err(|e| PredictError::Failed { predictor: self.name().into(), message: e.to_string() })?;
+        let index =
+            KnnIndex::new(&points).map_err(|error| PredictError::Index { predictor: self.name().into(), error })?;
         let estimates = estimate_normals(&points, &index, c.normal_k, &viewpoint);
         let normals: Vec<Vector3<f32>> = given_normals.unwrap_or_else(|| estimates.iter().map(|e| e.normal).collect());
         let cos_cone = (1.0 / (1.0 + c.friction * c.friction).sqrt()) as f32; // cos(atan(mu))

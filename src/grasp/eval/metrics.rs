@@ -19,6 +19,7 @@ pub fn precision_table(scores: &[f64], levels: &[f64], top_k: usize) -> Vec<Vec<
 /// AP figures of one precision table (fractions, not percent).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ApSummary {
+    /// The friction levels evaluated, ascending.
     pub levels: Vec<f64>,
     /// AP at each friction level: the mean of its column.
     pub ap_per_level: Vec<f64>,
@@ -26,10 +27,12 @@ pub struct ApSummary {
     pub ap: f64,
     /// AP at mu = 0.8 and 0.4 (the paper's AP_0.8, AP_0.4), when those levels are evaluated.
     pub ap_08: Option<f64>,
+    /// AP at mu = 0.4, when that level is evaluated.
     pub ap_04: Option<f64>,
 }
 
 impl ApSummary {
+    /// AP figures of a precision table: row k - 1 is Precision@k, one column per friction level in `levels`.
     pub fn from_table(table: &[Vec<f64>], levels: &[f64]) -> Self {
         let rows = table.len().max(1) as f64;
         let ap_per_level: Vec<f64> =
@@ -44,10 +47,12 @@ impl ApSummary {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TableSum {
     sum: Vec<Vec<f64>>,
+    /// Tables added so far.
     pub count: usize,
 }
 
 impl TableSum {
+    /// Adds one table; every table must have the first one's shape.
     pub fn add(&mut self, table: &[Vec<f64>]) {
         if self.count == 0 {
             self.sum = table.to_vec();
@@ -67,6 +72,7 @@ impl TableSum {
             .then(|| self.sum.iter().map(|row| row.iter().map(|v| v / self.count as f64).collect()).collect())
     }
 
+    /// AP figures of the mean table, `None` before any was added.
     pub fn summary(&self, levels: &[f64]) -> Option<ApSummary> {
         self.mean().map(|t| ApSummary::from_table(&t, levels))
     }
@@ -76,9 +82,13 @@ impl TableSum {
 /// the AP figures (`None` for a split with no scenes).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SplitRow {
+    /// The split: `seen`, `similar`, `novel` or `mixed`.
     pub split: String,
+    /// Scenes the row averages.
     pub scenes: usize,
+    /// Views (captures) the row averages.
     pub views: usize,
+    /// AP figures of the mean precision table; `None` when the split has no scenes.
     pub summary: Option<ApSummary>,
 }
 

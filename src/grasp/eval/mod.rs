@@ -20,12 +20,35 @@ pub use metrics::{ApSummary, SplitRow, TableSum, precision_table};
 pub use protocol::{GraspOutcome, SceneResult, evaluate_scene, select_top};
 pub use scene_model::{EvalObject, ObjectEvalModel, SceneModel, bin_points};
 
+/// Why a scene could not be evaluated.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum EvalError {
+    /// An object's evaluation model could not be built.
     #[error("object `{id}`: {message}")]
-    Model { id: String, message: String },
+    Model {
+        /// The object's library id.
+        id: String,
+        /// What is wrong with its mesh.
+        message: String,
+    },
+    /// An object's mesh cannot be ray cast for the finger contacts.
+    #[error("object `{id}`: {error}")]
+    Shape {
+        /// The object's library id.
+        id: String,
+        /// Why the mesh cannot be ray cast.
+        error: crate::grasp::contact::MeshShapeError,
+    },
+    /// The objects given do not match the scene model's.
     #[error("scene model holds {model} objects but {given} were given")]
-    ObjectMismatch { model: usize, given: usize },
+    ObjectMismatch {
+        /// Objects the scene model was built from.
+        model: usize,
+        /// Objects given with it.
+        given: usize,
+    },
+    /// The evaluation config has a value out of range.
     #[error("evaluation config: {} = {}: {}", .0.field, .0.value, .0.reason)]
     Config(Invalid),
 }
@@ -38,6 +61,7 @@ pub struct EvalConfig {
     pub max_width: f64,
     /// NMS thresholds (0.03 m, 30 degrees).
     pub nms_translation: f64,
+    /// NMS rotation threshold, degrees (graspnetAPI: 30).
     pub nms_rotation_deg: f64,
     /// Best grasps kept per object (10).
     pub per_object: usize,
@@ -54,6 +78,7 @@ pub struct EvalConfig {
     pub outlier: f64,
     /// A grasp with fewer scene points between its fingers is empty (10).
     pub empty_threshold: usize,
+    /// graspnetAPI's evaluation gripper.
     pub gripper: EvaluationGripper,
 }
 
@@ -81,6 +106,7 @@ impl EvalConfig {
         Self { gripper: cell.grasping.evaluation_gripper, ..Self::default() }
     }
 
+    /// Checks every value, naming the first that is out of range.
     pub fn validate(&self) -> Result<(), Invalid> {
         in_range("eval.max_width", self.max_width, 0.001, 1.0)?;
         in_range("eval.nms_translation", self.nms_translation, 0.0, 1.0)?;

@@ -24,6 +24,7 @@ pub struct GraspOutcome {
     pub collided: bool,
     /// Fewer than `empty_threshold` scene points lie between the fingers.
     pub empty: bool,
+    /// Scene points between the fingers.
     pub inner_points: usize,
     /// The friction the finger contacts need (`None`: not tested, or no contacts found).
     pub min_friction: Option<f64>,
@@ -37,12 +38,15 @@ pub struct GraspOutcome {
 pub struct SceneResult {
     /// Grasps given, and those dropped first for a non-finite pose, width, depth or score.
     pub input: usize,
+    /// Grasps dropped for a non-finite pose, width, depth or score.
     pub non_finite: usize,
+    /// Grasps left after NMS.
     pub after_nms: usize,
     /// The selected grasps, best confidence first: what Precision@k counts.
     pub outcomes: Vec<GraspOutcome>,
     /// Precision@k: row k - 1, column = friction level.
     pub precision: Vec<Vec<f64>>,
+    /// AP figures of `precision`.
     pub summary: ApSummary,
 }
 

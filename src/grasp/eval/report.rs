@@ -9,34 +9,49 @@ use super::{EvalConfig, SceneResult};
 
 /// The splits as rows, in the paper's order; scenes mixing splits get a `mixed` row.
 pub const SPLITS: [&str; 3] = ["seen", "similar", "novel"];
+/// The row of scenes whose objects come from more than one split.
 pub const MIXED: &str = "mixed";
 
+/// One object of an evaluated scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ObjectRecord {
+    /// Its scene label.
     pub label: u32,
+    /// Its library id.
     pub id: String,
+    /// Its split: `seen`, `similar` or `novel`.
     pub split: String,
 }
 
 /// One captured view of a scene, predicted and evaluated.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ViewRecord {
+    /// Capture index within the scene.
     pub capture: u64,
+    /// Points of the cloud the predictor was given.
     pub points: usize,
+    /// Wall time of the prediction, milliseconds.
     pub predict_ms: f64,
     /// The predictor failed on this view: it counts as a view without grasps (AP 0).
     pub predict_error: Option<String>,
+    /// The evaluation of the view's grasps.
     pub result: SceneResult,
 }
 
+/// One scene of an evaluation run, as a line of `scenes.jsonl`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneRecord {
+    /// The scene set it comes from.
     pub set: String,
+    /// The scene's name.
     pub scene: String,
+    /// The seed it was generated with.
     pub seed: u64,
     /// The split of all its objects, or `mixed`.
     pub split: String,
+    /// Its objects.
     pub objects: Vec<ObjectRecord>,
+    /// Its evaluated views.
     pub views: Vec<ViewRecord>,
     /// The scene could not be generated, restored or scanned: it is left out of the table.
     pub error: Option<String>,
@@ -45,11 +60,17 @@ pub struct SceneRecord {
 /// The whole report, as `table.json` holds it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EvalReport {
+    /// The predictor's name.
     pub predictor: String,
+    /// The scene set files evaluated.
     pub scene_sets: Vec<String>,
+    /// One row per split (seen, similar, novel, mixed).
     pub rows: Vec<SplitRow>,
+    /// Scenes left out, as `<set>/<scene>`.
     pub failed_scenes: Vec<String>,
+    /// Views whose prediction failed (they count as AP 0).
     pub predict_errors: usize,
+    /// The evaluation constants used.
     pub config: EvalConfig,
 }
 

@@ -20,18 +20,21 @@ const MAX_SURFACE_SAMPLES: usize = 400_000;
 /// What the evaluation needs of one library object: its model points and its mesh for the
 /// finger contacts. Built once per object and shared by every scene holding it.
 pub struct ObjectEvalModel {
+    /// The object's library id.
     pub id: String,
     /// Voxel-averaged surface points, object frame.
     pub points: Vec<Point3<f64>>,
+    /// The surface mesh, ready for the finger contacts' ray casts.
     pub shape: MeshShape,
     /// The surface mesh, object frame.
     pub mesh: TriMesh,
 }
 
 impl ObjectEvalModel {
+    /// Samples the surface of `mesh` (object frame) and voxel-averages it at `voxel` metres.
     pub fn new(id: &str, mesh: &TriMesh, voxel: f64) -> Result<Self, EvalError> {
         let bad = |message: String| EvalError::Model { id: id.into(), message };
-        let shape = MeshShape::new(mesh).map_err(|e| bad(e.to_string()))?;
+        let shape = MeshShape::new(mesh).map_err(|error| EvalError::Shape { id: id.into(), error })?;
         let spacing = voxel / SAMPLES_PER_VOXEL_EDGE;
         let count = ((mesh.surface_area() / (spacing * spacing)).ceil() as usize).clamp(1000, MAX_SURFACE_SAMPLES);
         let dense = sample_surface(mesh, count, 0);
@@ -47,8 +50,11 @@ impl ObjectEvalModel {
 /// One object of a scene: its scene label, pose (object to base frame) and model.
 #[derive(Clone)]
 pub struct EvalObject {
+    /// The object's scene label.
     pub label: u32,
+    /// Object frame in the scene frame.
     pub pose: Isometry3<f64>,
+    /// The object's evaluation model.
     pub model: Arc<ObjectEvalModel>,
 }
 
@@ -56,15 +62,18 @@ pub struct EvalObject {
 /// static points (bin) that take part in collision checks only.
 #[derive(Debug, Clone)]
 pub struct SceneModel {
+    /// Every object's model points, scene frame.
     pub object_points: Vec<Point3<f64>>,
     /// Index (into the objects the model was built from) of each object point.
     pub owner: Vec<usize>,
     /// Axis-aligned bounds of each object's points in the scene frame.
     pub bounds: Vec<(Point3<f64>, Point3<f64>)>,
+    /// Points of the bin, scene frame: in collision checks, never assigned a grasp.
     pub environment: Vec<Point3<f64>>,
 }
 
 impl SceneModel {
+    /// The model of `objects` at their poses, with the static `environment` points.
     pub fn new(objects: &[EvalObject], environment: Vec<Point3<f64>>) -> Self {
         let mut object_points = Vec::new();
         let mut owner = Vec::new();
@@ -81,6 +90,7 @@ impl SceneModel {
         Self { object_points, owner, bounds, environment }
     }
 
+    /// Number of objects.
     pub fn object_count(&self) -> usize {
         self.bounds.len()
     }

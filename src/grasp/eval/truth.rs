@@ -40,10 +40,14 @@ pub struct TruthObject<'a> {
     pub pose: Isometry3<f64>,
 }
 
+/// Why ground-truth grasps could not be made or evaluated.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum TruthError {
+    /// The labels could not be made or read.
     #[error("ground-truth labels: {0}")]
     Labels(#[from] AnnotateError),
+    /// An object's evaluation model could not be built.
     #[error("evaluation model: {0}")]
     Model(#[from] EvalError),
 }
@@ -85,6 +89,7 @@ impl SceneTruth {
         LabelParams::from_config(&self.annotation)
     }
 
+    /// The evaluation constants.
     pub fn config(&self) -> &EvalConfig {
         &self.config
     }

@@ -30,9 +30,13 @@ pub struct PointCells {
 /// [`Neighbourhood::offsets`] and a sphere holding them (offsets from the grasp point).
 #[derive(Debug, Clone, Copy)]
 pub struct Cluster {
+    /// Centre of the bounding sphere, as an offset from the grasp point (metres).
     pub centre: Vector3<f64>,
+    /// Radius of the bounding sphere, metres.
     pub radius: f64,
+    /// First index of the cluster's points in the neighbourhood's offsets.
     pub start: u32,
+    /// One past the last index of its points.
     pub end: u32,
 }
 
@@ -40,7 +44,9 @@ pub struct Cluster {
 /// and the cells nearest first.
 #[derive(Debug, Default)]
 pub struct Neighbourhood {
+    /// Offsets of the model points from the grasp point, metres, grouped by cluster.
     pub offsets: Vec<Vector3<f64>>,
+    /// The cells' clusters, nearest first.
     pub clusters: Vec<Cluster>,
 }
 
