@@ -37,6 +37,8 @@ impl CommandPredictor {
         self
     }
 
+    /// `PredictError` is `Clone` and `PartialEq` (the recording double replays it), which the
+    /// I/O and PLY errors met here are not: their messages stand in for them.
     fn failed(&self, message: String) -> PredictError {
         PredictError::Failed { predictor: self.template.clone(), message }
     }

@@ -79,6 +79,7 @@ impl RobotModel {
         arm.update_transforms();
         use k::InverseKinematicsSolver;
         let solver = k::JacobianIkSolver::new(1e-6, 1e-6, 0.5, 200);
+        // `k::Error` carries `k`'s nalgebra, which stays in this module: its message leaves.
         solver.solve(&arm, &to_k(&(self.root_in_base.inverse() * tool0))).map_err(|e| fail(e.to_string()))?;
         let q = arm.joint_positions();
         Ok(std::array::from_fn(|i| q[i]))

@@ -2,7 +2,7 @@
 //! collides when a model point lies in its evaluation gripper's fingers or bottom
 //! ([`EvaluationGripper::region`]) at the tested opening.
 //!
-//! - [`reference`]: the straightforward search, kept as the oracle the tests and the
+//! - [`reference`](mod@reference): the straightforward search, kept as the oracle the tests and the
 //!   benchmark hold the fast one to.
 //! - [`pruned`]: the same tests on the same points, skipping what a bound shows cannot hit
 //!   (identical bits; the module doc says why).
@@ -22,7 +22,7 @@ use crate::config::EvaluationGripper;
 /// bits; [`CollisionSearch::Pruned`] is the default.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CollisionSearch {
-    /// [`reference`]: every model point near the grasp point, nearest first, against every
+    /// [`reference`](mod@reference): every model point near the grasp point, nearest first, against every
     /// open candidate of each view.
     Reference,
     /// [`pruned`]: cells and points skipped by bounds, likely hits tried first.

@@ -1,5 +1,5 @@
 //! The straightforward collision search, the oracle [`super::pruned`] is tested against.
-//! Per grasp point the scene model points within [`SearchScene::radius`] are found once (a
+//! Per grasp point the scene model points within `SearchScene::radius` are found once (a
 //! uniform grid) and sorted nearest first; per view each is projected onto the view's frame
 //! (approach, y0, z0) and dropped when outside the approach range or the reachable y-z disc;
 //! then each angle is a 2-D rotation, and every valid candidate not yet known to collide is
