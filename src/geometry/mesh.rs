@@ -2,12 +2,13 @@
 
 use nalgebra::{Point3, Vector3};
 
-/// An indexed triangle mesh; vertices in metres, triangles counter-clockwise seen from outside.
+/// An indexed triangle mesh, vertices in metres; a closed mesh's outward faces wind
+/// counter-clockwise seen from outside (see [`TriMesh::signed_volume`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TriMesh {
     /// Vertex positions in metres.
     pub vertices: Vec<Point3<f32>>,
-    /// Vertex indices of each triangle, wound outward.
+    /// Vertex indices of each triangle.
     pub triangles: Vec<[u32; 3]>,
 }
 
