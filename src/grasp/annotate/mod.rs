@@ -49,7 +49,7 @@ pub enum AnnotateError {
         /// What it must be.
         reason: String,
     },
-    /// An object's mesh cannot be annotated.
+    /// An object's mesh has no surface to sample grasp points on.
     #[error("object `{id}`: {reason}")]
     Mesh {
         /// The object's library id.

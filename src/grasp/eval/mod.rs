@@ -24,7 +24,7 @@ pub use scene_model::{EvalObject, ObjectEvalModel, SceneModel, bin_points};
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum EvalError {
-    /// An object's evaluation model could not be built.
+    /// An object's mesh has no surface to sample model points on.
     #[error("object `{id}`: {message}")]
     Model {
         /// The object's library id.
