@@ -19,21 +19,26 @@ use crate::geometry::ply::write_scan;
 /// How long one call may run before it is killed.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(300);
 
+/// A grasp predictor that runs an external program per call (see the module doc).
 pub struct CommandPredictor {
     template: String,
     timeout: Duration,
 }
 
 impl CommandPredictor {
+    /// A predictor running the command line `template`, killed after [`DEFAULT_TIMEOUT`].
     pub fn new(template: &str) -> Self {
         Self { template: template.into(), timeout: DEFAULT_TIMEOUT }
     }
 
+    /// The predictor with another time limit per call.
     pub fn with_timeout(mut self, timeout: Duration) -> Self {
         self.timeout = timeout;
         self
     }
 
+    /// `PredictError` is `Clone` and `PartialEq` (the recording double replays it), which the
+    /// I/O and PLY errors met here are not: their messages stand in for them.
     fn failed(&self, message: String) -> PredictError {
         PredictError::Failed { predictor: self.template.clone(), message }
     }
