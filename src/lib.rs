@@ -1,5 +1,4 @@
 //! binpick: closed-loop robot bin picking — simulated cell, grasp prediction, UR5 planning.
-#![warn(missing_docs)]
 
 #![warn(missing_docs)]
 
