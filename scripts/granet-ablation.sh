@@ -3,23 +3,21 @@
 # with each option of its learning signal on the same subset of the training set, then its AP
 # on held-out `seen` scenes, all with one binary, the same seed and the same scenes.
 #
-#   scripts/granet-ablation.sh DATASET OUT [SCENES] [EPOCHS] [EVAL_SCENES]
+#   scripts/granet-ablation.sh DATASET OUT [SCENES] [EPOCHS]
 #
 # DATASET is a folder of `binpick dataset generate --spec config/dataset-train.yaml`; the
 # subset is its first SCENES piles (default 200) with every view, linked into OUT/subset.
 # Variants: paper (config/granet.yaml as shipped), view (normalised view targets), dov (value
 # classes from object quantiles), tilt (approaches within 90 deg of straight down), all.
 # Each trains for EPOCHS (default 2, the learning rate constant) into OUT/<variant> and is
-# evaluated on the first EVAL_SCENES (default 10) scenes of scenes/seen.yaml into
-# OUT/eval-<variant>; an interrupted run resumes (training from its last epoch, finished
-# evaluations are kept). Prints a table of the validation loss and AP per variant.
+# evaluated on the 30 scenes of each of scenes/{seen,similar,novel}.yaml into OUT/eval-<variant>; an interrupted run resumes (training from its last epoch, finished
+# evaluations are kept). Prints the validation loss and the AP per split of every variant.
 set -euo pipefail
 
-dataset=${1:?usage: scripts/granet-ablation.sh DATASET OUT [SCENES] [EPOCHS] [EVAL_SCENES]}
-out=${2:?usage: scripts/granet-ablation.sh DATASET OUT [SCENES] [EPOCHS] [EVAL_SCENES]}
+dataset=${1:?usage: scripts/granet-ablation.sh DATASET OUT [SCENES] [EPOCHS]}
+out=${2:?usage: scripts/granet-ablation.sh DATASET OUT [SCENES] [EPOCHS]}
 scenes=${3:-200}
 epochs=${4:-2}
-eval_scenes=${5:-10}
 repo=$(cd "$(dirname "$0")/.." && pwd)
 binpick=${BINPICK:-$repo/target/release/binpick}
 [ -x "$binpick" ] || { echo "no $binpick: cargo build --release first (or set BINPICK)" >&2; exit 1; }
@@ -56,18 +54,18 @@ for v in "${variants[@]}"; do
         --late-from "$epochs" --eval-limit 0
     [ -f "$out/eval-$v/table.json" ] ||
         "$binpick" eval --predictor granet --model "$out/$v" --scenes "$repo/scenes/seen.yaml" \
-            --limit "$eval_scenes" --out "$out/eval-$v"
+            --scenes "$repo/scenes/similar.yaml" --scenes "$repo/scenes/novel.yaml" --out "$out/eval-$v"
 done
 
 python3 - "$out" "${variants[@]}" <<'EOF'
 import json, sys
 out, variants = sys.argv[1], sys.argv[2:]
-print("| variant | validation loss (last epoch) | AP | AP_0.8 | AP_0.4 |")
+print("| variant | validation loss (last epoch) | AP seen | AP similar | AP novel |")
 print("|---|---:|---:|---:|---:|")
 for v in variants:
     history = json.load(open(f"{out}/{v}/history.json"))
     table = json.load(open(f"{out}/eval-{v}/table.json"))
-    seen = next(r for r in table["rows"] if r["split"] == "seen")["summary"]
-    ap = [100 * seen[k] for k in ("ap", "ap_08", "ap_04")]
-    print(f"| {v} | {history[-1]['validation']['total']:.4f} | {ap[0]:.2f} | {ap[1]:.2f} | {ap[2]:.2f} |")
+    ap = {r["split"]: 100 * r["summary"]["ap"] for r in table["rows"] if r["scenes"] > 0}
+    cells = " | ".join(f"{ap[s]:.2f}" if s in ap else "-" for s in ("seen", "similar", "novel"))
+    print(f"| {v} | {history[-1]['validation']['total']:.4f} | {cells} |")
 EOF
