@@ -60,7 +60,7 @@ pub enum Error {
     Grasp(#[from] crate::grasp::GraspError),
     /// A GraNet model folder could not be loaded.
     #[error(transparent)]
-    GranetModel(#[from] crate::granet::ModelError),
+    GranetModel(#[from] crate::granet::ModelFolderError),
     /// The chosen predictor could not be built.
     #[error(transparent)]
     Predictor(#[from] super::predictors::PredictorError),

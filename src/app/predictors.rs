@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::cell::predictors::{OptionMismatch, PredictorBuildError, PredictorFactory, PredictorKind, check_options};
 use crate::granet::predictor::default_model_dir;
-use crate::granet::{GranetPredictor, ModelError};
+use crate::granet::{GranetPredictor, ModelFolderError};
 use crate::grasp::baseline::{BadBaselineConfig, BaselineConfig, BaselinePredictor};
 use crate::grasp::command::CommandPredictor;
 use crate::grasp::predictor::GraspPredictor;
@@ -23,7 +23,7 @@ pub enum PredictorError {
     Baseline(#[from] BadBaselineConfig),
     /// The GraNet model folder could not be loaded.
     #[error(transparent)]
-    Model(#[from] ModelError),
+    Model(#[from] ModelFolderError),
     /// A truth-reading predictor outside the simulation.
     #[error(
         "--predictor {kind} reads the simulator's ground truth (object poses and labels), which a real cell \
@@ -41,7 +41,7 @@ pub fn baseline(seed: u64) -> Result<BaselinePredictor, BadBaselineConfig> {
 }
 
 /// GraNet from `model` (default: models/granet-cpu), seeded.
-pub fn granet(model: Option<&Path>, seed: u64) -> Result<GranetPredictor, ModelError> {
+pub fn granet(model: Option<&Path>, seed: u64) -> Result<GranetPredictor, ModelFolderError> {
     let dir = model.map_or_else(default_model_dir, Path::to_path_buf);
     GranetPredictor::load(&dir, seed)
 }

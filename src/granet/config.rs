@@ -41,8 +41,11 @@ pub struct GraNetConfig {
     /// How GPS picks the grasp points: `value` (GraNet) or `fps` (the paper's ablation).
     #[serde(default)]
     pub grasp_points: GraspPointSelection,
+    /// Dropout probability of the hop MLPs and the GPG MLP (0..1).
     pub dropout: f64,
+    /// The cylinder crop around each grasp point.
     pub crop: CropConfig,
+    /// Hidden and output widths of the modules.
     pub widths: WidthConfig,
     /// Training targets (docs/granet.md, 'Learning signal'). Left out of a file: the paper's;
     /// written only when not the paper's, so a paper config serialises as it did before.
@@ -92,7 +95,9 @@ impl ApproachConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CropConfig {
+    /// Points kept per crop (padded by repeats when fewer fall inside).
     pub samples: usize,
+    /// The cylinder's radius around the approach axis.
     pub radius: f64,
     /// How far behind the grasp point the cylinder starts.
     pub behind: f64,
@@ -109,7 +114,7 @@ pub struct WidthConfig {
     pub hop_hidden: usize,
     /// Width of H_p, H_local, h_global and H_pos.
     pub hop: usize,
-    /// Position encoding sigma: 3 -> position[0] -> position[1] -> hop.
+    /// Position encoding sigma: 3 -> `position[0]` -> `position[1]` -> hop.
     pub position: [usize; 2],
     /// Node features after the GFE EdgeConv, kept by every residual EdgeConv after it.
     pub features: usize,

@@ -27,9 +27,13 @@ pub const NO_POINT: u32 = u32::MAX;
 /// point to each of `depths` ahead of it, `samples` points per crop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CylinderCrop {
+    /// Radius around the approach axis, metres.
     pub radius: f32,
+    /// How far behind the grasp point the cylinder starts, metres (non-negative).
     pub behind: f32,
+    /// Where each crop ends ahead of the grasp point along the approach, metres.
     pub depths: Vec<f32>,
+    /// Slots per crop.
     pub samples: usize,
 }
 
@@ -60,8 +64,11 @@ impl CylinderCrop {
 /// Crops of `grasps` grasp points: slot `(g, d, s)` is at `(g * depths + d) * samples + s`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Crops {
+    /// Grasp points cropped around.
     pub grasps: usize,
+    /// Crops per grasp point, one per gripper depth.
     pub depths: usize,
+    /// Slots per crop.
     pub samples: usize,
     /// Local coordinates, 3 per slot.
     pub points: Vec<f32>,

@@ -13,9 +13,11 @@ use super::{GraNetConfig, GranetError};
 use crate::grasp::Grasp;
 use crate::grasp::views::{grasp_angle, grasp_rotation, grasp_views};
 
-/// graspnet-baseline's width margin and limit, and its finger height.
+/// graspnet-baseline's width margin: the predicted width is multiplied by it.
 pub const WIDTH_MARGIN: f64 = 1.2;
+/// graspnet-baseline's width limit, metres: wider grasps are clipped to it.
 pub const MAX_WIDTH: f64 = 0.1;
+/// graspnet-baseline's finger height, metres, given to every decoded grasp.
 pub const FINGER_HEIGHT: f64 = 0.02;
 
 /// The grasps of `output` (a forward over `input`), in the frame of the points `input` was

@@ -36,8 +36,11 @@ pub enum Normalisation {
 /// `indices[indptr[i]..indptr[i + 1]]` and the same range of `values`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Adjacency {
+    /// Row offsets into `indices` and `values`, one more than the rows.
     pub indptr: Vec<usize>,
+    /// Column index of each stored entry.
     pub indices: Vec<u32>,
+    /// Weight of each stored entry.
     pub values: Vec<f32>,
 }
 
@@ -63,6 +66,7 @@ impl Adjacency {
         self.indptr.len() - 1
     }
 
+    /// Whether the matrix has no rows.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

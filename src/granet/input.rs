@@ -64,10 +64,12 @@ impl SceneInput {
         Ok(Self { points, order, centre, hops, index })
     }
 
+    /// Number of points.
     pub fn len(&self) -> usize {
         self.points.len()
     }
 
+    /// Whether there are no points (never, for a `SceneInput` that `new` made).
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }

@@ -24,10 +24,13 @@ use super::targets::{SceneTargets, argmax};
 use super::tensor::to_vec;
 use super::{GraNetConfig, GranetError};
 
-/// The paper's weights and constants (docs/granet.md, 'Loss').
+/// Weight of L_GPS in the total (the paper's, docs/granet.md 'Loss').
 pub const GPS_WEIGHT: f32 = 0.5;
+/// Weight of L_view in the total (the paper's).
 pub const VIEW_WEIGHT: f32 = 0.3;
+/// Weight of L_score + L_angle + L_width in the total (the paper's).
 pub const OPERATION_WEIGHT: f32 = 0.2;
+/// The focusing exponent gamma of the DoV focal loss (the paper's).
 pub const FOCAL_GAMMA: f32 = 2.0;
 /// Grasp targets below this processed score are not trained on.
 pub const SCORE_THRESHOLD: f32 = 0.1;
@@ -87,28 +90,43 @@ fn view_labels(
 /// The total and every term, each a one-element tensor.
 #[derive(Debug, Clone)]
 pub struct GraNetLoss {
+    /// The weighted sum that is back-propagated.
     pub total: Tensor<1>,
+    /// Cross entropy of the objectness over the GFE nodes.
     pub objectness: Tensor<1>,
+    /// Focal loss of the DoV classes over the object nodes.
     pub value: Tensor<1>,
+    /// MSE of the view scores over the grasp points on objects.
     pub view: Tensor<1>,
+    /// Huber loss of the score at the target angle.
     pub score: Tensor<1>,
+    /// Cross entropy of the angle logits against the target angle.
     pub angle: Tensor<1>,
+    /// Huber loss of the width error in units of [`MAX_WIDTH`].
     pub width: Tensor<1>,
 }
 
 /// The terms read back, for logs.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LossValues {
+    /// [`GraNetLoss::total`].
     pub total: f32,
+    /// [`GraNetLoss::objectness`].
     pub objectness: f32,
+    /// [`GraNetLoss::value`].
     pub value: f32,
+    /// [`GraNetLoss::view`].
     pub view: f32,
+    /// [`GraNetLoss::score`].
     pub score: f32,
+    /// [`GraNetLoss::angle`].
     pub angle: f32,
+    /// [`GraNetLoss::width`].
     pub width: f32,
 }
 
 impl GraNetLoss {
+    /// Every term read back to the host.
     pub fn values(&self) -> Result<LossValues, GranetError> {
         let v = |t: &Tensor<1>| to_vec(t.clone()).map(|v| v[0]);
         Ok(LossValues {

@@ -32,7 +32,7 @@ pub use error::GranetError;
 pub use graph::{Adjacency, Normalisation, hop_features, positions_matrix, propagate};
 pub use input::SceneInput;
 pub use loss::{GraNetLoss, LossValues, ViewTargets, granet_loss};
-pub use model_folder::{GranetModel, ModelError};
+pub use model_folder::{GranetModel, ModelFolderError};
 pub use network::{GraNet, GraNetOutput, GraspPointSelection, Guide, STAGES};
 pub use predictor::{GranetPredictor, GranetRun};
 pub use sampling::{farthest_point_sample, gather_points, gather_rows, masked_farthest_point_sample, top_k};

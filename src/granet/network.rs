@@ -55,6 +55,7 @@ pub enum Guide<'a> {
     Labels(&'a SceneTargets),
 }
 
+/// The whole network: GFE, its EdgeConv, OPS, VPS and GPG (see the module doc).
 #[derive(Module, Debug)]
 pub struct GraNet {
     gfe: Gfe,
@@ -75,10 +76,13 @@ pub struct GraNetOutput {
     pub view_scores: Tensor<2>,
     /// `[n3, D, A]` scores, angle logits, widths.
     pub operation: Operation,
+    /// Canonical rows of the GFE nodes (the FPS over the input).
     pub gfe_rows: Vec<u32>,
     /// Per GFE node, whether the object FPS counted it as an object point.
     pub object_mask: Vec<bool>,
+    /// Canonical rows of the object nodes.
     pub object_rows: Vec<u32>,
+    /// Canonical rows of the grasp points.
     pub grasp_rows: Vec<u32>,
     /// Per grasp point, its position among the GFE nodes (its objectness row).
     pub grasp_gfe_index: Vec<u32>,

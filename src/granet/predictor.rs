@@ -14,7 +14,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::decode::decode_grasps;
 use super::input::SceneInput;
-use super::model_folder::{GranetModel, ModelError};
+use super::model_folder::{GranetModel, ModelFolderError};
 use super::network::{GraNetOutput, Guide};
 use super::tensor::cpu_device;
 use crate::config::{BinConfig, project_file};
@@ -39,12 +39,16 @@ pub struct GranetPredictor {
 
 /// One prediction with what led to it.
 pub struct GranetRun {
+    /// The sampled, centred and ordered points the network saw.
     pub input: SceneInput,
+    /// Every head's raw output (object mask, values, grasp points, views, operations).
     pub output: GraNetOutput,
+    /// The decoded grasps, in the cloud's frame.
     pub grasps: Vec<Grasp>,
 }
 
 impl GranetPredictor {
+    /// Runs `model` without a crop; `seed` seeds the point sampling and the canonical order.
     pub fn new(model: GranetModel, seed: u64) -> Self {
         Self { model, seed, crop: None }
     }
@@ -55,10 +59,11 @@ impl GranetPredictor {
     }
 
     /// Loads the model folder `dir` (see `granet::model_folder`) for inference.
-    pub fn load(dir: &Path, seed: u64) -> Result<Self, ModelError> {
+    pub fn load(dir: &Path, seed: u64) -> Result<Self, ModelFolderError> {
         Ok(Self::new(GranetModel::load(dir, &cpu_device())?, seed))
     }
 
+    /// The network and its sizes.
     pub fn model(&self) -> &GranetModel {
         &self.model
     }

@@ -15,26 +15,31 @@ use super::value_classes::{class_histogram, object_quantile_classes};
 pub struct TargetStats {
     /// The tilt the restriction counts are for, degrees.
     pub max_tilt_deg: f64,
+    /// Samples (scenes) added.
     pub samples: usize,
-    /// Rows of the view tables (visible annotated grasp points), and those all zero.
+    /// Rows of the view tables (visible annotated grasp points).
     pub rows: usize,
+    /// Rows whose view scores are all zero.
     pub zero_rows: usize,
-    /// Object points with a row, and those whose row is all zero.
+    /// Object points with a row.
     pub labelled_points: usize,
+    /// Object points whose row is all zero.
     pub zero_labelled_points: usize,
-    /// Rows with a positive score whose best view the tilt rules out, and those without a
-    /// positive score at any allowed view.
+    /// Rows with a positive score whose best view the tilt rules out.
     pub rows_best_disallowed: usize,
+    /// Rows without a positive score at any allowed view.
     pub rows_without_allowed: usize,
-    /// Points per DoV class: as stored (the paper's bins) and as object quantiles; all points,
-    /// then object points only (the DoV loss runs over object nodes).
+    /// Points per DoV class as stored (the paper's per-scene bins), all points.
     pub paper_classes: Vec<usize>,
+    /// Points per DoV class as object quantiles, all points.
     pub quantile_classes: Vec<usize>,
+    /// Points per DoV class as stored, object points only (the DoV loss runs over object nodes).
     pub paper_object_classes: Vec<usize>,
+    /// Points per DoV class as object quantiles, object points only.
     pub quantile_object_classes: Vec<usize>,
-    /// Teacher-forced grasp points on objects (see [`TargetStats::add_grasp_points`]), and
-    /// those whose row is all zero or missing.
+    /// Teacher-forced grasp points on objects (see [`TargetStats::add_grasp_points`]).
     pub grasp_points: usize,
+    /// Those of `grasp_points` whose row is all zero or missing.
     pub zero_grasp_points: usize,
 }
 

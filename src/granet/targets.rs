@@ -19,6 +19,7 @@ use super::GranetError;
 /// Targets of one scene, indexed by input point (see the module doc).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneTargets {
+    /// Whether the point lies on an object (not the bin or the table).
     pub objectness: Vec<bool>,
     /// GraNet's value (teacher-forced grasp points are the top nodes by it).
     pub value: Vec<f32>,
@@ -26,8 +27,11 @@ pub struct SceneTargets {
     pub dov: Vec<u8>,
     /// Per point its row of the tables below (`None`: no labelled grasp point).
     pub row: Vec<Option<u32>>,
+    /// Approach views per row of `view_scores`.
     pub views: usize,
+    /// In-plane angles per depth of `scores` and `widths`.
     pub angles: usize,
+    /// Gripper depths per row of `scores` and `widths`.
     pub depths: usize,
     /// rows x views.
     pub view_scores: Vec<f32>,
@@ -93,14 +97,17 @@ impl SceneTargets {
         Ok(targets)
     }
 
+    /// Number of input points.
     pub fn len(&self) -> usize {
         self.objectness.len()
     }
 
+    /// Whether there are no input points.
     pub fn is_empty(&self) -> bool {
         self.objectness.is_empty()
     }
 
+    /// Rows of the tables: labelled grasp points.
     pub fn rows(&self) -> usize {
         self.view_scores.len() / self.views.max(1)
     }

@@ -122,10 +122,12 @@ impl Neighbours {
         Self::new(&graph.indices, graph.k, device)
     }
 
+    /// Rows of the table (nodes).
     pub fn nodes(&self) -> usize {
         self.nodes
     }
 
+    /// Neighbours per node.
     pub fn k(&self) -> usize {
         self.k
     }

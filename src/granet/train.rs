@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use super::dataset::{Augmentation, Dataset, DatasetError, augment};
 use super::input::mix64;
 use super::loss::{LossValues, granet_loss};
-use super::model_folder::{GranetModel, ModelError};
+use super::model_folder::{GranetModel, ModelFolderError};
 use super::network::Guide;
 use super::predictor::sample_indices;
 use super::tensor::device_named;
@@ -84,7 +84,7 @@ pub enum TrainError {
     #[error(transparent)]
     Dataset(#[from] DatasetError),
     #[error(transparent)]
-    Model(#[from] ModelError),
+    Model(#[from] ModelFolderError),
     #[error(transparent)]
     Granet(#[from] GranetError),
     /// The per-epoch evaluation of the caller's [`EpochHooks`] failed.

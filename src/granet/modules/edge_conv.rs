@@ -27,9 +27,12 @@ use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 use crate::granet::tensor::{Neighbours, max_pair};
 
+/// The sizes of an [`EdgeConv`].
 #[derive(Config, Debug)]
 pub struct EdgeConvConfig {
+    /// Features per input node.
     pub d_input: usize,
+    /// Features per output node.
     pub d_output: usize,
     /// Batch norm over the nodes after the max (before the ReLU).
     #[config(default = true)]
@@ -57,6 +60,7 @@ impl EdgeConvConfig {
         Self::new(3 * c.widths.hop, c.widths.features).with_norm(false)
     }
 
+    /// A freshly initialised layer on `device`, or an error for a zero width.
     pub fn init(&self, device: &Device) -> Result<EdgeConv, GranetError> {
         if self.d_input == 0 || self.d_output == 0 {
             return Err(GranetError::Invalid {
@@ -77,10 +81,12 @@ impl EdgeConvConfig {
 }
 
 impl EdgeConv {
+    /// Features per input node.
     pub fn d_input(&self) -> usize {
         self.d_input
     }
 
+    /// Features per output node.
     pub fn d_output(&self) -> usize {
         self.d_output
     }
@@ -133,9 +139,12 @@ impl EdgeConv {
     }
 }
 
+/// The sizes of a [`ResidualEdgeConv`].
 #[derive(Config, Debug)]
 pub struct ResidualEdgeConvConfig {
+    /// Features per node, in and out.
     pub width: usize,
+    /// Batch norm over the nodes after the max (before the ReLU).
     #[config(default = true)]
     pub norm: bool,
 }
@@ -152,6 +161,7 @@ impl ResidualEdgeConvConfig {
         Self::new(c.widths.features)
     }
 
+    /// A freshly initialised layer on `device`, or an error for a zero width.
     pub fn init(&self, device: &Device) -> Result<ResidualEdgeConv, GranetError> {
         let conv = EdgeConvConfig::new(self.width, self.width).with_norm(self.norm).init(device)?;
         Ok(ResidualEdgeConv { conv })
@@ -159,6 +169,7 @@ impl ResidualEdgeConvConfig {
 }
 
 impl ResidualEdgeConv {
+    /// Features per node, in and out.
     pub fn width(&self) -> usize {
         self.conv.d_input
     }
@@ -168,6 +179,7 @@ impl ResidualEdgeConv {
         &self.conv
     }
 
+    /// G + EdgeConv(G): `[n, width]` -> `[n, width]`.
     pub fn forward(
         &self,
         g: Tensor<2>,

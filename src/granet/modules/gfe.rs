@@ -24,6 +24,7 @@ use super::mlp::{Formulation, Mlp, MlpConfig};
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 
+/// The sizes of a [`Gfe`].
 #[derive(Config, Debug)]
 pub struct GfeConfig {
     /// The per-hop MLP phi_p (3 -> .. -> hop), one per hop.
@@ -34,6 +35,8 @@ pub struct GfeConfig {
     pub hops: usize,
 }
 
+/// The graph feature embedding: per-hop MLPs, hop attention, gated global pooling and the
+/// position encoding (see the module doc).
 #[derive(Module, Debug)]
 pub struct Gfe {
     phi: Vec<Mlp>,
@@ -45,10 +48,13 @@ pub struct Gfe {
 }
 
 impl GfeConfig {
+    /// GraNet's GFE at the sizes of `c`.
     pub fn granet(c: &GraNetConfig) -> Self {
         Self::new(MlpConfig::hop(c), MlpConfig::position(c), c.hops)
     }
 
+    /// A freshly initialised GFE on `device`, or an error for no hops or MLPs that do not
+    /// map 3 coordinates to one width.
     pub fn init(&self, device: &Device) -> Result<Gfe, GranetError> {
         let invalid = |reason: String| GranetError::Invalid { what: "gfe config", reason };
         if self.hops == 0 {
@@ -81,6 +87,7 @@ impl Gfe {
         3 * self.hop
     }
 
+    /// P, the SIGN hops it takes.
     pub fn hops(&self) -> usize {
         self.phi.len()
     }

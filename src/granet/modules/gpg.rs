@@ -27,8 +27,10 @@ use crate::granet::tensor::{Neighbours, SlotPooling, matrix};
 /// once took 30 % more CPU time, most of it page faults).
 const GRASPS_PER_CHUNK: usize = 16;
 
+/// The sizes of a [`Gpg`].
 #[derive(Config, Debug)]
 pub struct GpgConfig {
+    /// Each residual EdgeConv before the MLP.
     pub conv: ResidualEdgeConvConfig,
     /// Residual EdgeConvs before the MLP (docs/granet.md: 2).
     #[config(default = 2)]
@@ -41,11 +43,16 @@ pub struct GpgConfig {
     pub crop: MlpConfig,
     /// crop feature -> .. -> 3 x angles.
     pub operation: MlpConfig,
+    /// In-plane angles per depth.
     pub angles: usize,
+    /// Gripper depths: crops per grasp point.
     pub depths: usize,
+    /// Slots per crop.
     pub samples: usize,
 }
 
+/// Grasp pose generation: grasp-point features, the approach head and the operation head
+/// (see the module doc).
 #[derive(Module, Debug)]
 pub struct Gpg {
     convs: Vec<ResidualEdgeConv>,
@@ -61,13 +68,16 @@ pub struct Gpg {
 /// The operation head's outputs, each `[n, depths, angles]`.
 #[derive(Debug, Clone)]
 pub struct Operation {
+    /// Predicted grasp score per angle.
     pub scores: Tensor<3>,
+    /// Unnormalised log-probabilities of the in-plane angles.
     pub angle_logits: Tensor<3>,
     /// Metres (the loss compares them to labels divided by the largest width).
     pub widths: Tensor<3>,
 }
 
 impl GpgConfig {
+    /// GraNet's GPG at the sizes of `c`.
     pub fn granet(c: &GraNetConfig) -> Self {
         Self::new(
             ResidualEdgeConvConfig::granet(c),
@@ -81,6 +91,8 @@ impl GpgConfig {
         )
     }
 
+    /// A freshly initialised GPG on `device`, or an error for a zero count or widths that do
+    /// not chain.
     pub fn init(&self, device: &Device) -> Result<Gpg, GranetError> {
         let invalid = |reason: String| GranetError::Invalid { what: "gpg config", reason };
         if self.angles == 0 || self.depths == 0 || self.samples == 0 {
@@ -119,6 +131,7 @@ impl GpgConfig {
 }
 
 impl Gpg {
+    /// Approach views scored per grasp point.
     pub fn views(&self) -> usize {
         self.approach.d_output()
     }

@@ -23,13 +23,16 @@ pub enum Norm {
     Batch,
     /// Over each row's features (independent of the other nodes).
     Layer,
+    /// No normalisation: Linear, ReLU.
     None,
 }
 
+/// The shape of an [`Mlp`]: its widths, norm, dropout and whether the last layer is activated.
 #[derive(Config, Debug)]
 pub struct MlpConfig {
     /// Layer widths, input first: `[c_in, hidden.., c_out]` (at least two).
     pub widths: Vec<usize>,
+    /// The normalisation after each activated Linear.
     #[config(default = "Norm::Batch")]
     pub norm: Norm,
     /// Dropout after every activation (docs/granet.md: 0.2 in the hop MLPs and the GPG MLP).
@@ -41,12 +44,16 @@ pub struct MlpConfig {
     pub activate_last: bool,
 }
 
+/// The normalisation module of one layer ([`Norm`] with its weights).
 #[derive(Module, Debug)]
 pub enum NormLayer {
+    /// Batch norm over the scene's rows.
     Batch(BatchNorm),
+    /// Layer norm over each row's features.
     Layer(LayerNorm),
 }
 
+/// One Linear with its optional norm, ReLU and dropout.
 #[derive(Module, Debug)]
 pub struct MlpLayer {
     linear: Linear,
@@ -55,6 +62,7 @@ pub struct MlpLayer {
     activate: bool,
 }
 
+/// A shared per-row multilayer perceptron (see the module doc).
 #[derive(Module, Debug)]
 pub struct Mlp {
     layers: Vec<MlpLayer>,
@@ -68,7 +76,7 @@ impl MlpConfig {
         Self::new(vec![3, c.widths.hop_hidden, c.widths.hop]).with_dropout(c.dropout).with_activate_last(true)
     }
 
-    /// The position encoding sigma: 3 -> position[0] -> position[1] -> hop.
+    /// The position encoding sigma: 3 -> `position[0]` -> `position[1]` -> hop.
     pub fn position(c: &GraNetConfig) -> Self {
         let w = &c.widths;
         Self::new(vec![3, w.position[0], w.position[1], w.hop]).with_activate_last(true)
@@ -217,10 +225,12 @@ fn chain(input: usize, hidden: &[usize], output: usize) -> Vec<usize> {
 }
 
 impl Mlp {
+    /// Features per input row.
     pub fn d_input(&self) -> usize {
         self.d_input
     }
 
+    /// Features per output row.
     pub fn d_output(&self) -> usize {
         self.d_output
     }

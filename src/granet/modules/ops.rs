@@ -14,22 +14,27 @@ use super::mlp::{Formulation, Mlp, MlpConfig};
 use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 
+/// The sizes of an [`Ops`].
 #[derive(Config, Debug)]
 pub struct OpsConfig {
     /// features -> hidden.. -> 2.
     pub mlp: MlpConfig,
 }
 
+/// The object point selection head: objectness logits per node.
 #[derive(Module, Debug)]
 pub struct Ops {
     mlp: Mlp,
 }
 
 impl OpsConfig {
+    /// GraNet's OPS at the sizes of `c`.
     pub fn granet(c: &GraNetConfig) -> Self {
         Self::new(MlpConfig::objectness(c))
     }
 
+    /// A freshly initialised head on `device`, or an error for an MLP that does not end in 2
+    /// classes.
     pub fn init(&self, device: &Device) -> Result<Ops, GranetError> {
         let mlp = self.mlp.init(device)?;
         if mlp.d_output() != 2 {

@@ -17,13 +17,16 @@ use crate::granet::GraNetConfig;
 use crate::granet::error::GranetError;
 use crate::granet::tensor::Neighbours;
 
+/// The sizes of a [`Vps`].
 #[derive(Config, Debug)]
 pub struct VpsConfig {
+    /// The residual EdgeConv before the classifier.
     pub conv: ResidualEdgeConvConfig,
     /// features -> hidden.. -> value classes.
     pub classifier: MlpConfig,
 }
 
+/// The value point selection head: refined features and DoV logits per object node.
 #[derive(Module, Debug)]
 pub struct Vps {
     conv: ResidualEdgeConv,
@@ -31,10 +34,13 @@ pub struct Vps {
 }
 
 impl VpsConfig {
+    /// GraNet's VPS at the sizes of `c`.
     pub fn granet(c: &GraNetConfig) -> Self {
         Self::new(ResidualEdgeConvConfig::granet(c), MlpConfig::value(c))
     }
 
+    /// A freshly initialised head on `device`, or an error for a classifier that does not take
+    /// the conv's features.
     pub fn init(&self, device: &Device) -> Result<Vps, GranetError> {
         let conv = self.conv.init(device)?;
         let classifier = self.classifier.init(device)?;

@@ -5,7 +5,7 @@
 use std::sync::Mutex;
 
 use binpick::geometry::PointCloud;
-use binpick::granet::model_folder::{GranetModel, ModelError};
+use binpick::granet::model_folder::{GranetModel, ModelFolderError};
 use binpick::granet::modules::Formulation;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
@@ -292,12 +292,12 @@ fn save_then_load_gives_identical_outputs() {
     // A folder without weights, and weights that do not fit the config, are clear errors.
     let empty = tempfile::tempdir().unwrap();
     let e = GranetModel::load(empty.path(), &cpu_device()).unwrap_err();
-    assert!(matches!(e, ModelError::NotFound { .. }) && e.to_string().contains("binpick train"), "{e}");
+    assert!(matches!(e, ModelFolderError::NotFound { .. }) && e.to_string().contains("binpick train"), "{e}");
     let manifest = dir.path().join("config.json");
     let text = std::fs::read_to_string(&manifest).unwrap().replace("\"features\": 32", "\"features\": 24");
     std::fs::write(&manifest, text).unwrap();
     let e = GranetModel::load(dir.path(), &cpu_device()).unwrap_err();
-    assert!(matches!(e, ModelError::Weights { .. }), "{e}");
+    assert!(matches!(e, ModelFolderError::Weights { .. }), "{e}");
 }
 
 /// Adam steps on one scene until `done(losses so far)` or `steps`; the losses before each step.
