@@ -33,7 +33,9 @@ use super::GranetError;
 use super::targets::SceneTargets;
 use crate::grasp::views::view_sources;
 
-pub const MAGIC: &[u8; 8] = b"BPGRDSMP";
+/// The first bytes of every sample file.
+const MAGIC: &[u8; 8] = b"BPGRDSMP";
+/// Version of the sample file and `dataset.json` layout; bumped when it changes.
 pub const FORMAT_VERSION: u32 = 1;
 /// Extension of sample files.
 pub const SAMPLE_EXTENSION: &str = "bpds";
@@ -45,26 +47,78 @@ const HEADER_BYTES: usize = 8 + 4 + 8 + 8 + 16;
 const MAX_RAW_BYTES: u64 = 1 << 31;
 const MAX_NAME_BYTES: usize = 4096;
 
+/// Why a dataset folder or sample file could not be read or written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum DatasetError {
+    /// A file or folder could not be read.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The operating system's reason.
+        error: std::io::Error,
+    },
+    /// A sample file could not be written.
     #[error(transparent)]
     Write(#[from] crate::atomic_file::WriteError),
+    /// The file does not start with the sample magic: not a sample file.
     #[error("{path}: not a binpick dataset sample (bad magic)")]
-    Magic { path: PathBuf },
+    Magic {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A sample file or `dataset.json` of another format version.
     #[error("{path}: dataset format version {found}, this build reads {FORMAT_VERSION}")]
-    Version { path: PathBuf, found: u32 },
+    Version {
+        /// The file.
+        path: PathBuf,
+        /// The version it says it has.
+        found: u32,
+    },
+    /// The file is cut short, fails its checksum or holds inconsistent or non-finite values.
     #[error("{path}: truncated or corrupt: {reason}")]
-    Corrupt { path: PathBuf, reason: String },
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A sample refused before writing: inconsistent tables, non-finite values or counts
+    /// beyond u32.
     #[error("{path}: sample not written: {reason}")]
-    BadSample { path: PathBuf, reason: String },
+    BadSample {
+        /// Where it would have gone.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The folder cannot be listed, holds no sample, or lacks the sample asked for.
     #[error("{dir}: {reason}")]
-    Folder { dir: PathBuf, reason: String },
+    Folder {
+        /// The dataset folder.
+        dir: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A folder being resumed was generated with other options.
     #[error("{dir}: holds a different dataset ({what}); resume with the same options or use another --out")]
-    Mismatch { dir: PathBuf, what: String },
+    Mismatch {
+        /// The dataset folder.
+        dir: PathBuf,
+        /// Which option differs.
+        what: String,
+    },
+    /// A scene view's labels do not make consistent targets.
     #[error("scene `{scene}`, view {view}: {error}")]
-    Targets { scene: String, view: usize, error: GranetError },
+    Targets {
+        /// The scene's name.
+        scene: String,
+        /// The view's index in the scene.
+        view: usize,
+        /// What is inconsistent.
+        error: GranetError,
+    },
 }
 
 /// One training sample: a cropped capture (base frame, metres), where it was seen from, and
@@ -73,9 +127,11 @@ pub enum DatasetError {
 pub struct Sample {
     /// `<scene>-v<view>`, the file's stem.
     pub name: String,
+    /// The cropped capture, base frame, metres.
     pub points: Vec<Point3<f32>>,
     /// The scanner's camera centre.
     pub viewpoint: Point3<f32>,
+    /// What the loss compares the network's outputs with, per point of `points`.
     pub targets: SceneTargets,
 }
 
@@ -162,7 +218,7 @@ pub fn read_sample(path: &Path) -> Result<Sample, DatasetError> {
     if Sha256::digest(&raw)[..16] != bytes[28..HEADER_BYTES] {
         return Err(corrupt("checksum mismatch".into()));
     }
-    let sample = parse_payload(&raw).map_err(corrupt)?;
+    let sample = parse_payload(&raw, path)?;
     match sample.problem() {
         Some(reason) => Err(corrupt(reason)),
         None => Ok(sample),
@@ -192,49 +248,59 @@ fn parse_header(path: &Path, bytes: &[u8]) -> Result<(u64, u64), DatasetError> {
     Ok((raw_len, u64_at(20)))
 }
 
-/// A little-endian reader that reports running out instead of panicking.
+/// A little-endian reader of the payload of `path` that reports running out as
+/// [`DatasetError::Corrupt`] instead of panicking.
 struct Reader<'a> {
     bytes: &'a [u8],
+    path: &'a Path,
 }
 
 impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+    fn corrupt(&self, reason: String) -> DatasetError {
+        DatasetError::Corrupt { path: self.path.into(), reason }
+    }
+
+    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], DatasetError> {
         if self.bytes.len() < n {
-            return Err(format!("payload ends in {what}"));
+            return Err(self.corrupt(format!("payload ends in {what}")));
         }
         let (head, tail) = self.bytes.split_at(n);
         self.bytes = tail;
         Ok(head)
     }
 
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
+    fn u32(&mut self, what: &str) -> Result<u32, DatasetError> {
         Ok(u32::from_le_bytes(self.take(4, what)?.try_into().unwrap_or_default()))
     }
 
-    fn f32s(&mut self, n: usize, what: &str) -> Result<Vec<f32>, String> {
-        let bytes = self.take(n.checked_mul(4).ok_or("overflow")?, what)?;
+    fn f32s(&mut self, n: usize, what: &str) -> Result<Vec<f32>, DatasetError> {
+        let len = n.checked_mul(4).ok_or_else(|| self.corrupt("overflow".into()))?;
+        let bytes = self.take(len, what)?;
         Ok(bytes.chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap_or_default())).collect())
     }
 
-    fn quantised(&mut self, n: usize, what: &str) -> Result<Vec<f32>, String> {
+    fn quantised(&mut self, n: usize, what: &str) -> Result<Vec<f32>, DatasetError> {
         let range = self.f32s(2, what)?;
         let (lo, hi) = (range[0], range[1]);
         if !lo.is_finite() || !hi.is_finite() || hi < lo {
-            return Err(format!("{what}: range {lo}..{hi}"));
+            return Err(self.corrupt(format!("{what}: range {lo}..{hi}")));
         }
         let step = (hi - lo) / f32::from(u16::MAX);
-        let bytes = self.take(n.checked_mul(2).ok_or("overflow")?, what)?;
+        let len = n.checked_mul(2).ok_or_else(|| self.corrupt("overflow".into()))?;
+        let bytes = self.take(len, what)?;
         Ok(bytes.chunks_exact(2).map(|c| lo + f32::from(u16::from_le_bytes([c[0], c[1]])) * step).collect())
     }
 }
 
-fn parse_payload(raw: &[u8]) -> Result<Sample, String> {
-    let mut r = Reader { bytes: raw };
+/// The sample in the decompressed payload `raw` of the file `path`.
+fn parse_payload(raw: &[u8], path: &Path) -> Result<Sample, DatasetError> {
+    let mut r = Reader { bytes: raw, path };
     let name_len = r.u32("the name length")? as usize;
     if name_len > MAX_NAME_BYTES {
-        return Err(format!("name of {name_len} bytes"));
+        return Err(r.corrupt(format!("name of {name_len} bytes")));
     }
-    let name = std::str::from_utf8(r.take(name_len, "the name")?).map_err(|e| format!("name: {e}"))?.to_string();
+    let name_bytes = r.take(name_len, "the name")?;
+    let name = std::str::from_utf8(name_bytes).map_err(|e| r.corrupt(format!("name: {e}")))?.to_string();
     let mut counts = [0usize; 5];
     for c in &mut counts {
         *c = r.u32("the counts")? as usize;
@@ -244,17 +310,17 @@ fn parse_payload(raw: &[u8]) -> Result<Sample, String> {
     let grid = rows as u128 * depths as u128 * angles as u128;
     let expected = 12 + n as u128 * 22 + (8 + 2 * rows as u128 * views as u128) + 2 * (8 + 2 * grid);
     if expected != r.bytes.len() as u128 {
-        return Err(format!(
+        return Err(r.corrupt(format!(
             "{n} points, {rows} rows of {views} views and {depths} x {angles} grids need {expected} more bytes, the payload has {}",
             r.bytes.len()
-        ));
+        )));
     }
     let v = r.f32s(3, "the viewpoint")?;
     let viewpoint = Point3::new(v[0], v[1], v[2]);
     let points = r.f32s(3 * n, "the points")?.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
     let objectness = r.take(n, "objectness")?;
     if let Some(i) = objectness.iter().position(|&o| o > 1) {
-        return Err(format!("objectness of point {i} is {}", objectness[i]));
+        return Err(r.corrupt(format!("objectness of point {i} is {}", objectness[i])));
     }
     let objectness = objectness.iter().map(|&o| o == 1).collect();
     let value = r.f32s(n, "values")?;
@@ -297,14 +363,17 @@ fn put_quantised(out: &mut Vec<u8>, table: &[f32]) {
 /// What `dataset.json` says about a generated folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DatasetInfo {
+    /// [`FORMAT_VERSION`] when written.
     pub format_version: u32,
     /// The options the samples follow from (scene set, scenes, views, seed).
     pub options: serde_json::Value,
     /// The cell config the samples were made with.
     pub config: serde_json::Value,
-    /// Scenes and samples the options ask for, and sample files in the folder when written.
+    /// Scenes the options ask for.
     pub scenes: usize,
+    /// Views (captures) per scene the options ask for.
     pub views: usize,
+    /// Sample files in the folder when written.
     pub samples: usize,
 }
 
@@ -348,6 +417,7 @@ impl Dataset {
         Ok(Dataset { dir: dir.into(), paths, names, info })
     }
 
+    /// The dataset folder.
     pub fn dir(&self) -> &Path {
         &self.dir
     }
@@ -357,10 +427,12 @@ impl Dataset {
         self.info.as_ref()
     }
 
+    /// Number of samples.
     pub fn len(&self) -> usize {
         self.paths.len()
     }
 
+    /// Whether there are no samples (never, for a `Dataset` that `open` returned).
     pub fn is_empty(&self) -> bool {
         self.paths.is_empty()
     }
@@ -370,10 +442,12 @@ impl Dataset {
         self.names.clone()
     }
 
+    /// The file of sample `index`, `None` past the end.
     pub fn path(&self, index: usize) -> Option<&Path> {
         self.paths.get(index).map(PathBuf::as_path)
     }
 
+    /// Reads sample `index`; an error past the end or for a bad file.
     pub fn load(&self, index: usize) -> Result<Sample, DatasetError> {
         let path = self.paths.get(index).ok_or_else(|| DatasetError::Folder {
             dir: self.dir.clone(),

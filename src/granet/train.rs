@@ -53,12 +53,15 @@ pub struct TrainOptions {
     pub epochs: usize,
     /// Scenes per optimiser step.
     pub batch: usize,
+    /// Adam's learning rate before epoch `late_from`.
     pub lr: f64,
     /// Learning rate from epoch `--late-from` on (counting from 0; the paper: after 8 of 10).
     pub late_lr: f64,
+    /// The first epoch (from 0) trained at `late_lr`.
     pub late_from: usize,
     /// Fraction of the dataset's scenes held out for the validation loss.
     pub validation: f64,
+    /// Seeds the initial weights, the split, the epoch orders, augmentation and point sampling.
     pub seed: u64,
     /// Jitter added to every point, metres (standard deviation).
     pub jitter: f32,
@@ -77,30 +80,59 @@ pub struct TrainOptions {
     pub device: String,
 }
 
+/// Why a training run could not start, go on or write its output.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum TrainError {
+    /// The network config file could not be read or is invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// The dataset could not be opened or a sample read.
     #[error(transparent)]
     Dataset(#[from] DatasetError),
+    /// A model or checkpoint folder could not be loaded or saved.
     #[error(transparent)]
     Model(#[from] ModelFolderError),
+    /// A sample did not fit the network (sizes, counts, non-finite values).
     #[error(transparent)]
     Granet(#[from] GranetError),
     /// The per-epoch evaluation of the caller's [`EpochHooks`] failed.
     #[error(transparent)]
     Eval(Box<dyn std::error::Error + Send + Sync>),
+    /// An asset the run needs (the cell config, a scene set) could not be loaded.
     #[error(transparent)]
     Asset(#[from] crate::assets::AssetError),
+    /// An option is out of range or inconsistent with the others or the dataset.
     #[error("--{option} {value}: {reason}")]
-    BadOption { option: &'static str, value: String, reason: String },
+    BadOption {
+        /// The option's name, without `--`.
+        option: &'static str,
+        /// The value given.
+        value: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// A file of the output folder could not be read or written.
     #[error("{path}: {reason}")]
-    Io { path: PathBuf, reason: String },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why it failed.
+        reason: String,
+    },
+    /// The output folder belongs to a run with other options or another network config.
     #[error(
         "{path} was written by a run with other options or another network config; \
          use another --out, or the same options to resume\n  theirs: {theirs}\n  ours:   {ours}"
     )]
-    OtherRun { path: PathBuf, theirs: String, ours: String },
+    OtherRun {
+        /// Its `train.json`.
+        path: PathBuf,
+        /// That run's options and config, as JSON.
+        theirs: String,
+        /// This run's, as JSON.
+        ours: String,
+    },
 }
 
 /// What `train.json` holds.
@@ -113,21 +145,32 @@ struct RunSpec {
 /// AP on the held-out scenes, percent.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ApFigures {
+    /// Scenes evaluated.
     pub scenes: usize,
+    /// AP averaged over the friction levels.
     pub ap: f64,
+    /// AP at friction mu = 0.8 (the paper's AP_0.8), when that level is evaluated.
     pub ap_08: Option<f64>,
+    /// AP at friction mu = 0.4 (the paper's AP_0.4), when that level is evaluated.
     pub ap_04: Option<f64>,
 }
 
 /// One epoch of `history.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpochRecord {
+    /// The epoch, counting from 0.
     pub epoch: usize,
+    /// The learning rate it was trained at.
     pub lr: f64,
+    /// Optimiser steps (batches) taken.
     pub steps: usize,
+    /// Mean loss terms over the training samples.
     pub train: LossValues,
+    /// Mean loss terms over the held-out samples, `None` without any.
     pub validation: Option<LossValues>,
+    /// AP of the epoch's model on held-out scenes, when the hooks evaluate it.
     pub ap: Option<ApFigures>,
+    /// Wall time of the epoch, seconds, evaluation included.
     pub seconds: f64,
 }
 
