@@ -6,9 +6,10 @@
 //! The output folder holds:
 //! - `train.json`: the options (but `--epochs`) and the network config (a resume with
 //!   others is refused);
-//! - `checkpoints/epoch-NNN/`: model, optimizer state and history after each epoch;
-//!   a run resumes from the latest complete one and gives the same weights as one that was
-//!   never interrupted (each epoch's randomness is seeded from the seed and the epoch);
+//! - `checkpoints/epoch-NNN/`: model, optimizer state and history after the latest epoch
+//!   (older ones are removed once it is complete, so one checkpoint travels with the model);
+//!   a run resumes from it and gives the same weights as one that was never interrupted
+//!   (each epoch's randomness is seeded from the seed and the epoch);
 //! - `config.json` + `weights.bpk`: the latest model, loadable with `--model`;
 //! - `history.json` (per epoch: learning rate, mean train and validation loss terms, AP on
 //!   held-out scenes when enabled) and `curves.png`.
@@ -468,7 +469,26 @@ fn save_checkpoint(
     model.save(&dir)?;
     let path = dir.join(OPTIMIZER_FILE);
     optimizer.save(&path).map_err(|e| TrainError::Io { path: path.clone(), reason: e.to_string() })?;
-    write_json(&dir.join(HISTORY_FILE), &history)
+    write_json(&dir.join(HISTORY_FILE), &history)?;
+    remove_checkpoints_before(out, epoch)
+}
+
+/// Removes the checkpoints of epochs before `epoch`, whose own is complete: a long run's folder
+/// (committed with the model to resume elsewhere) holds one checkpoint, not one per epoch.
+fn remove_checkpoints_before(out: &Path, epoch: usize) -> Result<(), TrainError> {
+    let root = out.join("checkpoints");
+    let entries = std::fs::read_dir(&root).map_err(|e| TrainError::Io { path: root.clone(), reason: e.to_string() })?;
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let older = path
+            .file_name()
+            .and_then(|n| n.to_str()?.strip_prefix("epoch-")?.parse::<usize>().ok())
+            .is_some_and(|n| n < epoch + 1);
+        if older {
+            std::fs::remove_dir_all(&path).map_err(|e| TrainError::Io { path: path.clone(), reason: e.to_string() })?;
+        }
+    }
+    Ok(())
 }
 
 fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), TrainError> {

@@ -83,6 +83,8 @@ fn a_short_run_lowers_the_loss_and_leaves_a_loadable_model() {
     ] {
         assert!(out.join(file).is_file(), "{file} is missing");
     }
+    let kept: Vec<_> = std::fs::read_dir(out.join("checkpoints")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(kept, ["epoch-004"], "only the latest checkpoint is kept");
     let model = GranetModel::load(&out, &cpu_device()).unwrap();
     assert_eq!(model.provenance["epochs"], 4);
 }
