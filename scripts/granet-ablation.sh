@@ -7,11 +7,13 @@
 #
 # DATASET is a folder of `binpick dataset generate --spec config/dataset-train.yaml`; the
 # subset is its first SCENES piles (default 200) with every view, linked into OUT/subset.
-# Variants: paper (config/granet.yaml as shipped), view (normalised view targets), dov (value
+# Variants: paper (config/granet.yaml with the paper's signal), view (normalised view targets), dov (value
 # classes from object quantiles), tilt (approaches within 90 deg of straight down), all.
 # Each trains for EPOCHS (default 2, the learning rate constant) into OUT/<variant> and is
 # evaluated on the 30 scenes of each of scenes/{seen,similar,novel}.yaml into OUT/eval-<variant>; an interrupted run resumes (training from its last epoch, finished
 # evaluations are kept). Prints the validation loss and the AP per split of every variant.
+# SEED (default 0) seeds the training runs; VARIANTS (default "paper view dov tilt all") picks
+# the variants, e.g. SEED=1 VARIANTS="paper dov" for a second seed of two of them.
 set -euo pipefail
 
 dataset=${1:?usage: scripts/granet-ablation.sh DATASET OUT [SCENES] [EPOCHS]}
@@ -42,16 +44,17 @@ variant_config() {
         tilt) tilt=90.0 ;;
         all) view=normalised dov=object_quantiles tilt=90.0 ;;
     esac
-    sed -e "s/^\(  view_targets: \)paper/\1$view/" -e "s/^\(  value_classes_from: \)paper/\1$dov/" \
-        -e "s/^\(  max_tilt_deg: \)null/\1$tilt/" "$repo/config/granet.yaml" > "$file"
+    sed -e "s/^\(  view_targets: \)[a-z_]*/\1$view/" -e "s/^\(  value_classes_from: \)[a-z_]*/\1$dov/" \
+        -e "s/^\(  max_tilt_deg: \)[0-9a-z.]*/\1$tilt/" "$repo/config/granet.yaml" > "$file"
     echo "$file"
 }
 
-variants=(paper view dov tilt all)
+seed=${SEED:-0}
+read -r -a variants <<< "${VARIANTS:-paper view dov tilt all}"
 for v in "${variants[@]}"; do
     config=$(variant_config "$v")
     "$binpick" train --config "$config" --dataset "$out/subset" --out "$out/$v" --epochs "$epochs" \
-        --late-from "$epochs" --eval-limit 0
+        --late-from "$epochs" --eval-limit 0 --seed "$seed"
     [ -f "$out/eval-$v/table.json" ] ||
         "$binpick" eval --predictor granet --model "$out/$v" --scenes "$repo/scenes/seen.yaml" \
             --scenes "$repo/scenes/similar.yaml" --scenes "$repo/scenes/novel.yaml" --out "$out/eval-$v"

@@ -117,6 +117,16 @@ pub struct PredictorArgs {
     pub model: Option<PathBuf>,
 }
 
+/// `--shard I/N` of `binpick trials` and `binpick dataset generate`: a slice of the work that
+/// other processes or machines run beside it, checked by `sim::campaign::parse_shard`.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ShardArgs {
+    /// Do only items I, I+N, I+2N, ... of the N asked (0-based; a campaign's scene runs, a
+    /// dataset's scenes), e.g. `--shard 3/16`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::args::PredictorArgs;
+use super::args::{PredictorArgs, ShardArgs};
 use super::predictors::Predictors;
 use crate::render::CellPictures;
 use crate::sim::campaign::{CampaignError, RunOptions, TrialsCommand, TrialsOptions};
@@ -69,9 +69,9 @@ pub struct RunArgs {
     /// `traces/<scene>-r<round>-a<attempt>-<outcome>.csv` in the run directory.
     #[arg(long)]
     pub traces: bool,
-    /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
-    #[arg(long)]
-    pub shard: Option<String>,
+    /// Which part of the work this process does.
+    #[command(flatten)]
+    pub shard: ShardArgs,
     /// The run directory (an earlier run's directory with the same options resumes).
     #[arg(long, default_value = "runs/trials")]
     pub out: PathBuf,
@@ -90,7 +90,7 @@ impl From<RunArgs> for RunOptions {
             limit: a.limit,
             pictures: a.pictures,
             traces: a.traces,
-            shard: a.shard,
+            shard: a.shard.shard,
             out: a.out,
         }
     }

@@ -59,11 +59,6 @@ impl<G: Gripper> WitnessGripper<G> {
     pub fn account(&self) -> Rc<RefCell<GripperAccount>> {
         self.account.clone()
     }
-
-    /// The wrapped gripper.
-    pub fn inner_mut(&mut self) -> &mut G {
-        &mut self.inner
-    }
 }
 
 impl<G: Gripper> Gripper for WitnessGripper<G> {

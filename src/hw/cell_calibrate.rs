@@ -105,7 +105,7 @@ pub fn run(
     let speed = &mut calibration.poses.speed_scale;
     *speed = speed.min(config.safety.max_speed_fraction);
     let targets = options.poses.as_deref().map(poses::load_pose_file).transpose()?;
-    let model = RobotModel::from_cell(cell).map_err(|e| RealCellError::Setup(e.to_string()))?;
+    let model = RobotModel::from_cell(cell).map_err(|e| RealCellError::Setup(e.into()))?;
     let limits = SafetyLimits::new(&model, config.safety);
     limits.check_cell(cell)?;
     let told = config.scanner.scanner_to_base.isometry();
@@ -255,7 +255,7 @@ fn dry_run(
             Err(e) => format!("not fitted: {e}"),
         }),
     };
-    let json = serde_json::to_string_pretty(&record).map_err(|e| RealCellError::Setup(e.to_string()))?;
+    let json = serde_json::to_string_pretty(&record).map_err(|e| RealCellError::Setup(e.into()))?;
     let file = write_result(&options.out, "calibration-plan.json", &json)?;
     let mut text = format!(
         "dry run of binpick cell calibrate, from {start_from}: {} poses and back, {:.0} s of motion at {:.0} % of the \

@@ -292,9 +292,10 @@ pub enum RealCellError {
     /// A command-line option is invalid (or invalid with the others).
     #[error("{0}")]
     Options(String),
-    /// The planner, predictor or robot model could not be built from the config.
-    #[error("{0}")]
-    Setup(String),
+    /// The planner or the robot model could not be built from the config, or a record could
+    /// not be encoded: its own error.
+    #[error(transparent)]
+    Setup(Box<dyn std::error::Error + Send + Sync>),
     /// The cell's geometry does not fit the safety workspace.
     #[error("the cell does not fit the safety workspace: {0}")]
     Safety(SafetyError),

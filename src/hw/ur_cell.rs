@@ -142,7 +142,7 @@ pub fn run_logging_to(
         .make(options.predictor, options.command.as_deref(), options.model.as_deref())
         .map_err(|e| RealCellError::Options(e.to_string()))?;
     let planned_cell = config.safety.plan_at_cap(&cell);
-    let planner = PickPlanner::new(&planned_cell).map_err(|e| RealCellError::Setup(e.to_string()))?;
+    let planner = PickPlanner::new(&planned_cell).map_err(|e| RealCellError::Setup(e.into()))?;
     let setup = AttemptSetup::from_cell(&planned_cell, &planner)?;
     let limits = SafetyLimits::new(planner.model(), config.safety);
     limits.check_cell(&cell)?;

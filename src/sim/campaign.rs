@@ -47,9 +47,19 @@ pub enum CampaignError {
     /// Reading or writing the run directory's log failed.
     #[error(transparent)]
     Log(#[from] TrialLogError),
-    /// The library, planner, predictor or a scene could not be set up; the text says which.
-    #[error("{0}")]
-    Setup(String),
+    /// The object library, the planner, the predictor or a scene (named) could not be set up:
+    /// its own error.
+    #[error("{}{source}", scene.as_ref().map(|s| format!("scene `{s}`: ")).unwrap_or_default())]
+    Setup {
+        /// The scene whose setup failed, if it was one scene's.
+        scene: Option<String>,
+        /// What failed.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// The cell config's evaluation section (which the truth predictors use) is invalid.
+    #[error("evaluation config: {0}")]
+    EvalConfig(crate::config::Invalid),
     /// The run directory holds a campaign run with other options.
     #[error("{dir}: holds a different campaign ({what}); resume with the same options or use another --out")]
     Mismatch {
@@ -64,6 +74,18 @@ pub enum CampaignError {
     /// The shards cannot be merged: unreadable, or from different campaigns.
     #[error("merging: {0}")]
     Merge(String),
+}
+
+impl CampaignError {
+    /// A setup error of the whole campaign, keeping `source`'s type.
+    fn setup(source: impl Into<Box<dyn std::error::Error + Send + Sync>>) -> Self {
+        CampaignError::Setup { scene: None, source: source.into() }
+    }
+
+    /// A setup error of one scene.
+    fn scene_setup(scene: &str, source: Box<dyn std::error::Error + Send + Sync>) -> Self {
+        CampaignError::Setup { scene: Some(scene.to_string()), source }
+    }
 }
 
 /// What `binpick trials` does: merge shards, or run the campaign.
@@ -195,19 +217,14 @@ fn make_predictor(
 ) -> Result<LoopPredictor, CampaignError> {
     let (kind, command, model) = (options.predictor, options.command.as_deref(), options.model.as_deref());
     let Some(truth_kind) = TruthKind::of(kind) else {
-        return predictors
-            .make(kind, command, model)
-            .map(LoopPredictor::Shared)
-            .map_err(|e| CampaignError::Setup(e.to_string()));
+        return predictors.make(kind, command, model).map(LoopPredictor::Shared).map_err(CampaignError::setup);
     };
-    check_options(kind, command, model).map_err(|e| CampaignError::Setup(e.to_string()))?;
+    check_options(kind, command, model).map_err(CampaignError::setup)?;
     let config = EvalConfig::from_cell(cell);
-    config
-        .validate()
-        .map_err(|e| CampaignError::Setup(format!("evaluation config: {} = {}: {}", e.field, e.value, e.reason)))?;
+    config.validate().map_err(CampaignError::EvalConfig)?;
     let truth = SceneTruth::new(cell, config);
     if truth_kind == TruthKind::GroundTruth {
-        truth.label_params().map_err(|e| CampaignError::Setup(e.to_string()))?;
+        truth.label_params().map_err(CampaignError::setup)?;
     }
     Ok(LoopPredictor::Truth(truth_kind, Arc::new(truth)))
 }
@@ -254,13 +271,13 @@ fn run_campaign(
 ) -> Result<String, CampaignError> {
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let (shard, shards) = parse_shard(options.shard.as_deref())?;
-    let library = ObjectLibrary::load(&cell.objects).map_err(|e| CampaignError::Setup(e.to_string()))?;
+    let library = ObjectLibrary::load(&cell.objects).map_err(CampaignError::setup)?;
     let predictor = make_predictor(options, &cell, predictors)?;
     check_campaign(&options.out, &CampaignRecord { options: options.clone(), config: cell.clone() })?;
     let planned: Vec<Planned> =
         plan_campaign(options, &cell)?.into_iter().filter(|p| p.key.index % shards == shard).collect();
     let mut log = TrialLog::open(&options.out)?;
-    let planner = PickPlanner::new(&cell).map_err(|e| CampaignError::Setup(e.to_string()))?;
+    let planner = PickPlanner::new(&cell).map_err(CampaignError::setup)?;
     let setup = AttemptSetup::from_cell(&cell, &planner)?;
     let picture_setup = PictureSetup::from_cell(&cell)?;
     let todo: Vec<&Planned> = planned.iter().filter(|p| !log.finished.contains_key(&p.key.index)).collect();
@@ -299,12 +316,12 @@ fn run_one(
     options: &RunOptions,
     (picture_setup, pictures): (&PictureSetup, &dyn Pictures),
 ) -> Result<SceneResult, CampaignError> {
-    let setup_error = |e: &dyn std::fmt::Display| CampaignError::Setup(format!("scene `{}`: {e}", p.key.scene));
-    let scene = generate(cell, library, &p.spec).map_err(|e| setup_error(&e))?;
+    let scene_error = |e| CampaignError::scene_setup(&p.key.scene, e);
+    let scene = generate(cell, library, &p.spec).map_err(|e| scene_error(e.into()))?;
     let home = cell.robot.home_deg.map(f64::to_radians);
-    let model = RobotModel::from_cell(cell).map_err(|e| setup_error(&e))?;
+    let model = RobotModel::from_cell(cell).map_err(|e| scene_error(e.into()))?;
     let spec = GripperSpec::from_cell(cell)?;
-    let mut rig = SimRig::new(scene.world, model, &home, spec).map_err(|e| setup_error(&e))?;
+    let mut rig = SimRig::new(scene.world, model, &home, spec).map_err(|e| scene_error(e.into()))?;
     if options.traces {
         rig = rig.with_trace();
     }

@@ -23,6 +23,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use super::args::ShardArgs;
 use crate::assets::ObjectLibrary;
 use crate::granet::dataset::{DatasetError, SAMPLE_EXTENSION, Sample, read_sample};
 use crate::grasp::annotate::LabelParams;
@@ -91,9 +92,9 @@ pub struct GenerateOptions {
     /// Seed of the view perturbations.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Make only scenes I, I+N, I+2N, ... of the N asked (0-based), e.g. `--shard 3/16`.
-    #[arg(long)]
-    pub shard: Option<String>,
+    /// Which part of the work this process does.
+    #[command(flatten)]
+    pub shard: ShardArgs,
     /// Folder of the samples and `dataset.json` (an earlier run's folder resumes).
     #[arg(long)]
     pub out: PathBuf,
@@ -121,7 +122,7 @@ const TIMED_READS: usize = 50;
 
 fn generate_dataset(options: &GenerateOptions) -> Result<String, super::Error> {
     let started = Instant::now();
-    let (shard, shards) = parse_shard(options.shard.as_deref())?;
+    let (shard, shards) = parse_shard(options.shard.shard.as_deref())?;
     let plan = Plan::new(options)?;
     let cell = &plan.cell;
     let library = ObjectLibrary::load(&cell.objects)?;

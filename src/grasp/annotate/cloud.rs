@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use super::AnnotateError;
 use super::scene::SceneLabels;
-use super::scene_model::PointGrid;
+use super::scene_points::PointGrid;
 use crate::geometry::{BACKGROUND, PointCloud};
 use crate::grasp::views::view_sources;
 

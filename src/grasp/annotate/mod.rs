@@ -8,7 +8,7 @@
 //! - [`grid`]: the label grid of one object and its parameters.
 //! - [`object`]: annotating one object mesh.
 //! - [`cache`]: the on-disk cache (versioned, checksummed, lz4-compressed).
-//! - [`scene_model`]: the scene model (points on every object and on the bin) and its radius grid.
+//! - [`scene_points`]: the scene's points (on every object and on the bin) and its radius grid.
 //! - [`search`]: which candidates of a grasp point collide with the scene model.
 //! - [`scene`]: collision labels of a scene.
 //! - [`cloud`]: per cloud point labels for training.
@@ -22,7 +22,7 @@ pub mod grasps;
 pub mod grid;
 pub mod object;
 pub mod scene;
-pub mod scene_model;
+pub mod scene_points;
 pub mod search;
 
 pub use cache::{CacheError, LoadedFrom, cache_path, load_or_annotate, read_labels, write_labels};

@@ -22,7 +22,7 @@ use rayon::prelude::*;
 use super::AnnotateError;
 use super::grid::{ObjectLabels, WIDTH_STEP};
 use super::object::GridFrames;
-use super::scene_model::SceneModel;
+use super::scene_points::ScenePoints;
 use super::search::pruned::{self, PrunedSearch};
 use super::search::reference::{self, ReferenceSearch};
 use super::search::{CollisionSearch, GraspPointJob, Opening, SearchScene};
@@ -125,7 +125,7 @@ pub struct SceneLabels {
     /// Every object's labels, in the order given.
     pub objects: Vec<SceneObjectLabels>,
     /// The scene model the collisions were tested against.
-    pub model: SceneModel,
+    pub model: ScenePoints,
     /// The options the scene was labelled with.
     pub options: SceneLabelOptions,
     /// The largest friction coefficient among the scene's valid, collision-free candidates.
@@ -177,7 +177,7 @@ impl SceneLabels {
         if !(options.model_spacing > 0.0 && options.width_factor >= 1.0) {
             return Err(AnnotateError::SceneInput(format!("bad options {options:?}")));
         }
-        let mut model = SceneModel::default();
+        let mut model = ScenePoints::default();
         for (i, o) in objects.iter().enumerate() {
             model.add_mesh(o.mesh, &o.pose, o.label, options.model_spacing, options.seed.wrapping_add(i as u64 + 1));
         }

@@ -77,7 +77,10 @@ fn an_old_config_json_loads_as_the_papers_and_a_new_one_records_its_options() {
     assert!(!shipped.contains(&"training".into()) && !shipped.contains(&"approach".into()), "{shipped:?}");
     let model = GranetModel::load(&binpick::config::project_file("models/granet-cpu"), &cpu_device()).unwrap();
     assert!(model.config.training.is_paper() && model.config.approach.is_unrestricted());
-    assert_eq!(model.config, GraNetConfig::cpu().unwrap(), "config/granet.yaml keeps the paper's options");
+    // config/granet.yaml has the shipped model's sizes; its value classes are now the quantiles.
+    let cpu = GraNetConfig::cpu().unwrap();
+    assert_eq!(cpu.training.value_classes_from, ValueClassesFrom::ObjectQuantiles);
+    assert_eq!(model.config, GraNetConfig { training: model.config.training.clone(), ..cpu });
 
     // A paper config writes no option, so its config.json is as before; others are recorded.
     let dir = tempfile::tempdir().unwrap();
@@ -102,12 +105,15 @@ fn the_yaml_keys_select_the_options_and_bad_values_are_clear_errors() {
     };
     let config = yaml(&[
         ("view_targets: paper", "view_targets: normalised"),
-        ("value_classes_from: paper", "value_classes_from: object_quantiles"),
+        ("value_classes_from: object_quantiles", "value_classes_from: paper"),
         ("max_tilt_deg: null", "max_tilt_deg: 90.0"),
     ])
     .unwrap();
     assert_eq!(config.training.view_targets, ViewTargets::Normalised);
-    assert_eq!(config.training.value_classes_from, ValueClassesFrom::ObjectQuantiles);
+    assert_eq!(config.training.value_classes_from, ValueClassesFrom::Paper);
+    // The shipped file keeps the one option the ablations kept.
+    let shipped = parse::<GraNetConfig>(DEFAULT_GRANET_YAML, Path::new("granet.yaml"), Path::new(".")).unwrap();
+    assert_eq!(shipped.training.value_classes_from, ValueClassesFrom::ObjectQuantiles);
     assert_eq!(config.approach.max_tilt_deg, Some(90.0));
     for tilt in ["0.0", "200.0", ".nan", "0.5"] {
         let e = yaml(&[("max_tilt_deg: null", &format!("max_tilt_deg: {tilt}"))]).unwrap_err();

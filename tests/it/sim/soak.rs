@@ -54,31 +54,36 @@ fn soak(rounds: u32, kills: usize, seed: u64) {
     let whole = started.elapsed();
 
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut killed = 0;
-    let mut finished_early = 0;
+    // Kills of the campaign that is compared, and of every campaign started.
+    let (mut killed, mut killed_in_all, mut finished_early) = (0, 0, 0);
     while killed < kills {
         let mut child = trials(&soaked, rounds).spawn().unwrap();
-        // Somewhere between the start-up and a few scene runs in.
-        let moment = Duration::from_secs_f64(rng.random_range(0.2..(whole.as_secs_f64() / 4.0).max(1.0)));
-        std::thread::sleep(moment);
+        // Moments between the start-up and 2 / kills of the uninterrupted run, so that the
+        // kills spread over one campaign rather than ending it early.
+        let latest = (2.0 * whole.as_secs_f64() / kills as f64).max(1.0);
+        std::thread::sleep(Duration::from_secs_f64(rng.random_range(0.2..latest)));
         match child.try_wait().unwrap() {
             Some(status) => {
                 assert!(status.success(), "a resumed run failed");
+                // The campaign ended before its kills were all made: start a fresh one, so the
+                // one compared has been killed `kills` times.
                 finished_early += 1;
-                // The campaign ended before the kill: start a fresh one and keep killing.
+                killed = 0;
                 std::fs::remove_dir_all(&soaked).unwrap();
             }
             None => {
                 child.kill().unwrap(); // SIGKILL on Unix
                 child.wait().unwrap();
                 killed += 1;
+                killed_in_all += 1;
             }
         }
-        assert!(finished_early < 10 * kills, "the campaign keeps finishing before the kill");
+        assert!(finished_early < 10, "the campaign keeps finishing before its {kills} kills");
     }
     assert!(trials(&soaked, rounds).status().unwrap().success(), "the last resume");
     println!(
-        "soak: {} scene runs ({rounds} rounds of scenes/paper-novel.yaml), {killed} kills, uninterrupted {:.1} s, all {:.1} s",
+        "soak: {} scene runs ({rounds} rounds of scenes/paper-novel.yaml), {killed} kills of the campaign compared \
+         ({killed_in_all} in all, {finished_early} campaigns finished before their kills), uninterrupted {:.1} s, all {:.1} s",
         4 * rounds,
         whole.as_secs_f64(),
         started.elapsed().as_secs_f64()

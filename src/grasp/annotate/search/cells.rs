@@ -127,7 +127,7 @@ impl PointCells {
 
     /// Fills `out` with the points of `points` (the ones the cells were built on) within the
     /// cells' radius of `centre`: exactly those with `(p - centre).norm_squared() <= radius^2`,
-    /// the test [`crate::grasp::annotate::scene_model::PointGrid::within`] makes.
+    /// the test [`crate::grasp::annotate::scene_points::PointGrid::within`] makes.
     pub fn neighbourhood(&self, points: &[Point3<f64>], centre: &Point3<f64>, out: &mut Neighbourhood) {
         out.offsets.clear();
         out.clusters.clear();

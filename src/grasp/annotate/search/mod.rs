@@ -15,7 +15,7 @@ pub mod reference;
 use nalgebra::{Isometry3, Point3};
 
 use super::object::GridFrames;
-use super::scene_model::SceneModel;
+use super::scene_points::ScenePoints;
 use crate::config::EvaluationGripper;
 
 /// How [`SceneLabels`](super::SceneLabels) finds the colliding candidates. Both give the same
@@ -45,7 +45,7 @@ impl Opening {
 
 /// A scene's constants for either search.
 pub(crate) struct SearchScene<'a> {
-    pub model: &'a SceneModel,
+    pub model: &'a ScenePoints,
     pub frames: &'a GridFrames,
     pub gripper: EvaluationGripper,
     pub depths: &'a [f64],
@@ -64,7 +64,7 @@ pub(crate) struct SearchScene<'a> {
 
 impl<'a> SearchScene<'a> {
     pub fn new(
-        model: &'a SceneModel,
+        model: &'a ScenePoints,
         frames: &'a GridFrames,
         gripper: EvaluationGripper,
         depths: &'a [f64],

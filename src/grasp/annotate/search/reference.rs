@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 
 use super::{GraspPointJob, SearchScene, is_set, set};
 use crate::grasp::annotate::WIDTH_STEP;
-use crate::grasp::annotate::scene_model::{PointGrid, offsets};
+use crate::grasp::annotate::scene_points::{PointGrid, offsets};
 use crate::grasp::gripper::Region;
 
 /// One thread's buffers, reused from grasp point to grasp point.

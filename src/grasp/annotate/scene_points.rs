@@ -19,7 +19,7 @@ pub const BIN_LABEL: u32 = 0;
 
 /// Points on everything in the scene, in the scene frame, with the label of what they lie on.
 #[derive(Debug, Clone, Default)]
-pub struct SceneModel {
+pub struct ScenePoints {
     /// Points in the scene frame, metres.
     pub points: Vec<Point3<f64>>,
     /// Label of what each point lies on: an object's scene label, or [`BIN_LABEL`] for the bin.
@@ -33,7 +33,7 @@ pub fn surface_points(mesh: &TriMesh, spacing: f64, seed: u64) -> Vec<Point3<f32
     voxel_down_sample(&sample_surface(mesh, n, seed), spacing as f32)
 }
 
-impl SceneModel {
+impl ScenePoints {
     /// Adds `mesh` at `pose` sampled at `spacing`.
     pub fn add_mesh(&mut self, mesh: &TriMesh, pose: &Isometry3<f64>, label: u32, spacing: f64, seed: u64) {
         for p in surface_points(mesh, spacing, seed) {
@@ -113,7 +113,7 @@ mod tests {
 
     #[test]
     fn model_points_cover_a_box_at_its_pose() {
-        let mut model = SceneModel::default();
+        let mut model = ScenePoints::default();
         let pose = Isometry3::translation(1.0, 0.0, 0.0);
         model.add_mesh(&cuboid([0.05, 0.05, 0.05], [0.0; 3]), &pose, 3, 0.005, 1);
         // 0.06 m^2 at 5 mm spacing: about 2400 points, all on the box surface at x = 1.
