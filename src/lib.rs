@@ -17,3 +17,5 @@ pub mod render;
 pub mod robot;
 pub mod scene;
 pub mod sim;
+#[cfg(feature = "rerun")]
+pub mod viz;

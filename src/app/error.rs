@@ -134,6 +134,24 @@ pub enum Error {
         /// tool0's z (m, base frame).
         z: f64,
     },
+    /// `--rerun` in a build without the Rerun recorder.
+    #[error(
+        "--rerun {}: this binpick was built without Rerun recordings; build it with `{}` (docs/rerun.md)",
+        .path.display(),
+        super::recording::BUILD_HINT
+    )]
+    NoRerun {
+        /// The recording asked for.
+        path: PathBuf,
+    },
+    /// A Rerun recording could not be written.
+    #[error("Rerun recording {}: {message}", .path.display())]
+    Recording {
+        /// The `.rrd` file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// `--shard` is not `I/N`.
     #[error(transparent)]
     Shard(Box<crate::sim::campaign::CampaignError>),

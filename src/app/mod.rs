@@ -14,6 +14,7 @@ pub mod import;
 pub mod plan;
 pub mod predict;
 pub mod predictors;
+pub mod recording;
 pub mod scene;
 pub mod train;
 pub mod trials;
@@ -143,6 +144,13 @@ enum Command {
         /// per simulation step, and `slip.png`).
         #[arg(long, requires = "scene")]
         trace: Option<PathBuf>,
+        /// Also write a Rerun recording of the pick to this file (`plan.rrd` in --out when no
+        /// file is given): the cell, the arm along the motion, with --scene the objects as the
+        /// simulation moves them, on the `plan` timeline (docs/rerun.md). Needs a build with
+        /// `--features rerun`.
+        #[arg(long, value_name = "RRD")]
+        #[allow(clippy::option_option)]
+        rerun: Option<Option<PathBuf>>,
         #[arg(long, default_value = "runs/plan")]
         out: PathBuf,
     },
@@ -184,8 +192,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Scene { pick, out: Some(dir), all: true } => pick.generate_all(&dir)?,
         Command::Ik { pose, frame, near_deg, config } => ik::ik(&pose, frame, near_deg.as_deref(), config.as_deref())?,
-        Command::Plan { grasp, config, scene, trace, out } => {
-            plan::plan(&grasp, config.as_deref(), scene.as_deref(), trace.as_deref(), &out)?
+        Command::Plan { grasp, config, scene, trace, rerun, out } => {
+            let rerun = recording::rerun_path(&rerun, &out, "plan.rrd");
+            plan::plan(&grasp, config.as_deref(), scene.as_deref(), trace.as_deref(), rerun.as_deref(), &out)?
         }
         Command::Scan { pick, scene, out } => scene::scan(&pick, scene.as_deref(), &out)?,
         Command::Render { cloud, out, colour, unit, size } => {
@@ -202,7 +211,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 None => print!("{yaml}"),
             }
         }
-        Command::Trials(options) => print!("{}", trials::run(&options.into())?),
+        Command::Trials(args) => print!("{}", trials::run_args(args)?),
         Command::Cell(options) => {
             let (stdin, mut stdout) = (std::io::stdin(), std::io::stdout());
             print!("{}", cell::command(options, &mut stdin.lock(), &mut stdout)?);

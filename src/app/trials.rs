@@ -2,8 +2,11 @@
 
 use std::path::PathBuf;
 
+use super::Error;
 use super::args::PredictorArgs;
 use super::predictors::Predictors;
+use super::recording::{Recording, rerun_path};
+use crate::cell::NoObserver;
 use crate::render::CellPictures;
 use crate::sim::campaign::{CampaignError, RunOptions, TrialsCommand, TrialsOptions};
 
@@ -72,6 +75,12 @@ pub struct RunArgs {
     /// Run only scene runs I, I+N, I+2N, ... of the campaign (0-based), e.g. `--shard 3/16`.
     #[arg(long)]
     pub shard: Option<String>,
+    /// Also write a Rerun recording of the run to this file (`run.rrd` in the run directory
+    /// when no file is given): the cell, every capture, the grasps, the motions and the
+    /// objects, one timeline per attempt (docs/rerun.md). Needs a build with `--features rerun`.
+    #[arg(long, value_name = "RRD")]
+    #[allow(clippy::option_option)]
+    pub rerun: Option<Option<PathBuf>>,
     /// The run directory (an earlier run's directory with the same options resumes).
     #[arg(long, default_value = "runs/trials")]
     pub out: PathBuf,
@@ -98,5 +107,20 @@ impl From<RunArgs> for RunOptions {
 
 /// Runs `binpick trials` (or `trials merge`); returns the summary to print.
 pub fn run(options: &TrialsOptions) -> Result<String, CampaignError> {
-    crate::sim::campaign::run(options, &CellPictures, &Predictors)
+    crate::sim::campaign::run(options, &CellPictures, &Predictors, &NoObserver)
+}
+
+/// Runs `binpick trials` as the command line gives it, with its Rerun recording when
+/// `--rerun` asks for one; returns the summary to print.
+pub fn run_args(args: TrialsArgs) -> Result<String, Error> {
+    let path = rerun_path(&args.run.rerun, &args.run.out, "run.rrd");
+    // Opened first: a build without Rerun, or a file that cannot be made, stops the run before it starts.
+    let recording = Recording::open(path.as_deref(), "binpick trials")?;
+    let summary = crate::sim::campaign::run(&args.into(), &CellPictures, &Predictors, recording.observer())?;
+    Ok(match recording.finish()? {
+        Some(path) => {
+            format!("{summary}Rerun recording: {} (open it with `rerun {}`)\n", path.display(), path.display())
+        }
+        None => summary,
+    })
 }

@@ -19,6 +19,7 @@ use crate::grasp::workspace::Workspace;
 use crate::grasp::{Grasp, NMS_ROTATION_DEG, NMS_TRANSLATION, nms};
 use crate::robot::gripper_model::GripperGeometry;
 use crate::robot::plan::PickPlanner;
+use crate::robot::timing::TimedTrajectory;
 
 /// What the loop needs besides the ports: the cell, its planner and the crop.
 pub struct AttemptSetup<'a> {
@@ -175,6 +176,12 @@ pub struct AttemptReport {
     /// none, the best [`REJECTED_KEPT`] of those it rejected.
     #[serde(skip)]
     pub rejected: Vec<Grasp>,
+    /// Every grasp the predictor proposed, for a recording (not logged).
+    #[serde(skip)]
+    pub predicted: Vec<Grasp>,
+    /// The chosen grasp's planned, timed motion, for a recording (not logged).
+    #[serde(skip)]
+    pub trajectory: Option<TimedTrajectory>,
 }
 
 /// Collision-rejected grasps an attempt keeps for its picture at most.
@@ -200,6 +207,8 @@ pub fn run_attempt(
         times: StageTimes::default(),
         capture: None,
         rejected: Vec::new(),
+        predicted: Vec::new(),
+        trajectory: None,
     };
     report.end = match attempt(setup, ports, seed, earlier_failures, &mut report) {
         Ok(end) | Err(end) => end,
@@ -228,6 +237,7 @@ fn attempt(
         ports.predictor.predict(&observation).map_err(|e| AttemptEnd::PredictorFailed { reason: e.to_string() })?;
     report.counts.predicted = predicted.len();
     report.times.predict = seconds(started);
+    report.predicted = predicted.clone();
 
     // The gripper opens fully before every grasp: test the fingers where they will be.
     let started = Instant::now();
@@ -269,6 +279,7 @@ fn attempt(
     report.counts.plan_rejected = picked.rejected.len();
     report.rejected = tried(&picked.rejected);
     report.chosen = Some(candidates[picked.index]);
+    report.trajectory = Some(picked.plan.trajectory.clone());
 
     let started = Instant::now();
     let execution = execute_pick(ports.arm, ports.gripper, &picked.plan);

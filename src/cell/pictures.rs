@@ -125,10 +125,14 @@ impl PictureSetup {
 
     /// The palm and both fingers, open, with the TCP where `grasp` puts it (as the planner does).
     pub fn gripper_boxes(&self, grasp: &Grasp) -> Vec<PlacedBox> {
-        let tcp = grasp.tcp_pose(self.geometry.fingertip_past_tcp);
+        self.boxes_at(&grasp.tcp_pose(self.geometry.fingertip_past_tcp), self.opening)
+    }
+
+    /// The palm and both fingers with the TCP at `tcp` and the pads `opening` apart (m).
+    pub fn boxes_at(&self, tcp: &Isometry3<f64>, opening: f64) -> Vec<PlacedBox> {
         let flange = tcp * self.flange_to_tcp.inverse();
         let tcp_z = self.flange_to_tcp.translation.z;
-        let fingers = [true, false].into_iter().filter_map(|plus| self.geometry.finger(tcp_z, self.opening, plus));
+        let fingers = [true, false].into_iter().filter_map(|plus| self.geometry.finger(tcp_z, opening, plus));
         std::iter::once(self.geometry.palm())
             .chain(fingers)
             .map(|b| PlacedBox { name: b.name, pose: flange * Translation3::from(b.centre), half: b.half })

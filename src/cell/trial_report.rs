@@ -411,7 +411,8 @@ pub fn end_text(end: &AttemptEnd) -> String {
 }
 
 /// What an attempt did, for its caption: the referee's outcome, and how it ended at the ports.
-fn what_happened(record: &AttemptRecord) -> String {
+/// What an attempt achieved and how it ended, in a line: a picture's caption, a recording's summary.
+pub fn what_happened(record: &AttemptRecord) -> String {
     let outcome = match record.outcome {
         Outcome::Delivered => format!("DELIVERED {} to the drop zone", record.removed.join(", ")),
         Outcome::KnockedOut => {

@@ -359,6 +359,14 @@ impl SegmentPlanner {
     }
 }
 
+/// Two trajectories are equal when they pass the same waypoints with the same velocities at
+/// the same times: the segments between are timed from those alone.
+impl PartialEq for TimedTrajectory {
+    fn eq(&self, other: &Self) -> bool {
+        self.waypoints == other.waypoints && self.velocities == other.velocities && self.times == other.times
+    }
+}
+
 impl TimedTrajectory {
     /// Total duration, s.
     pub fn duration(&self) -> f64 {

@@ -7,6 +7,7 @@ use std::collections::BTreeSet;
 use rapier3d::prelude::*;
 
 use super::gripper::SimGripper;
+use super::rig::StepLog;
 use super::trace::PickTrace;
 use super::world::{CellWorld, SimError};
 use crate::geometry::convert::{point_to_rapier, pose_to_rapier};
@@ -94,7 +95,9 @@ impl SimArm {
     }
 
     /// Steps the world while the arm follows `trajectory` from `t_from` to `t_to` (seconds of
-    /// the trajectory), carrying `gripper` on its TCP, and returns every contact seen.
+    /// the trajectory), carrying `gripper` on its TCP, and returns every contact seen; `trace`
+    /// and `step_log` record every step when given.
+    #[allow(clippy::too_many_arguments)]
     pub fn follow(
         &mut self,
         world: &mut CellWorld,
@@ -103,6 +106,7 @@ impl SimArm {
         [t_from, t_to]: [f64; 2],
         mut gripper: Option<&mut SimGripper>,
         mut trace: Option<&mut PickTrace>,
+        mut step_log: Option<&mut StepLog>,
     ) -> Vec<ArmContact> {
         let dt = world.time_step();
         let steps = ((t_to - t_from) / dt).ceil().max(0.0) as usize;
@@ -120,6 +124,9 @@ impl SimArm {
             }
             if let (Some(trace), Some(g)) = (trace.as_deref_mut(), gripper.as_deref()) {
                 trace.record(world, g);
+            }
+            if let Some(log) = step_log.as_deref_mut() {
+                log.record(world, model, &q, gripper.as_deref());
             }
             seen.extend(self.contacts(world));
         }

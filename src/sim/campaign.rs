@@ -18,12 +18,13 @@ use super::settle::generate;
 use super::truth::{CapturedPoses, PoseRecordingScanner, TruthKind, TruthPredictor};
 use crate::assets::ObjectLibrary;
 use crate::cell::attempt::{AttemptPorts, AttemptSetup};
+use crate::cell::observer::{CellObserver, ObservedAttempt, ObservedObject};
 use crate::cell::pictures::PictureSetup;
 pub use crate::cell::predictors::PredictorKind;
 use crate::cell::predictors::{PredictorFactory, check_options};
 use crate::cell::safety::{SafeArm, SafetyConfig, SafetyLimits};
 use crate::cell::trial_log::{ATTEMPTS_FILE, SCENES_FILE, TrialLog, TrialLogError, read_lines, read_raw_lines};
-use crate::cell::trial_report::{PICTURES_DIR, THUMBNAILS_DIR, draw_attempt, write_tables};
+use crate::cell::trial_report::{PICTURES_DIR, THUMBNAILS_DIR, draw_attempt, what_happened, write_tables};
 use crate::cell::trials::{RunKey, SceneResult, TrialPorts, run_scene};
 use crate::cell::{Pictures, Scanner};
 use crate::config::{CellConfig, ConfigError, project_file};
@@ -130,15 +131,17 @@ struct Planned {
     spec: SceneSpec,
 }
 
-/// `binpick trials`: returns the summary to print.
+/// `binpick trials`: returns the summary to print. `observer` watches every scene run and
+/// attempt (a merge has none to show).
 pub fn run(
     options: &TrialsOptions,
     pictures: &dyn Pictures,
     predictors: &dyn PredictorFactory,
+    observer: &dyn CellObserver,
 ) -> Result<String, CampaignError> {
     match &options.merge {
         Some(TrialsCommand::Merge { dirs, out }) => merge(dirs, out, pictures),
-        None => run_campaign(&options.run, pictures, predictors),
+        None => run_campaign(&options.run, pictures, predictors, observer),
     }
 }
 
@@ -251,6 +254,7 @@ fn run_campaign(
     options: &RunOptions,
     pictures: &dyn Pictures,
     predictors: &dyn PredictorFactory,
+    observer: &dyn CellObserver,
 ) -> Result<String, CampaignError> {
     let cell = crate::config::load_cell(options.config.as_deref())?;
     let (shard, shards) = parse_shard(options.shard.as_deref())?;
@@ -263,6 +267,7 @@ fn run_campaign(
     let planner = PickPlanner::new(&cell).map_err(|e| CampaignError::Setup(e.to_string()))?;
     let setup = AttemptSetup::from_cell(&cell, &planner)?;
     let picture_setup = PictureSetup::from_cell(&cell)?;
+    observer.cell(&cell, planner.model());
     let todo: Vec<&Planned> = planned.iter().filter(|p| !log.finished.contains_key(&p.key.index)).collect();
     let bar = indicatif::ProgressBar::new(todo.len() as u64).with_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scene runs {elapsed} (eta {eta}) {msg}")
@@ -272,7 +277,7 @@ fn run_campaign(
     for p in todo {
         bar.set_message(format!("{} round {}", p.key.scene, p.key.round));
         let drawing = (&picture_setup, pictures);
-        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options, drawing)?;
+        let result = run_one(&cell, &library, &setup, &predictor, p, &mut log, options, drawing, observer)?;
         tracing::info!(scene = %p.key.scene, round = p.key.round, sr = result.success_rate(), cr = result.completion_rate(), "scene done");
         log.scene(result)?;
         bar.inc(1);
@@ -298,15 +303,23 @@ fn run_one(
     log: &mut TrialLog,
     options: &RunOptions,
     (picture_setup, pictures): (&PictureSetup, &dyn Pictures),
+    observer: &dyn CellObserver,
 ) -> Result<SceneResult, CampaignError> {
     let setup_error = |e: &dyn std::fmt::Display| CampaignError::Setup(format!("scene `{}`: {e}", p.key.scene));
     let scene = generate(cell, library, &p.spec).map_err(|e| setup_error(&e))?;
+    let objects: Vec<ObservedObject> = (scene.state.objects.iter())
+        .filter_map(|o| Some(ObservedObject { label: o.label, id: &o.id, mesh: &scene.models.get(&o.label)?.mesh }))
+        .collect();
+    observer.scene(&objects);
     let home = cell.robot.home_deg.map(f64::to_radians);
     let model = RobotModel::from_cell(cell).map_err(|e| setup_error(&e))?;
     let spec = GripperSpec::from_cell(cell)?;
     let mut rig = SimRig::new(scene.world, model, &home, spec).map_err(|e| setup_error(&e))?;
     if options.traces {
         rig = rig.with_trace();
+    }
+    if let Some(rate) = observer.step_rate() {
+        rig = rig.with_steps(rate);
     }
     let (rig, arm, mut gripper) = rig.into_ports();
     let traced = rig.clone();
@@ -336,6 +349,17 @@ fn run_one(
         if options.pictures {
             draw_attempt(&run_dir, record, picture_setup, pictures);
         }
+        let steps = traced.borrow_mut().take_steps();
+        let report = record.report;
+        observer.attempt(&ObservedAttempt {
+            timeline: &format!("{}-r{}-a{}", record.run.scene, record.run.round, record.attempt),
+            summary: &what_happened(record),
+            capture: report.capture.as_ref(),
+            candidates: &report.predicted,
+            chosen: report.chosen.as_ref(),
+            trajectory: report.trajectory.as_ref(),
+            steps: &steps,
+        });
         if let Some(trace) = traced.borrow_mut().take_trace() {
             let name =
                 format!("{}-r{}-a{}-{}", record.run.scene, record.run.round, record.attempt, record.outcome.name());

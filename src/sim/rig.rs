@@ -9,6 +9,7 @@ use super::arm::{ArmContact, SimArm};
 use super::gripper::{GripperSpec, SimGripper};
 use super::trace::{Phase, PickTrace};
 use super::world::{CellWorld, SimError};
+use crate::cell::observer::CellStep;
 use crate::cell::{Arm, ArmError, Gripper, GripperError, GripperState, ObjectStatus};
 use crate::robot::model::RobotModel;
 use crate::robot::timing::TimedTrajectory;
@@ -30,6 +31,8 @@ pub struct SimRig {
     pub contacts: Vec<ArmContact>,
     /// A physics trace of every step, when one is wanted (`with_trace`).
     pub trace: Option<PickTrace>,
+    /// The cell step by step for an observer, when one is wanted (`with_steps`).
+    pub steps: Option<StepLog>,
     /// Which phase the arm's next move belongs to: a carry while the gripper is closed, the
     /// return right after it opened, an approach otherwise.
     closed: bool,
@@ -48,6 +51,7 @@ impl SimRig {
             gripper,
             contacts: Vec::new(),
             trace: None,
+            steps: None,
             closed: false,
             moves_since_open: None,
         })
@@ -62,6 +66,27 @@ impl SimRig {
     pub fn with_trace(mut self) -> Self {
         self.trace = Some(PickTrace::new());
         self
+    }
+
+    /// The rig recording the cell (arm, gripper, objects) at most `rate` times per simulated
+    /// second from now on, for an observer (`cell::observer`); it only reads the world.
+    pub fn with_steps(mut self, rate: f64) -> Self {
+        self.steps = Some(StepLog::new(rate));
+        self
+    }
+
+    /// The steps recorded so far, oldest first, and none from now on (empty without `with_steps`).
+    pub fn take_steps(&mut self) -> Vec<CellStep> {
+        self.steps.as_mut().map(|log| std::mem::take(&mut log.steps)).unwrap_or_default()
+    }
+
+    /// Records the cell as it stands now, whatever the rate (at a capture, say).
+    pub fn record_step_now(&mut self) {
+        let q = self.arm.configuration();
+        if let Some(steps) = &mut self.steps {
+            let step = steps.snapshot(&self.world, &self.model, &q, Some(&self.gripper));
+            steps.steps.push(step);
+        }
     }
 
     fn set_phase(&mut self, phase: Phase) {
@@ -79,6 +104,9 @@ impl SimRig {
         self.gripper.update(&mut self.world);
         if let Some(trace) = &mut self.trace {
             trace.record(&self.world, &self.gripper);
+        }
+        if let Some(steps) = &mut self.steps {
+            steps.record(&self.world, &self.model, &q, Some(&self.gripper));
         }
     }
 
@@ -103,6 +131,52 @@ impl SimRig {
     }
 }
 
+/// The cell step by step at a bounded rate: what an observer of the simulation is given.
+#[derive(Debug)]
+pub struct StepLog {
+    /// Seconds of simulated time between recorded steps at least.
+    every: f64,
+    /// Simulated time since the log began, s.
+    time: f64,
+    /// When the next step is recorded, s.
+    next: f64,
+    /// The steps recorded, oldest first.
+    pub steps: Vec<CellStep>,
+}
+
+impl StepLog {
+    /// A log keeping at most `rate` steps per simulated second (every step for a rate that is
+    /// not positive and finite).
+    pub fn new(rate: f64) -> Self {
+        let every = if rate.is_finite() && rate > 0.0 { 1.0 / rate } else { 0.0 };
+        Self { every, time: 0.0, next: 0.0, steps: Vec::new() }
+    }
+
+    /// After a physics step: the clock moves on, and the cell is recorded when it is time.
+    pub fn record(&mut self, world: &CellWorld, model: &RobotModel, q: &[f64; 6], gripper: Option<&SimGripper>) {
+        self.time += world.time_step();
+        // A step's own rounding must not skip it: a hair early counts as on time.
+        if self.time + 1e-9 >= self.next {
+            self.next = self.time + self.every;
+            let step = self.snapshot(world, model, q, gripper);
+            self.steps.push(step);
+        }
+    }
+
+    /// The cell as it stands now, at the log's clock.
+    fn snapshot(&self, world: &CellWorld, model: &RobotModel, q: &[f64; 6], gripper: Option<&SimGripper>) -> CellStep {
+        let objects =
+            world.objects().iter().filter_map(|o| Some((o.label, world.object_pose(o.label).ok()?))).collect();
+        CellStep {
+            t: self.time,
+            q: *q,
+            tcp: gripper.map_or_else(|| model.tcp(q), SimGripper::tcp),
+            opening: gripper.map_or(0.0, SimGripper::opening),
+            objects,
+        }
+    }
+}
+
 /// The rig's arm as an [`Arm`] port.
 pub struct SimArmPort(Rc<RefCell<SimRig>>);
 /// The rig's gripper as a [`Gripper`] port.
@@ -122,8 +196,15 @@ impl Arm for SimArmPort {
         };
         rig.moves_since_open = rig.moves_since_open.map(|n| n + 1);
         rig.set_phase(phase);
-        let contacts =
-            rig.arm.follow(&mut rig.world, &rig.model, trajectory, span, Some(&mut rig.gripper), rig.trace.as_mut());
+        let contacts = rig.arm.follow(
+            &mut rig.world,
+            &rig.model,
+            trajectory,
+            span,
+            Some(&mut rig.gripper),
+            rig.trace.as_mut(),
+            rig.steps.as_mut(),
+        );
         rig.contacts.extend(contacts);
         Ok(())
     }

@@ -41,6 +41,8 @@ impl SimScannerPort {
 
 impl Scanner for SimScannerPort {
     fn capture(&mut self) -> Result<Capture, ScannerError> {
+        // An observer sees the cell as it was scanned.
+        self.rig.borrow_mut().record_step_now();
         let rig = self.rig.borrow();
         let objects = rig
             .world

@@ -21,3 +21,4 @@ mod robot;
 mod scene;
 mod shipped_files;
 mod sim;
+mod viz;

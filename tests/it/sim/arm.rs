@@ -109,7 +109,8 @@ fn following_a_planned_pick_clear_of_the_objects_touches_none_and_ends_home() {
     let grasp = PoseSpec { xyz: [0.5, 0.0, floor + 0.05], rpy_deg: [180.0, 0.0, 0.0] }.isometry();
     let plan = planner.plan(&grasp, &f.home).unwrap();
     let mut arm = SimArm::attach(&mut f.world, &f.model, &f.home).unwrap();
-    let contacts = arm.follow(&mut f.world, &f.model, &plan.trajectory, [0.0, plan.trajectory.duration()], None, None);
+    let contacts =
+        arm.follow(&mut f.world, &f.model, &plan.trajectory, [0.0, plan.trajectory.duration()], None, None, None);
     assert!(contacts.is_empty() && f.moved() < 2e-3, "{contacts:?}");
     let end = arm.configuration();
     assert!(end.iter().zip(&f.home).all(|(a, b)| (a - b).abs() < 1e-9), "ended at {end:?}");
