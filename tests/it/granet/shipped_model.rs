@@ -22,7 +22,11 @@ const AP_FLOOR: f64 = 5.1;
 fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {
     let dir = project_file("models/granet-cpu");
     let model = GranetModel::load(&dir, &cpu_device()).unwrap();
-    assert_eq!(model.config, GraNetConfig::cpu().unwrap(), "trained with config/granet.yaml");
+    // Trained with config/granet.yaml's sizes and the paper's signal, before the file took the
+    // quantile value classes (which change training only).
+    let cpu = GraNetConfig::cpu().unwrap();
+    assert!(model.config.training.is_paper(), "the shipped model predates the options");
+    assert_eq!(model.config, GraNetConfig { training: model.config.training.clone(), ..cpu });
     let cell = load_cell(None).unwrap();
     let library = ObjectLibrary::load(&cell.objects).unwrap();
     let out = tempfile::tempdir().unwrap();
