@@ -446,13 +446,18 @@ fn checkpoint_dir(out: &Path, epoch: usize) -> PathBuf {
     out.join("checkpoints").join(format!("epoch-{:03}", epoch + 1))
 }
 
+/// The epoch number NNN of a `checkpoints/epoch-NNN` folder (counted from 1), if it is one.
+fn checkpoint_number(dir: &Path) -> Option<usize> {
+    dir.file_name()?.to_str()?.strip_prefix("epoch-")?.parse().ok()
+}
+
 /// The latest epoch whose checkpoint is complete (its history is written last).
 fn latest_checkpoint(out: &Path) -> Option<(usize, PathBuf)> {
     let entries = std::fs::read_dir(out.join("checkpoints")).ok()?;
     entries
         .filter_map(|e| {
             let path = e.ok()?.path();
-            let epoch: usize = path.file_name()?.to_str()?.strip_prefix("epoch-")?.parse().ok()?;
+            let epoch = checkpoint_number(&path)?;
             path.join(HISTORY_FILE).is_file().then_some((epoch, path))
         })
         .max_by_key(|(epoch, _)| *epoch)
@@ -480,11 +485,7 @@ fn remove_checkpoints_before(out: &Path, epoch: usize) -> Result<(), TrainError>
     let entries = std::fs::read_dir(&root).map_err(|e| TrainError::Io { path: root.clone(), reason: e.to_string() })?;
     for entry in entries.flatten() {
         let path = entry.path();
-        let older = path
-            .file_name()
-            .and_then(|n| n.to_str()?.strip_prefix("epoch-")?.parse::<usize>().ok())
-            .is_some_and(|n| n < epoch + 1);
-        if older {
+        if checkpoint_number(&path).is_some_and(|n| n <= epoch) {
             std::fs::remove_dir_all(&path).map_err(|e| TrainError::Io { path: path.clone(), reason: e.to_string() })?;
         }
     }

@@ -3,14 +3,9 @@
 //! recovered, a bad pose file is a clear error that writes nothing, and `--out` is written only
 //! on a pass.
 
-use std::process::Command;
-
 use binpick::config::load_cell;
 
-fn binpick(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_binpick")).args(args).env("RUST_LOG", "warn").output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::support::binpick;
 
 /// The numbers after `key` in `text`'s first `[...]` following it.
 fn numbers_after(text: &str, key: &str) -> Vec<f64> {

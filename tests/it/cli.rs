@@ -2,10 +2,7 @@
 
 use std::process::Command;
 
-fn binpick(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_binpick")).args(args).env("RUST_LOG", "warn").output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::support::binpick;
 
 #[test]
 fn config_show_prints_a_config_that_checks() {

@@ -5,12 +5,8 @@
 //! recording leaves the trial logs as they are without it.
 
 use std::path::Path;
-use std::process::Command;
 
-fn binpick(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_binpick")).args(args).env("RUST_LOG", "warn").output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
+use crate::support::binpick;
 
 /// A one-object bin: a can the baseline delivers in an attempt or two.
 fn can_scene(dir: &Path) -> String {

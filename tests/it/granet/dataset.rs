@@ -7,6 +7,7 @@ use std::process::Command;
 use nalgebra::{Rotation3, Vector3};
 use sha2::{Digest, Sha256};
 
+use crate::support::binpick;
 use binpick::app::dataset::view_cell;
 use binpick::geometry::BACKGROUND;
 use binpick::granet::dataset::{DatasetError, FORMAT_VERSION};
@@ -290,11 +291,6 @@ fn rotation_remaps_views_to_the_rotated_best_view_and_keeps_per_point_targets() 
         .collect();
     let sigma = (d.iter().map(|x| x * x).sum::<f32>() / d.len() as f32).sqrt();
     assert!((sigma - 0.002).abs() < 0.0002, "jitter sigma {sigma}");
-}
-
-fn binpick(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_binpick")).args(args).env("RUST_LOG", "warn").output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
 /// Two scenes of three seen objects: few objects to annotate on a clean checkout.

@@ -2,10 +2,9 @@
 //! cylinder), on simulated scans of shipped scenes checked against their labels, and the
 //! `binpick predict` command end to end.
 
-use std::process::Command;
-
 use nalgebra::{Point3, Vector3};
 
+use crate::support::binpick;
 use binpick::assets::ObjectLibrary;
 use binpick::config::{CellConfig, load_cell, project_file};
 use binpick::geometry::knn::KnnIndex;
@@ -270,11 +269,6 @@ fn top_grasps_on_scanned_scenes_are_antipodal_on_one_object() {
         total += top.len();
     }
     eprintln!("{}\n{on_object}/{total} top-10 grasps antipodal on one object", report.join("\n"));
-}
-
-fn binpick(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_binpick")).args(args).env("RUST_LOG", "warn").output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
 #[test]

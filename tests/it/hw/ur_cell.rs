@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 use super::emulated_cell::{self, Controller, scanner_command, write_scan};
 use super::{real_cell_config, real_host};
 use crate::support::Recorder;
+use crate::support::binpick;
 use binpick::app::cell::run;
 use binpick::cell::safety::{SafeArm, SafetyConfig, SafetyLimits, WorkspaceBox};
 use binpick::cell::trial_log::read_lines;
@@ -280,16 +281,6 @@ fn the_shipped_config_loads_and_the_cell_fits_its_workspace() {
     assert!(!real.config.controller.power_on, "power-on is opt-in");
     let model = RobotModel::from_cell(&real.cell).unwrap();
     SafetyLimits::new(&model, real.config.safety).check_cell(&real.cell).unwrap_or_else(|e| panic!("{e}"));
-}
-
-fn binpick(args: &[&str]) -> (bool, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_binpick"))
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .stdin(std::process::Stdio::null())
-        .output()
-        .unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
 #[test]
