@@ -19,7 +19,7 @@ pub struct Recording {
 impl Recording {
     /// A recording into `path`, or none for `None`; without the `rerun` feature a path is
     /// [`Error::NoRerun`].
-    pub fn open(path: Option<&Path>, application: &str) -> Result<Self, Error> {
+    pub fn open(path: Option<&Path>, application: &'static str) -> Result<Self, Error> {
         #[cfg(feature = "rerun")]
         {
             let recorder = path.map(|p| crate::viz::rerun::RerunRecorder::create(p, application)).transpose();

@@ -25,9 +25,14 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+use ::rerun::blueprint::components::PanelState;
+use ::rerun::blueprint::{
+    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, TextDocumentView, TimePanel, TimeSeriesView,
+    Vertical,
+};
 use ::rerun::{
     Arrows3D, Boxes3D, LineStrips3D, Mesh3D, Points3D, Quaternion, RecordingStream, RecordingStreamBuilder, Scalars,
-    TextDocument, Transform3D, ViewCoordinates,
+    TextDocument, TimelineName, Transform3D, ViewCoordinates,
 };
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 
@@ -86,12 +91,15 @@ pub struct RerunRecorder {
 
 impl RerunRecorder {
     /// A recording into `path` (its folder is made; an existing file is replaced).
-    pub fn create(path: &Path, application: &str) -> Result<Self, RecordingError> {
+    pub fn create(path: &Path, application: &'static str) -> Result<Self, RecordingError> {
         let fail = |message: String| RecordingError { path: path.into(), message };
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| fail(format!("creating {}: {e}", dir.display())))?;
         }
-        let rec = RecordingStreamBuilder::new(application).save(path).map_err(|e| fail(e.to_string()))?;
+        let rec = RecordingStreamBuilder::new(application)
+            .with_blueprint(layout())
+            .save(path)
+            .map_err(|e| fail(e.to_string()))?;
         let recorder = Self { rec, path: path.into(), state: RefCell::default(), error: RefCell::default() };
         recorder.check(recorder.rec.log_static("world", &ViewCoordinates::RIGHT_HAND_Z_UP()));
         Ok(recorder)
@@ -166,7 +174,7 @@ impl RerunRecorder {
         self.log("gripper/opening_mm", &Scalars::new([step.opening * 1e3]));
     }
 
-    fn log_plan(&self, parts: &CellParts, attempt: &ObservedAttempt, timeline: &str) {
+    fn log_plan(&self, parts: &CellParts, attempt: &ObservedAttempt, timeline: TimelineName) {
         let Some(trajectory) = attempt.trajectory else { return };
         let duration = trajectory.duration();
         let samples = (duration * PLAN_RATE).ceil().max(1.0) as usize;
@@ -213,7 +221,11 @@ impl CellObserver for RerunRecorder {
     fn attempt(&self, attempt: &ObservedAttempt) {
         let state = self.state.borrow();
         let Some(parts) = &state.cell else { return };
-        let timeline = attempt.timeline;
+        // Timeline names are interned: only a literal converts without a check.
+        let timeline = match TimelineName::try_new(attempt.timeline) {
+            Ok(name) => name,
+            Err(e) => return self.check(Err(e)),
+        };
         let rec = &self.rec;
         rec.reset_time();
         rec.set_time_sequence("attempt", state.attempts);
@@ -250,6 +262,25 @@ impl CellObserver for RerunRecorder {
         drop(state);
         self.state.borrow_mut().attempts += 1;
     }
+}
+
+/// The viewer's layout: the cell in 3D beside the joint angles, the gripper's opening and the
+/// attempt's summary (the viewer's own guess gives every joint a plot of its own).
+fn layout() -> Blueprint {
+    let cell = Spatial3DView::new("cell").with_origin("/world");
+    let series = Vertical::new([
+        TimeSeriesView::new("simulated joints (deg)").with_contents(["/arm/joints/**"]).into(),
+        TimeSeriesView::new("planned joints (deg)").with_contents(["/plan/joints/**"]).into(),
+        TimeSeriesView::new("gripper opening (mm)").with_contents(["/gripper/**"]).into(),
+        TextDocumentView::new("attempt").with_contents(["/attempt/**"]).into(),
+    ])
+    .with_row_shares([0.3, 0.3, 0.2, 0.2]);
+    let root = Horizontal::new([cell.into(), series.into()]).with_column_shares([0.65, 0.35]);
+    // The side panels start folded, so the cell gets the room; the viewer's buttons unfold them.
+    Blueprint::new(root)
+        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+        .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed))
 }
 
 fn point(p: &Point3<f64>) -> [f32; 3] {

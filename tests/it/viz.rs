@@ -58,7 +58,8 @@ mod recorded {
 
     /// `rerun rrd verify` passes on `rrd`, and `rerun rrd print -vv` (every chunk's header:
     /// its entity path and its timelines as `index_name: <timeline>`) names every entity path
-    /// of `entities` and every timeline of `timelines`.
+    /// of `entities` and every timeline of `timelines`, and the file carries the viewer's layout
+    /// (a blueprint store with a viewport).
     fn check_with_cli(rrd: &Path, entities: &[&str], timelines: &[&str]) {
         let cli = match cli() {
             Ok(cli) => cli,
@@ -85,6 +86,7 @@ mod recorded {
         for timeline in timelines {
             assert!(printed.contains(&format!("index_name: {timeline} ")), "{}", shown(timeline));
         }
+        assert!(printed.contains("Blueprint,") && printed.contains(" - /viewport - "), "{}", shown("the blueprint"));
     }
 
     /// The lines of a log file with the wall times (`"times"`) taken out.
