@@ -35,10 +35,12 @@ widths:
   operation: [64, 64]         # paper [128, 128]
 
 # The learning signal (docs/granet.md, 'Learning signal'): the paper's, but the value classes from
-# object quantiles, which the ablations kept (docs/granet.md, 'Ablations'). Free choices
-# of training, not sizes: a model folder's config.json records them when they differ.
+# object quantiles and the score over the whole grid, which the ablations kept (docs/granet.md,
+# 'Ablations'). Free choices of training, not sizes: a model folder's config.json records them
+# when they differ.
 training:
   view_targets: paper         # paper: the view scores as labelled; normalised: each row / its maximum, empty rows left out
   value_classes_from: object_quantiles  # paper: the dataset's DoV (even bins per scene); object_quantiles: recomputed from the values
+  score_targets: whole_grid   # paper: the score at each depth's positive best angle only; whole_grid: every angle and depth of the labelled view
 approach:
   max_tilt_deg: null          # null: every view (the paper); e.g. 90.0: approaches within 90 deg of straight down only

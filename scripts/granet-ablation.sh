@@ -8,7 +8,8 @@
 # DATASET is a folder of `binpick dataset generate --spec config/dataset-train.yaml`; the
 # subset is its first SCENES piles (default 200) with every view, linked into OUT/subset.
 # Variants: paper (config/granet.yaml with the paper's signal), view (normalised view targets), dov (value
-# classes from object quantiles), tilt (approaches within 90 deg of straight down), all.
+# classes from object quantiles), tilt (approaches within 90 deg of straight down), all, and
+# score (dov's classes, the score trained over the labelled view's whole grid).
 # Each trains for EPOCHS (default 2, the learning rate constant) into OUT/<variant> and is
 # evaluated on the 30 scenes of each of scenes/{seen,similar,novel}.yaml into OUT/eval-<variant>; an interrupted run resumes (training from its last epoch, finished
 # evaluations are kept). Prints the validation loss and the AP per split of every variant.
@@ -37,15 +38,17 @@ done
 # One config file per variant: the shipped one with the option switched.
 variant_config() {
     local name=$1 file=$out/config-$1.yaml
-    local view=paper dov=paper tilt=null
+    local view=paper dov=paper tilt=null score=paper
     case $name in
         view) view=normalised ;;
         dov) dov=object_quantiles ;;
         tilt) tilt=90.0 ;;
         all) view=normalised dov=object_quantiles tilt=90.0 ;;
+        score) dov=object_quantiles score=whole_grid ;;
     esac
     sed -e "s/^\(  view_targets: \)[a-z_]*/\1$view/" -e "s/^\(  value_classes_from: \)[a-z_]*/\1$dov/" \
-        -e "s/^\(  max_tilt_deg: \)[0-9a-z.]*/\1$tilt/" "$repo/config/granet.yaml" > "$file"
+        -e "s/^\(  max_tilt_deg: \)[0-9a-z.]*/\1$tilt/" -e "s/^\(  score_targets: \)[a-z_]*/\1$score/" \
+        "$repo/config/granet.yaml" > "$file"
     echo "$file"
 }
 

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::approach::AllowedViews;
 use super::crop::CylinderCrop;
-use super::loss::ViewTargets;
+use super::loss::{ScoreTargets, ViewTargets};
 use super::network::GraspPointSelection;
 use super::value_classes::ValueClassesFrom;
 use crate::config::{ConfigError, ConfigFile, Invalid, in_range, parse, project_file};
@@ -66,6 +66,11 @@ pub struct TrainingConfig {
     /// Where the DoV classes come from: the dataset's (the paper's per-scene even bins) or
     /// recomputed from the stored values at training time.
     pub value_classes_from: ValueClassesFrom,
+    /// Where the operation head's score is trained: the paper's positive best-angle slots or
+    /// the labelled view's whole angle x depth grid. Written only when not the paper's, so the
+    /// `train.json` of a run begun before the option still matches and resumes.
+    #[serde(skip_serializing_if = "ScoreTargets::is_paper")]
+    pub score_targets: ScoreTargets,
 }
 
 impl TrainingConfig {

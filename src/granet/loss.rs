@@ -11,7 +11,8 @@
 //! - per (grasp point, depth), the target angle is the labelled best of the crop's view: a
 //!   Huber loss (delta 1) on the score there, cross entropy of the angle logits, a Huber loss
 //!   on (width - label) / 0.1; only on object points whose crop took the labelled best view
-//!   and whose target score exceeds 0.1.
+//!   and whose target score exceeds 0.1 (`ScoreTargets::WholeGrid` trains the score instead
+//!   on every angle and depth of such points' labelled view, zeros included).
 
 use burn::prelude::*;
 use burn::tensor::activation::log_softmax;
@@ -49,6 +50,27 @@ pub enum ViewTargets {
     /// MSE averaged over the grasp points on objects whose maximum is positive: a row of zeros
     /// (no collision-free candidate) says nothing about which view is best.
     Normalised,
+}
+
+/// Where the operation head's score is trained (`training.score_targets`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScoreTargets {
+    /// Per depth at the labelled best angle only, and only where that label exceeds
+    /// [`SCORE_THRESHOLD`] (the paper): the score never sees a failing depth or angle.
+    #[default]
+    Paper,
+    /// Every angle of every depth at the labelled view, zeros included (graspnet-baseline's
+    /// score loss): decoding compares scores across depths and angles, so it is taught
+    /// which of them fail. The angle and width terms keep the paper's mask.
+    WholeGrid,
+}
+
+impl ScoreTargets {
+    /// Whether this is the paper's.
+    pub fn is_paper(&self) -> bool {
+        *self == Self::Paper
+    }
 }
 
 /// The view head's targets for the grasp points: `rows x views` labels and each row's weight
@@ -197,12 +219,20 @@ pub fn granet_loss(
     let slots = n3 * depths;
     let (mut best_angle, mut best_score, mut best_width, mut mask) =
         (vec![0i64; slots], vec![0.0f32; slots], vec![0.0f32; slots], vec![0.0f32; slots]);
+    // `ScoreTargets::WholeGrid`: every slot's label and whether its grasp point counts.
+    let whole_grid = config.training.score_targets == ScoreTargets::WholeGrid;
+    let (mut grid_scores, mut grid_mask) = (vec![0.0f32; slots * angles], vec![0.0f32; slots * angles]);
     for (j, &r) in output.grasp_rows.iter().enumerate() {
         let i = point(r);
         let labelled_view = targets.best_view(i).map(|v| v as u32);
         let Some((scores, widths)) = targets.grid(i) else { continue };
         if !targets.objectness[i] || labelled_view != Some(output.grasp_views[j]) {
             continue;
+        }
+        if whole_grid {
+            let at = j * depths * angles..(j + 1) * depths * angles;
+            grid_scores[at.clone()].copy_from_slice(scores);
+            grid_mask[at].fill(1.0);
         }
         for d in 0..depths {
             let row = &scores[d * angles..(d + 1) * angles];
@@ -215,7 +245,12 @@ pub fn granet_loss(
     let index = Tensor::<3, Int>::from_data(TensorData::new(best_angle, [n3, depths, 1]), &device);
     let op = &output.operation;
     let at_best = |t: &Tensor<3>| t.clone().gather(2, index.clone()).reshape([slots]);
-    let score = masked_mean(huber(at_best(&op.scores) - floats([slots], best_score, &device)), &mask, &device);
+    let score = if whole_grid {
+        let all = op.scores.clone().reshape([slots * angles]);
+        masked_mean(huber(all - floats([slots * angles], grid_scores, &device)), &grid_mask, &device)
+    } else {
+        masked_mean(huber(at_best(&op.scores) - floats([slots], best_score, &device)), &mask, &device)
+    };
     let angle_nll = log_softmax(op.angle_logits.clone(), 2).gather(2, index.clone()).reshape([slots]).neg();
     let angle = masked_mean(angle_nll, &mask, &device);
     let width_error = (at_best(&op.widths) - floats([slots], best_width, &device)).div_scalar(MAX_WIDTH);

@@ -31,7 +31,7 @@ pub use dataset::{Augmentation, Dataset, DatasetError, Sample, augment, read_sam
 pub use error::GranetError;
 pub use graph::{Adjacency, Normalisation, hop_features, positions_matrix, propagate};
 pub use input::SceneInput;
-pub use loss::{GraNetLoss, LossValues, ViewTargets, granet_loss};
+pub use loss::{GraNetLoss, LossValues, ScoreTargets, ViewTargets, granet_loss};
 pub use model_folder::{GranetModel, ModelFolderError};
 pub use network::{GraNet, GraNetOutput, GraspPointSelection, Guide, STAGES};
 pub use predictor::{GranetPredictor, GranetRun};

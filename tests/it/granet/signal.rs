@@ -1,5 +1,6 @@
 //! The learning-signal options (docs/granet.md, 'Learning signal'): normalised view targets,
-//! DoV classes from object quantiles, approach views restricted to a tilt from straight down.
+//! DoV classes from object quantiles, the score trained over the whole grid, approach views
+//! restricted to a tilt from straight down.
 //! Each changes what it says and nothing else; the paper's defaults leave the loss and the
 //! forward pass as they were; old model folders load as the paper's. The figures of the docs
 //! come from the ignored `dataset_signal_statistics`.
@@ -20,7 +21,7 @@ use binpick::granet::train::prepare;
 use binpick::granet::value_classes::{class_histogram, object_quantile_classes};
 use binpick::granet::{
     AllowedViews, ApproachConfig, Dataset, GraNetConfig, GraNetOutput, GranetPredictor, Guide, LossValues, SceneInput,
-    SceneTargets, TrainingConfig, ValueClassesFrom, ViewTargets, granet_loss,
+    SceneTargets, ScoreTargets, TrainingConfig, ValueClassesFrom, ViewTargets, granet_loss,
 };
 use binpick::grasp::predictor::Observation;
 use binpick::grasp::views::grasp_views;
@@ -42,7 +43,8 @@ fn tilted(config: &GraNetConfig, degrees: f64) -> GraNetConfig {
 }
 
 fn with_training(config: &GraNetConfig, view_targets: ViewTargets, value: ValueClassesFrom) -> GraNetConfig {
-    GraNetConfig { training: TrainingConfig { view_targets, value_classes_from: value }, ..config.clone() }
+    let training = TrainingConfig { view_targets, value_classes_from: value, ..TrainingConfig::default() };
+    GraNetConfig { training, ..config.clone() }
 }
 
 fn outputs(out: &GraNetOutput) -> Vec<Vec<f32>> {
@@ -77,9 +79,11 @@ fn an_old_config_json_loads_as_the_papers_and_a_new_one_records_its_options() {
     assert!(!shipped.contains(&"training".into()) && !shipped.contains(&"approach".into()), "{shipped:?}");
     let model = GranetModel::load(&binpick::config::project_file("models/granet-cpu"), &cpu_device()).unwrap();
     assert!(model.config.training.is_paper() && model.config.approach.is_unrestricted());
-    // config/granet.yaml has the shipped model's sizes; its value classes are now the quantiles.
+    // config/granet.yaml has the shipped model's sizes; its value classes are now the quantiles
+    // and its score targets the whole grid.
     let cpu = GraNetConfig::cpu().unwrap();
     assert_eq!(cpu.training.value_classes_from, ValueClassesFrom::ObjectQuantiles);
+    assert_eq!(cpu.training.score_targets, ScoreTargets::WholeGrid);
     assert_eq!(model.config, GraNetConfig { training: model.config.training.clone(), ..cpu });
 
     // A paper config writes no option, so its config.json is as before; others are recorded.
@@ -94,6 +98,16 @@ fn an_old_config_json_loads_as_the_papers_and_a_new_one_records_its_options() {
         assert!(text.contains(key), "{key} missing from {text}");
     }
     assert_eq!(GranetModel::load(dir.path(), &cpu_device()).unwrap().config, config);
+    // The score option is written only when not the paper's: a run begun before it existed
+    // (its train.json without the key) still resumes.
+    assert!(!text.contains("score_targets"), "{text}");
+    let whole = GraNetConfig {
+        training: TrainingConfig { score_targets: ScoreTargets::WholeGrid, ..config.training },
+        ..config.clone()
+    };
+    GranetModel::new(whole.clone(), &cpu_device(), 1).unwrap().save(dir.path()).unwrap();
+    assert!(std::fs::read_to_string(dir.path().join("config.json")).unwrap().contains("\"whole_grid\""));
+    assert_eq!(GranetModel::load(dir.path(), &cpu_device()).unwrap().config, whole);
 }
 
 #[test]
@@ -107,13 +121,16 @@ fn the_yaml_keys_select_the_options_and_bad_values_are_clear_errors() {
         ("view_targets: paper", "view_targets: normalised"),
         ("value_classes_from: object_quantiles", "value_classes_from: paper"),
         ("max_tilt_deg: null", "max_tilt_deg: 90.0"),
+        ("score_targets: whole_grid", "score_targets: paper"),
     ])
     .unwrap();
     assert_eq!(config.training.view_targets, ViewTargets::Normalised);
+    assert_eq!(config.training.score_targets, ScoreTargets::Paper);
     assert_eq!(config.training.value_classes_from, ValueClassesFrom::Paper);
-    // The shipped file keeps the one option the ablations kept.
+    // The shipped file keeps the two options the ablations kept.
     let shipped = parse::<GraNetConfig>(DEFAULT_GRANET_YAML, Path::new("granet.yaml"), Path::new(".")).unwrap();
     assert_eq!(shipped.training.value_classes_from, ValueClassesFrom::ObjectQuantiles);
+    assert_eq!(shipped.training.score_targets, ScoreTargets::WholeGrid);
     assert_eq!(config.approach.max_tilt_deg, Some(90.0));
     for tilt in ["0.0", "200.0", ".nan", "0.5"] {
         let e = yaml(&[("max_tilt_deg: null", &format!("max_tilt_deg: {tilt}"))]).unwrap_err();
@@ -280,6 +297,54 @@ fn the_view_mse_is_over_the_rows_each_option_says() {
     assert!(close(after.view, by_hand(normalised)), "normalised: {} against {}", after.view, by_hand(normalised));
     // The other terms do not depend on the view targets.
     let others = |l: &LossValues| [l.objectness, l.value, l.score, l.angle, l.width];
+    assert_eq!(others(&before), others(&after));
+}
+
+#[test]
+fn the_whole_grid_score_loss_counts_every_slot_of_the_labelled_view_and_the_paper_only_positive_best_angles() {
+    let _g = lock();
+    let config = tiny();
+    let model = GranetModel::new(config.clone(), &cpu_device(), 15).unwrap();
+    let (points, mut targets) = synthetic_scene(&config, config.points, 6, 16);
+    // Half the depths of every grid fail (all angles 0), as deep grasps into a pile do.
+    let (angles, depths) = (targets.angles, targets.depths);
+    for grid in targets.scores.chunks_exact_mut(angles * depths) {
+        grid[..angles * depths / 2].fill(0.0);
+    }
+    let input = SceneInput::new(&points, &config, 0).unwrap();
+    let out = model.forward(&input, Guide::Labels(&targets)).unwrap();
+    let predicted = to_vec(out.operation.scores.clone()).unwrap();
+    let huber = |x: f32| if x.abs() <= 1.0 { 0.5 * x * x } else { x.abs() - 0.5 };
+    let (mut grid, mut paper) = ((0.0f64, 0usize), (0.0f64, 0usize));
+    for (j, &r) in out.grasp_rows.iter().enumerate() {
+        let i = input.input_index(r) as usize;
+        let Some((scores, _)) = targets.grid(i) else { continue };
+        if !targets.objectness[i] || targets.best_view(i) != Some(out.grasp_views[j] as usize) {
+            continue;
+        }
+        let p = &predicted[j * depths * angles..(j + 1) * depths * angles];
+        grid.0 += p.iter().zip(scores).map(|(&p, &y)| f64::from(huber(p - y))).sum::<f64>();
+        grid.1 += depths * angles;
+        for d in 0..depths {
+            let row = &scores[d * angles..(d + 1) * angles];
+            let a = binpick::granet::targets::argmax(row);
+            if row[a] > 0.1 {
+                paper = (paper.0 + f64::from(huber(p[d * angles + a] - row[a])), paper.1 + 1);
+            }
+        }
+    }
+    assert!(paper.1 > 0 && paper.1 * 2 < grid.1, "{paper:?} of {grid:?}");
+    let by_hand = |(sum, n): (f64, usize)| (sum / n as f64) as f32;
+    let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs();
+    let whole = GraNetConfig {
+        training: TrainingConfig { score_targets: ScoreTargets::WholeGrid, ..config.training },
+        ..config.clone()
+    };
+    let (before, after) = (loss_terms(&out, &input, &targets, &config), loss_terms(&out, &input, &targets, &whole));
+    assert!(close(before.score, by_hand(paper)), "paper: {} against {}", before.score, by_hand(paper));
+    assert!(close(after.score, by_hand(grid)), "whole grid: {} against {}", after.score, by_hand(grid));
+    // Only the score term changes.
+    let others = |l: &LossValues| [l.objectness, l.value, l.view, l.angle, l.width];
     assert_eq!(others(&before), others(&after));
 }
 

@@ -132,7 +132,7 @@ fn bad_options_and_other_runs_are_clear_errors() {
 
 #[test]
 fn a_run_with_every_learning_signal_option_trains_and_records_them() {
-    use binpick::granet::{ApproachConfig, TrainingConfig, ValueClassesFrom, ViewTargets};
+    use binpick::granet::{ApproachConfig, ScoreTargets, TrainingConfig, ValueClassesFrom, ViewTargets};
     let _g = lock();
     let dir = tempfile::tempdir().unwrap();
     let paper = tiny_dataset(dir.path(), 6);
@@ -140,6 +140,7 @@ fn a_run_with_every_learning_signal_option_trains_and_records_them() {
         training: TrainingConfig {
             view_targets: ViewTargets::Normalised,
             value_classes_from: ValueClassesFrom::ObjectQuantiles,
+            score_targets: ScoreTargets::WholeGrid,
         },
         approach: ApproachConfig { max_tilt_deg: Some(90.0) },
         ..binpick::config::load(&paper).unwrap()
