@@ -211,14 +211,47 @@ pub enum Error {
 }
 
 impl Error {
-    /// The error and its sources, joined by `: ` (as `error: {e:#}` printed them before).
+    /// The error and its sources, joined by `: ` (as `error: {e:#}` printed them before). A
+    /// source whose message the text already ends with is not repeated: some errors print
+    /// their source in their own message and keep it as the source for its type.
     pub fn chain(&self) -> String {
         let mut text = self.to_string();
         let mut source = std::error::Error::source(self);
         while let Some(e) = source {
-            text += &format!(": {e}");
+            let message = e.to_string();
+            if !text.ends_with(&message) {
+                text += &format!(": {message}");
+            }
             source = e.source();
         }
         text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ConfigError;
+    use crate::granet::train::TrainError;
+    use crate::sim::campaign::CampaignError;
+
+    /// An error with a message of its own and a source.
+    #[derive(Debug, thiserror::Error)]
+    #[error("outer")]
+    struct Outer(#[source] std::io::Error);
+
+    fn gone() -> std::io::Error {
+        std::io::Error::new(std::io::ErrorKind::NotFound, "gone")
+    }
+
+    #[test]
+    fn the_chain_names_each_source_once() {
+        // A source that its wrapper prints in its own message (a campaign's setup error).
+        let inner = ConfigError::Io { path: "objects/index.yaml".into(), error: gone() };
+        let setup = CampaignError::Setup { scene: Some("a".into()), source: inner.into() };
+        assert_eq!(Error::Trials(setup).chain(), "scene `a`: objects/index.yaml: cannot read: gone");
+        // A source with a message of its own is appended.
+        let outer = Error::Train(TrainError::Eval(Box::new(Outer(gone()))));
+        assert_eq!(outer.chain(), "outer: gone");
     }
 }
