@@ -6,6 +6,10 @@
 //! uses) and, side by side in the same run, `Formulation::Reference` (burn's batch norm, the
 //! crop MLP over every slot: the training step before issue 14), so the speed-up is a ratio
 //! measured under the same load; before criterion, the CPU and each part's median time.
+//!
+//! Then a step of a batch of two (`binpick train`'s batch) through `batch_step::batch_gradients`
+//! as training takes it, both samples at once on threads of their own (`cpu_batch2`), and, in
+//! the same run, one after the other (`cpu_batch2_one_thread`).
 
 mod common;
 
@@ -14,6 +18,7 @@ use std::time::{Duration, Instant};
 use burn::optim::{AdamConfig, GradientsParams};
 use criterion::{Criterion, criterion_group, criterion_main};
 
+use binpick::granet::batch_step::{BatchThreads, batch_gradients};
 use binpick::granet::model_folder::GranetModel;
 use binpick::granet::modules::Formulation;
 use binpick::granet::synthetic::synthetic_scene;
@@ -49,6 +54,21 @@ impl Trainer {
         self.network = Some(self.optimizer.step(1e-3, network, grads));
         let done = t.elapsed().as_secs_f64();
         [prepared, forward - prepared, backward - forward, done - backward]
+    }
+
+    /// One step of a batch of `samples` as `binpick train` takes it.
+    fn batch_step(&mut self, samples: &[(Vec<Point3<f32>>, SceneTargets)], seed: u64, threads: BatchThreads) {
+        let network = self.network.take().expect("a network between steps");
+        let step = batch_gradients(
+            &network,
+            &self.config,
+            Formulation::Fast,
+            threads,
+            &(0..samples.len() as u64).map(|k| seed + k).collect::<Vec<_>>(),
+            |k| prepare(&samples[k].0, &samples[k].1, &self.config, seed + k as u64),
+        )
+        .expect("batch");
+        self.network = Some(self.optimizer.step(1e-3, network, step.grads));
     }
 }
 
@@ -88,6 +108,17 @@ fn train_step(c: &mut Criterion) {
             b.iter(|| {
                 seed += 1;
                 trainer.step(&sample, seed, formulation)
+            })
+        });
+    }
+    let batch = [synthetic_scene(&config, 12000, 10, 3), synthetic_scene(&config, 12000, 10, 4)];
+    for (name, threads) in [("cpu_batch2", BatchThreads::PerSample), ("cpu_batch2_one_thread", BatchThreads::One)] {
+        let mut trainer = Trainer::new(&config, &device);
+        let mut seed = 0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                seed += 2;
+                trainer.batch_step(&batch, seed, threads)
             })
         });
     }

@@ -3,6 +3,7 @@
 //! cylinder crop), the modules, the whole network with its loss, and the network's sizes.
 
 pub mod approach;
+pub mod batch_step;
 pub mod config;
 pub mod crop;
 pub mod dataset;

@@ -247,7 +247,8 @@ impl GraNet {
         })
     }
 
-    fn device(&self) -> Device {
+    /// The device the weights are on (the CPU for a network without weights).
+    pub(crate) fn device(&self) -> Device {
         self.devices().into_iter().next().unwrap_or_else(super::tensor::cpu_device)
     }
 }

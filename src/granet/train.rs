@@ -22,15 +22,16 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams};
-use burn::prelude::*;
+use burn::optim::AdamConfig;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
+use super::batch_step::{BatchThreads, batch_gradients};
 use super::dataset::{Augmentation, Dataset, DatasetError, augment};
 use super::input::mix64;
 use super::loss::{LossValues, granet_loss};
 use super::model_folder::{GranetModel, ModelFolderError};
+use super::modules::Formulation;
 use super::network::Guide;
 use super::predictor::sample_indices;
 use super::tensor::device_named;
@@ -245,28 +246,30 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
         let mut sums = LossSums::default();
         let mut steps = 0;
         for batch in order.chunks(options.batch) {
-            let mut total: Option<Tensor<1>> = None;
-            for &index in batch {
-                let sample = dataset.load(index)?;
-                let sample = augment(&sample, &augmentation, mix(options.seed, epoch as u64, index as u64 + 1));
-                let (input, targets) = prepare(
-                    &sample.points,
-                    &sample.targets,
-                    &model.config,
-                    mix(options.seed, epoch as u64, !(index as u64)),
-                )?;
-                let out = model.forward(&input, Guide::Labels(&targets))?;
-                let loss = granet_loss(&out, &input, &targets, &model.config)?;
-                sums.add(&loss.values()?);
-                total = Some(match total {
-                    Some(t) => t + loss.total,
-                    None => loss.total,
-                });
-                bar.inc(1);
+            let config = &model.config;
+            let step = batch_gradients(
+                &model.network,
+                &model.config,
+                Formulation::Fast,
+                BatchThreads::PerSample,
+                &batch.iter().map(|&i| dropout_seed(options.seed, epoch, i)).collect::<Vec<_>>(),
+                |k| -> Result<_, TrainError> {
+                    let index = batch[k];
+                    let sample = dataset.load(index)?;
+                    let sample = augment(&sample, &augmentation, mix(options.seed, epoch as u64, index as u64 + 1));
+                    Ok(prepare(
+                        &sample.points,
+                        &sample.targets,
+                        config,
+                        mix(options.seed, epoch as u64, !(index as u64)),
+                    )?)
+                },
+            )?;
+            for loss in &step.losses {
+                sums.add(loss);
             }
-            let Some(total) = total else { continue };
-            let grads = GradientsParams::from_grads(total.div_scalar(batch.len() as f32).backward(), &model.network);
-            model.network = optimizer.step(lr, model.network, grads);
+            bar.inc(batch.len() as u64);
+            model.network = optimizer.step(lr, model.network, step.grads);
             steps += 1;
             let message = format!("loss {:.4}", sums.mean().map_or(f32::NAN, |m| m.total));
             // Without a terminal the bar draws nothing: a line per tenth of the epoch for the log.
@@ -355,6 +358,12 @@ pub fn prepare(
         selected.dov = indices.iter().map(|&i| classes[i]).collect();
     }
     Ok((SceneInput::new(&chosen, config, seed)?, selected))
+}
+
+/// The seed of a sample's dropout masks in an epoch: apart from the items of augmentation
+/// (`index + 1`) and point sampling (`!index`) by its high bits.
+fn dropout_seed(seed: u64, epoch: usize, index: usize) -> u64 {
+    mix(seed, epoch as u64, (index as u64) << 32 | 0xd0)
 }
 
 /// A seed for one (run, epoch, item): SplitMix-style mixing, so neighbouring inputs differ.

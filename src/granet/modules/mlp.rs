@@ -325,7 +325,7 @@ impl MlpLayer {
     fn relu_dropout(&self, x: Tensor<2>) -> Tensor<2> {
         let x = relu(x);
         match &self.dropout {
-            Some(d) => d.forward(x),
+            Some(d) => super::dropout::apply(d, x),
             None => x,
         }
     }

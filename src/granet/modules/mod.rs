@@ -2,6 +2,7 @@
 //! `GraNetConfig`; they run on one graph at a time (`[nodes, channels]` features; the
 //! network runs a batch scene by scene).
 
+pub mod dropout;
 pub mod edge_conv;
 pub mod gfe;
 pub mod gpg;

@@ -1,5 +1,6 @@
 //! GraNet: graph machinery, modules, the network, its dataset and training, the shipped model.
 
+mod batch_step;
 mod dataset;
 mod graph;
 mod modules;

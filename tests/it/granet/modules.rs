@@ -6,6 +6,7 @@
 use std::sync::Mutex;
 
 use binpick::geometry::knn::KnnIndex;
+use binpick::granet::modules::dropout;
 use binpick::granet::modules::gpg::crop_chunks;
 use binpick::granet::modules::mlp::{scene_norm, scene_norm_reference};
 use binpick::granet::modules::{
@@ -141,11 +142,12 @@ fn projection_form_equals_the_per_edge_reference() {
     assert!(relu.iter().any(|&v| v > 0.0) && relu.contains(&0.0), "the test should exercise both ReLU sides");
 }
 
-/// On the autodiff device dropout and batch statistics are live, so the seed must fix the
-/// dropout masks too.
+/// On the autodiff device dropout and batch statistics are live, so the seed fixes the
+/// thread's dropout masks too (`modules::dropout`).
 fn seeded_output(seed: u64, training: bool) -> Vec<f32> {
     let device = if training { cpu_device().autodiff() } else { cpu_device() };
     device.seed(seed);
+    dropout::seed_thread(seed);
     let conv = ResidualEdgeConvConfig::new(16).init(&device).unwrap();
     let mlp = MlpConfig::new(vec![16, 32, 8]).with_dropout(0.2).init(&device).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(4);

@@ -6,7 +6,7 @@ use std::sync::Mutex;
 
 use binpick::geometry::PointCloud;
 use binpick::granet::model_folder::{GranetModel, ModelFolderError};
-use binpick::granet::modules::Formulation;
+use binpick::granet::modules::{Formulation, dropout};
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
 use binpick::granet::train::prepare;
@@ -116,6 +116,7 @@ fn training_outputs(seed: u64) -> Vec<Vec<f32>> {
     let config = GraNetConfig::tiny();
     let device = cpu_device().autodiff();
     let model = GranetModel::new(config.clone(), &device, seed).unwrap();
+    dropout::seed_thread(seed);
     let (points, _) = scene(&config, 9);
     let input = SceneInput::new(&points, &config, 0).unwrap();
     values(&model.forward(&input, Guide::Predicted).unwrap())
@@ -203,9 +204,9 @@ fn the_fast_formulation_trains_on_the_loss_and_gradients_of_the_reference() {
     let (points, targets) = synthetic_scene(&config, 6000, 8, 42);
     let (input, targets) = prepare(&points, &targets, &config, 43).unwrap();
     let run = |formulation: Formulation| {
-        // A fresh model each time: parameters initialise lazily, on the seeded generator that
-        // dropout draws from next.
+        // A fresh model each time, and the same dropout masks (the thread's generator, seeded).
         let model = GranetModel::new(config.clone(), &device, 41).unwrap();
+        dropout::seed_thread(41);
         let out = model.network.forward_as(&config, &input, Guide::Labels(&targets), formulation).unwrap();
         let loss = granet_loss(&out, &input, &targets, &config).unwrap();
         let terms = loss.values().unwrap();

@@ -106,14 +106,18 @@ fn an_interrupted_run_resumes_to_the_same_weights() {
     let _g = lock();
     let dir = tempfile::tempdir().unwrap();
     let yaml = tiny_dataset(dir.path(), 6);
-    let whole = without_times(run(&options(dir.path(), &yaml, "whole", 3)).unwrap());
+    // As `binpick train` runs: batches of two samples on two threads, the paper's dropout.
+    std::fs::write(&yaml, yaml_serde::to_string(&GraNetConfig { dropout: 0.2, ..GraNetConfig::tiny() }).unwrap())
+        .unwrap();
+    let options = |out: &str, epochs| TrainOptions { batch: 2, ..options(dir.path(), &yaml, out, epochs) };
+    let whole = without_times(run(&options("whole", 3)).unwrap());
     // Stopped after one epoch, then run again with the full count: it resumes after epoch 1.
-    run(&options(dir.path(), &yaml, "parts", 1)).unwrap();
-    let resumed = without_times(run(&options(dir.path(), &yaml, "parts", 3)).unwrap());
+    run(&options("parts", 1)).unwrap();
+    let resumed = without_times(run(&options("parts", 3)).unwrap());
     assert_eq!(resumed, whole);
     assert_eq!(final_outputs(dir.path(), "parts"), final_outputs(dir.path(), "whole"));
     // A finished run asked for no more epochs does nothing more.
-    assert_eq!(without_times(run(&options(dir.path(), &yaml, "parts", 3)).unwrap()), whole);
+    assert_eq!(without_times(run(&options("parts", 3)).unwrap()), whole);
 }
 
 #[test]
