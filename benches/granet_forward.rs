@@ -1,5 +1,5 @@
 //! GraNet's whole forward pass on the flex CPU device (inference, `Guide::Predicted`): the
-//! shipped CPU-sized model (`models/granet-cpu`, budget 150 ms, docs/performance.md) and a
+//! shipped CPU-sized model (`--model`'s default, `granet::predictor::default_model_dir`, budget 150 ms, docs/performance.md) and a
 //! freshly initialised paper-sized one, on a synthetic pile and, for the shipped model, on 4096
 //! points of a scanned bin. Each runs in `Formulation::Fast` and, side by side in the same run,
 //! `Formulation::Reference` (burn's batch norm, the crop MLP over every slot), so the speed-up
@@ -15,10 +15,11 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Point3;
 
-use binpick::config::{load_cell, project_file};
+use binpick::config::load_cell;
 use binpick::granet::flops::stage_flops;
 use binpick::granet::model_folder::GranetModel;
 use binpick::granet::modules::Formulation;
+use binpick::granet::predictor::default_model_dir;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, device_named};
 use binpick::granet::{GraNetConfig, Guide, SceneInput};
@@ -32,7 +33,7 @@ fn device() -> burn::prelude::Device {
 
 /// The shipped model and a fresh paper-sized one, each with its synthetic pile.
 fn models() -> Vec<(&'static str, GranetModel, Vec<Point3<f32>>)> {
-    let shipped = GranetModel::load(&project_file("models/granet-cpu"), &device()).expect("models/granet-cpu");
+    let shipped = GranetModel::load(&default_model_dir(), &device()).expect("the shipped model");
     let paper = GranetModel::new(GraNetConfig::paper(), &device(), 1).expect("model");
     [("cpu", shipped), ("paper", paper)]
         .into_iter()

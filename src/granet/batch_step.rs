@@ -2,7 +2,8 @@
 //!
 //! Each sample's forward pass, loss and backward pass run on a fork of the network (its own
 //! autodiff graph: burn merges graphs that share nodes under one lock, so two samples on the
-//! same parameters would serialise), on a thread of its own with
+//! same parameters would serialise, and in burn-autodiff 0.22.1 deadlock), on a thread of its
+//! own with
 //! [`BatchThreads::PerSample`]. A sample's loss is divided by the batch size before its
 //! backward pass and the gradients are summed in the batch's order, so the result is the
 //! gradient of the batch's mean loss whichever the threads, and the same from run to run.

@@ -1,4 +1,4 @@
-//! The shipped GraNet model (`models/granet-cpu`): it loads with the CPU-sized config, its
+//! The shipped GraNet model (`--model`'s default): it loads with the CPU-sized config, its
 //! fast forward pass gives the outputs of the straightforward one, and its AP on the first
 //! three `seen` scenes stays above a floor recorded when it was trained (a regression guard
 //! for the network, the decoding and the evaluation around it).
@@ -8,25 +8,22 @@ use binpick::app::eval::{EvalOptions, run_with_predictor};
 use binpick::assets::ObjectLibrary;
 use binpick::config::{load_cell, project_file};
 use binpick::granet::modules::Formulation;
+use binpick::granet::predictor::default_model_dir;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
 use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor, Guide, SceneInput};
 
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml
-/// --predictor granet --limit 3` measured with the shipped weights (6.40 since `eval` crops
-/// every capture with the capture's seed; 8.51 on the crop of the predictor's seed before),
-/// less a fifth for float differences between machines and thread counts.
-const AP_FLOOR: f64 = 5.1;
+/// --predictor granet --limit 3` measured with the shipped weights (12.10, as training's last
+/// epoch measured it), less a fifth for float differences between machines and thread counts.
+const AP_FLOOR: f64 = 9.6;
 
 #[test]
 fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {
-    let dir = project_file("models/granet-cpu");
+    let dir = default_model_dir();
     let model = GranetModel::load(&dir, &cpu_device()).unwrap();
-    // Trained with config/granet.yaml's sizes and the paper's signal, before the file took the
-    // quantile value classes (which change training only).
-    let cpu = GraNetConfig::cpu().unwrap();
-    assert!(model.config.training.is_paper(), "the shipped model predates the options");
-    assert_eq!(model.config, GraNetConfig { training: model.config.training.clone(), ..cpu });
+    // Trained with config/granet.yaml as it is: its sizes and learning-signal options.
+    assert_eq!(model.config, GraNetConfig::cpu().unwrap());
     let cell = load_cell(None).unwrap();
     let library = ObjectLibrary::load(&cell.objects).unwrap();
     let out = tempfile::tempdir().unwrap();
@@ -56,7 +53,7 @@ fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {
 /// grasp points and views, and its outputs agree to float rounding.
 #[test]
 fn the_shipped_model_gives_the_same_outputs_in_both_formulations() {
-    let model = GranetModel::load(&project_file("models/granet-cpu"), &cpu_device()).unwrap();
+    let model = GranetModel::load(&default_model_dir(), &cpu_device()).unwrap();
     let (points, _) = synthetic_scene(&model.config, model.config.points, 10, 2);
     let input = SceneInput::new(&points, &model.config, 0).unwrap();
     let run = |f: Formulation| model.network.forward_as(&model.config, &input, Guide::Predicted, f).unwrap();
