@@ -249,7 +249,7 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
             let config = &model.config;
             let step = batch_gradients(
                 &model.network,
-                &model.config,
+                config,
                 Formulation::Fast,
                 BatchThreads::PerSample,
                 &batch.iter().map(|&i| dropout_seed(options.seed, epoch, i)).collect::<Vec<_>>(),
