@@ -3,8 +3,7 @@
 //! Each sample's forward pass, loss and backward pass run on a fork of the network (its own
 //! autodiff graph: burn merges graphs that share nodes under one lock, so two samples on the
 //! same parameters would serialise, and in burn-autodiff 0.22.1 deadlock), on a thread of its
-//! own with
-//! [`BatchThreads::PerSample`]. A sample's loss is divided by the batch size before its
+//! own with [`BatchThreads::PerSample`]. A sample's loss is divided by the batch size before its
 //! backward pass and the gradients are summed in the batch's order, so the result is the
 //! gradient of the batch's mean loss whichever the threads, and the same from run to run.
 //! Training one sample at a time left one of this project's two cores mostly idle: the
@@ -54,14 +53,14 @@ where
 {
     let len = dropout_seeds.len();
     let scale = 1.0 / len.max(1) as f32;
-    let one = |k: usize, fork: GraNet| -> Result<(LossValues, GradientsParams, GraNet), E> {
+    let one = |k: usize, fork: GraNet| -> Result<(LossValues, GradientsParams), E> {
         let (input, targets) = sample(k)?;
         dropout::seed_thread(dropout_seeds[k]);
         let out = fork.forward_as(config, &input, Guide::Labels(&targets), formulation)?;
         let loss = granet_loss(&out, &input, &targets, config)?;
         let values = loss.values()?;
         let grads = GradientsParams::from_grads(loss.total.mul_scalar(scale).backward(), &fork);
-        Ok((values, grads, fork))
+        Ok((values, grads))
     };
     let device = network.device();
     let forks = (0..len).map(|_| network.clone().fork(&device));
@@ -79,11 +78,12 @@ where
                 .collect()
         }),
     };
+    // A fork keeps its parameters' ids, so the network itself names them for the sum.
     let mut accumulator = GradientsAccumulator::<GraNet>::new();
     let mut losses = Vec::with_capacity(len);
     for result in results {
-        let (values, grads, fork) = result?;
-        accumulator.accumulate(&fork, grads);
+        let (values, grads) = result?;
+        accumulator.accumulate(network, grads);
         losses.push(values);
     }
     Ok(BatchGradients { grads: accumulator.grads(), losses })
