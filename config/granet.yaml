@@ -44,3 +44,7 @@ training:
   score_targets: whole_grid   # paper: the score at each depth's positive best angle only; whole_grid: every angle and depth of the labelled view
 approach:
   max_tilt_deg: null          # null: every view (the paper); e.g. 90.0: approaches within 90 deg of straight down only
+# Decoding (inference only; docs/granet.md, 'Decoding'): the paper's grasp per grasp point, then
+# the other angles by score. 12 was chosen on scenes/validation.yaml (1: the paper's).
+decode:
+  grasps_per_point: 12        # 1..=angles

@@ -68,6 +68,10 @@ pub struct TrainArgs {
     /// Where the network runs: cpu, or cuda / cuda:N in a build with `--features cuda`.
     #[arg(long, default_value = "cpu")]
     pub device: String,
+    /// Fine-tune: start from this model folder's weights, with a fresh optimiser (its network
+    /// config must be `--config`'s; decoding may differ).
+    #[arg(long, value_name = "DIR")]
+    pub init_from: Option<PathBuf>,
 }
 
 impl From<TrainArgs> for TrainOptions {
@@ -90,6 +94,7 @@ impl From<TrainArgs> for TrainOptions {
             eval_limit: a.eval_limit,
             cell_config: a.cell_config,
             device: a.device,
+            init_from: a.init_from,
         }
     }
 }

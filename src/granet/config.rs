@@ -1,6 +1,7 @@
 //! `GraNetConfig`: the network's sizes — the paper's (`paper()`) and the CPU-sized default
 //! shipped in `config/granet.yaml` (`cpu()`), loaded with `config::load` and validated — and
-//! the options of its learning signal (`training`, `approach`), the paper's by default.
+//! the options of its learning signal (`training`, `approach`) and of decoding (`decode`), the
+//! paper's by default.
 
 use std::path::Path;
 
@@ -55,6 +56,10 @@ pub struct GraNetConfig {
     /// out: all of them (the paper); written only when restricted.
     #[serde(default, skip_serializing_if = "ApproachConfig::is_unrestricted")]
     pub approach: ApproachConfig,
+    /// How the heads' outputs become grasps (inference only: the weights do not depend on it).
+    /// Left out: the paper's; written only when not the paper's.
+    #[serde(default, skip_serializing_if = "DecodeConfig::is_paper")]
+    pub decode: DecodeConfig,
 }
 
 /// What the heads are trained against; every field defaults to the paper's.
@@ -93,6 +98,29 @@ impl ApproachConfig {
     /// Whether every view is allowed (no `max_tilt_deg`).
     pub fn is_unrestricted(&self) -> bool {
         self.max_tilt_deg.is_none()
+    }
+}
+
+/// How grasps are decoded from the operation head (docs/granet.md, 'Decoding').
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DecodeConfig {
+    /// Grasps per grasp point: 1 is the paper's (the angle of the largest angle logit); more
+    /// adds, after it, the other in-plane angles with the highest scores, each at its
+    /// best-scoring depth. At most `angles`.
+    pub grasps_per_point: usize,
+}
+
+impl Default for DecodeConfig {
+    fn default() -> Self {
+        Self { grasps_per_point: 1 }
+    }
+}
+
+impl DecodeConfig {
+    /// Whether decoding is the paper's (one grasp per point).
+    pub fn is_paper(&self) -> bool {
+        *self == Self::default()
     }
 }
 
@@ -167,6 +195,7 @@ impl GraNetConfig {
             },
             training: TrainingConfig::default(),
             approach: ApproachConfig::default(),
+            decode: DecodeConfig::default(),
         }
     }
 
@@ -264,6 +293,7 @@ impl ConfigFile for GraNetConfig {
         }
         widths("widths.crop", &w.crop)?;
         widths("widths.operation", &w.operation)?;
+        count("decode.grasps_per_point", self.decode.grasps_per_point, 1, self.angles)?;
         if let Some(tilt) = self.approach.max_tilt_deg {
             if !(tilt.is_finite() && tilt > 0.0 && tilt <= 180.0) {
                 return Err(Invalid::new("approach.max_tilt_deg", tilt, "must be in (0, 180] degrees, or null"));

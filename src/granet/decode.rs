@@ -1,7 +1,8 @@
 //! Decoding GraNet's outputs into grasps (docs/granet.md, 'Decoding', as graspnet-baseline):
 //! per grasp point the crop's view, per depth the angle of the largest angle logit and the
 //! score and width there, the depth of the best score; width x 1.2 clipped to 0.1 m, height
-//! 0.02 m; grasp points predicted as background are dropped.
+//! 0.02 m; grasp points predicted as background are dropped. With `decode.grasps_per_point` above
+//! 1, each point adds the other angles with the highest scores, each at its best-scoring depth.
 
 use nalgebra::{Isometry3, Translation3};
 
@@ -21,7 +22,8 @@ pub const MAX_WIDTH: f64 = 0.1;
 pub const FINGER_HEIGHT: f64 = 0.02;
 
 /// The grasps of `output` (a forward over `input`), in the frame of the points `input` was
-/// made from, one per grasp point on an object.
+/// made from: per grasp point on an object, the paper's grasp, then (with
+/// `decode.grasps_per_point` above 1) the next best angles by score.
 pub fn decode_grasps(
     output: &GraNetOutput,
     input: &SceneInput,
@@ -32,32 +34,51 @@ pub fn decode_grasps(
     let (scores, logits, widths) =
         (to_vec(op.scores.clone())?, to_vec(op.angle_logits.clone())?, to_vec(op.widths.clone())?);
     let (depths, angles) = (config.crop.depths.len(), config.angles);
+    let per_point = config.decode.grasps_per_point.clamp(1, angles);
     let views = grasp_views(config.views);
-    let mut grasps = Vec::with_capacity(output.grasp_rows.len());
+    let mut grasps = Vec::with_capacity(output.grasp_rows.len() * per_point);
     for (j, &row) in output.grasp_rows.iter().enumerate() {
         let g = output.grasp_gfe_index[j] as usize;
         if objectness[2 * g + 1] <= objectness[2 * g] {
             continue;
         }
-        // (score, depth, angle) of each depth's chosen angle; the best score wins.
-        let (score, d, a) = (0..depths)
+        let slot = |d: usize, a: usize| (j * depths + d) * angles + a;
+        // The paper's (score, depth, angle): per depth the angle of the largest logit, the
+        // depth of the best score there.
+        let paper = (0..depths)
             .map(|d| {
-                let slot = (j * depths + d) * angles;
-                let a = argmax(&logits[slot..slot + angles]);
-                (scores[slot + a], d, a)
+                let a = argmax(&logits[slot(d, 0)..slot(d, angles)]);
+                (scores[slot(d, a)], d, a)
             })
             .fold((f32::NEG_INFINITY, 0, 0), |best, c| if c.0 > best.0 { c } else { best });
-        let width = f64::from(widths[(j * depths + d) * angles + a]) * WIDTH_MARGIN;
-        let rotation = grasp_rotation(&views[output.grasp_views[j] as usize], grasp_angle(a, angles));
+        let mut chosen = vec![paper];
+        if per_point > 1 {
+            // Every other angle at its best-scoring depth, best score first.
+            let mut others: Vec<(f32, usize, usize)> = (0..angles)
+                .filter(|&a| a != paper.2)
+                .map(|a| {
+                    (0..depths)
+                        .map(|d| (scores[slot(d, a)], d, a))
+                        .fold((f32::NEG_INFINITY, 0, a), |best, c| if c.0 > best.0 { c } else { best })
+                })
+                .collect();
+            others.sort_by(|x, y| y.0.total_cmp(&x.0));
+            chosen.extend(others.into_iter().take(per_point - 1));
+        }
         let centre = (input.points[row as usize].coords + input.centre).cast::<f64>();
-        grasps.push(Grasp {
-            pose: Isometry3::from_parts(Translation3::from(centre), rotation.into()),
-            width: width.clamp(0.0, MAX_WIDTH),
-            height: FINGER_HEIGHT,
-            depth: config.crop.depths[d],
-            score: f64::from(score),
-            object: None,
-        });
+        let view = &views[output.grasp_views[j] as usize];
+        for (score, d, a) in chosen {
+            let width = f64::from(widths[slot(d, a)]) * WIDTH_MARGIN;
+            let rotation = grasp_rotation(view, grasp_angle(a, angles));
+            grasps.push(Grasp {
+                pose: Isometry3::from_parts(Translation3::from(centre), rotation.into()),
+                width: width.clamp(0.0, MAX_WIDTH),
+                height: FINGER_HEIGHT,
+                depth: config.crop.depths[d],
+                score: f64::from(score),
+                object: None,
+            });
+        }
     }
     Ok(grasps)
 }

@@ -23,6 +23,7 @@ use std::time::Instant;
 
 use burn::module::Module;
 use burn::optim::AdamConfig;
+use burn::prelude::Device;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +37,7 @@ use super::network::Guide;
 use super::predictor::sample_indices;
 use super::tensor::device_named;
 use super::value_classes::{ValueClassesFrom, object_quantile_classes};
-use super::{GraNetConfig, GranetError, SceneInput};
+use super::{DecodeConfig, GraNetConfig, GranetError, SceneInput};
 use crate::atomic_file;
 use crate::config::{self, ConfigError};
 
@@ -80,6 +81,11 @@ pub struct TrainOptions {
     /// Where the network runs: cpu, or cuda / cuda:N in a build with `--features cuda`.
     #[serde(skip)]
     pub device: String,
+    /// Start from this model folder's weights (fine-tuning) with a fresh optimiser instead of
+    /// from seeded ones; its network config must be `config`'s (decoding aside). Written to
+    /// `train.json` only when set, so older runs still resume.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init_from: Option<PathBuf>,
 }
 
 /// Why a training run could not start, go on or write its output.
@@ -218,7 +224,8 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
             reason: format!("no training samples left of {} after holding out {}", dataset.len(), held_out.len()),
         });
     }
-    let spec = RunSpec { options: options.clone(), network: network.clone() };
+    // Decoding does not change what is trained: a run resumes whatever it is set to.
+    let spec = RunSpec { options: options.clone(), network: trained_config(&network) };
     claim_out(&options.out, &spec)?;
 
     let device = device_named(&options.device)?.autodiff();
@@ -231,9 +238,10 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
                 .load(dir.join(OPTIMIZER_FILE))
                 .map_err(|e| TrainError::Io { path: dir.join(OPTIMIZER_FILE), reason: e.to_string() })?;
             let history: Vec<EpochRecord> = read_json(&dir.join(HISTORY_FILE))?;
-            (model, optimizer, history)
+            // The checkpoint's config is the run's but for decoding, which follows --config.
+            (GranetModel { config: network.clone(), ..model }, optimizer, history)
         }
-        None => (GranetModel::new(network.clone(), &device, options.seed)?, AdamConfig::new().init(), Vec::new()),
+        None => (initial_model(options, &network, &device)?, AdamConfig::new().init(), Vec::new()),
     };
     hooks.start(options)?;
     let augmentation = Augmentation { rotate: !options.no_rotate, jitter: options.jitter };
@@ -311,6 +319,27 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
         model.provenance = finished.provenance;
     }
     Ok(history)
+}
+
+/// What of a config training depends on: all of it but decoding.
+fn trained_config(config: &GraNetConfig) -> GraNetConfig {
+    GraNetConfig { decode: DecodeConfig::default(), ..config.clone() }
+}
+
+/// A run's first weights: seeded, or those of `--init-from` (its config checked against ours).
+fn initial_model(options: &TrainOptions, network: &GraNetConfig, device: &Device) -> Result<GranetModel, TrainError> {
+    let Some(dir) = &options.init_from else {
+        return Ok(GranetModel::new(network.clone(), device, options.seed)?);
+    };
+    let start = GranetModel::load(dir, device)?;
+    if trained_config(&start.config) != trained_config(network) {
+        return Err(TrainError::BadOption {
+            option: "init-from",
+            value: dir.display().to_string(),
+            reason: "its network config is not the one given by --config".into(),
+        });
+    }
+    Ok(GranetModel { config: network.clone(), ..start })
 }
 
 const OPTIMIZER_FILE: &str = "optimizer.bpk";

@@ -2,6 +2,7 @@
 
 mod batch_step;
 mod dataset;
+mod decode;
 mod graph;
 mod modules;
 mod network;

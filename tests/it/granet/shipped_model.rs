@@ -14,9 +14,10 @@ use binpick::granet::tensor::{cpu_device, to_vec};
 use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor, Guide, SceneInput};
 
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml
-/// --predictor granet --limit 3` measured with the shipped weights (12.10, as training's last
-/// epoch measured it), less a fifth for float differences between machines and thread counts.
-const AP_FLOOR: f64 = 9.6;
+/// --predictor granet --limit 3` measured with the shipped folder (13.96 with the 12 grasps per
+/// point of its config.json; 12.10 with one, as training's last epoch measured it), less a fifth
+/// for float differences between machines and thread counts.
+const AP_FLOOR: f64 = 11.2;
 
 #[test]
 fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {

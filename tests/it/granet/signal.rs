@@ -79,12 +79,13 @@ fn an_old_config_json_loads_as_the_papers_and_a_new_one_records_its_options() {
     assert!(!shipped.contains(&"training".into()) && !shipped.contains(&"approach".into()), "{shipped:?}");
     let model = GranetModel::load(&binpick::config::project_file("models/granet-cpu"), &cpu_device()).unwrap();
     assert!(model.config.training.is_paper() && model.config.approach.is_unrestricted());
-    // config/granet.yaml has the shipped model's sizes; its value classes are now the quantiles
-    // and its score targets the whole grid.
+    // config/granet.yaml has the old model's sizes; its value classes are now the quantiles,
+    // its score targets the whole grid, and it decodes more than one grasp per point.
     let cpu = GraNetConfig::cpu().unwrap();
     assert_eq!(cpu.training.value_classes_from, ValueClassesFrom::ObjectQuantiles);
     assert_eq!(cpu.training.score_targets, ScoreTargets::WholeGrid);
-    assert_eq!(model.config, GraNetConfig { training: model.config.training.clone(), ..cpu });
+    assert!(model.config.decode.is_paper() && !cpu.decode.is_paper());
+    assert_eq!(model.config, GraNetConfig { training: model.config.training, decode: model.config.decode, ..cpu });
 
     // A paper config writes no option, so its config.json is as before; others are recorded.
     let dir = tempfile::tempdir().unwrap();

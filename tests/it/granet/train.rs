@@ -56,6 +56,7 @@ fn options(dir: &Path, yaml: &Path, out: &str, epochs: usize) -> TrainOptions {
         eval_limit: 0,
         cell_config: None,
         device: "cpu".into(),
+        init_from: None,
     }
 }
 
@@ -132,6 +133,49 @@ fn bad_options_and_other_runs_are_clear_errors() {
     run(&options(dir.path(), &yaml, "m", 1)).unwrap();
     let e = run(&TrainOptions { lr: 1e-2, ..options(dir.path(), &yaml, "m", 2) }).unwrap_err();
     assert!(matches!(e, TrainError::OtherRun { .. }) && e.to_string().contains("train.json"), "{e}");
+    // Decoding is not training: the run resumes with the file's decoding changed, and its
+    // folder records the new one.
+    let config = binpick::config::load::<GraNetConfig>(&yaml).unwrap();
+    let decoded = GraNetConfig { decode: binpick::granet::DecodeConfig { grasps_per_point: 3 }, ..config };
+    std::fs::write(&yaml, yaml_serde::to_string(&decoded).unwrap()).unwrap();
+    assert_eq!(run(&options(dir.path(), &yaml, "m", 2)).unwrap().len(), 2);
+    assert_eq!(GranetModel::load(&dir.path().join("m"), &cpu_device()).unwrap().config, decoded);
+}
+
+/// The largest difference between two output vectors.
+fn max_difference(a: &[f32], b: &[f32]) -> f32 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
+}
+
+#[test]
+fn a_fine_tune_starts_from_the_given_folders_weights() {
+    let _g = lock();
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = tiny_dataset(dir.path(), 4);
+    run(&options(dir.path(), &yaml, "start", 2)).unwrap();
+    run(&TrainOptions { seed: 9, ..options(dir.path(), &yaml, "fresh", 1) }).unwrap();
+    // At a vanishing learning rate the fine-tuned weights stay those it started from.
+    let tune = |out: &str, from: &str| TrainOptions {
+        lr: 1e-9,
+        late_lr: 1e-9,
+        seed: 9,
+        init_from: Some(dir.path().join(from)),
+        ..options(dir.path(), &yaml, out, 1)
+    };
+    run(&tune("tuned", "start")).unwrap();
+    let start = final_outputs(dir.path(), "start");
+    let near = max_difference(&final_outputs(dir.path(), "tuned"), &start);
+    let far = max_difference(&final_outputs(dir.path(), "fresh"), &start);
+    assert!(near < 1e-3 && far > 100.0 * near, "from the folder {near}, from seeded weights {far}");
+    // Another network, or no model there: clear errors before any training.
+    let other = dir.path().join("other.yaml");
+    let wider = GraNetConfig { dropout: 0.0, k: 4, ..GraNetConfig::tiny() };
+    std::fs::write(&other, yaml_serde::to_string(&wider).unwrap()).unwrap();
+    let e = run(&TrainOptions { config: Some(other), ..tune("mismatch", "start") }).unwrap_err();
+    assert!(matches!(e, TrainError::BadOption { option: "init-from", .. }), "{e}");
+    let e = run(&tune("nothing", "missing")).unwrap_err();
+    assert!(e.to_string().contains("missing"), "{e}");
 }
 
 #[test]
