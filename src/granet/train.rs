@@ -309,6 +309,7 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
             "samples": train.len(),
             "validation_samples": held_out.len(),
             "seed": options.seed,
+            "init_from": options.init_from,
             "epochs": history.len(),
             "last_epoch": history.last(),
         });
@@ -443,7 +444,7 @@ fn validation_loss(
 }
 
 fn describe(r: &EpochRecord) -> String {
-    let mut s = format!("lr {:.0e}, train loss {:.4}", r.lr, r.train.total);
+    let mut s = format!("lr {:e}, train loss {:.4}", r.lr, r.train.total);
     if let Some(v) = &r.validation {
         s += &format!(", validation loss {:.4}", v.total);
     }

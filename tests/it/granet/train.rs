@@ -164,6 +164,8 @@ fn a_fine_tune_starts_from_the_given_folders_weights() {
         ..options(dir.path(), &yaml, out, 1)
     };
     run(&tune("tuned", "start")).unwrap();
+    let provenance = GranetModel::load(&dir.path().join("tuned"), &cpu_device()).unwrap().provenance;
+    assert_eq!(provenance["init_from"], dir.path().join("start").display().to_string());
     let start = final_outputs(dir.path(), "start");
     let near = max_difference(&final_outputs(dir.path(), "tuned"), &start);
     let far = max_difference(&final_outputs(dir.path(), "fresh"), &start);
