@@ -79,7 +79,7 @@ pub enum PredictorArg {
     Baseline,
     /// An external program per attempt (`--command`).
     Command,
-    /// GraNet from a model folder (`--model`, default models/granet-6k-whole-grid).
+    /// GraNet from a model folder (`--model`, default models/granet-6k-tuned).
     Granet,
     /// The scene's ground-truth labels where the objects are at each capture (label cache,
     /// best first, as `binpick eval --predictor ground-truth`): the ceiling of execution. Simulation only.
@@ -112,7 +112,7 @@ pub struct PredictorArgs {
     /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
     #[arg(long)]
     pub command: Option<String>,
-    /// With `--predictor granet`: the model folder (default: models/granet-6k-whole-grid).
+    /// With `--predictor granet`: the model folder (default: models/granet-6k-tuned).
     #[arg(long)]
     pub model: Option<PathBuf>,
 }

@@ -58,7 +58,7 @@ pub struct PredictOptions {
     /// Sensor origin in the cloud's frame: x y z, metres (default: the config's scanner).
     #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
     pub viewpoint: Option<Vec<f64>>,
-    /// GraNet model folder (config.json + weights.bpk; default: models/granet-6k-whole-grid).
+    /// GraNet model folder (config.json + weights.bpk; default: models/granet-6k-tuned).
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Seed of the predictor's sampling.

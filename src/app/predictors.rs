@@ -40,7 +40,7 @@ pub fn baseline(seed: u64) -> Result<BaselinePredictor, BadBaselineConfig> {
     BaselinePredictor::new(BaselineConfig { seed, ..Default::default() })
 }
 
-/// GraNet from `model` (default: models/granet-6k-whole-grid), seeded.
+/// GraNet from `model` (default: models/granet-6k-tuned), seeded.
 pub fn granet(model: Option<&Path>, seed: u64) -> Result<GranetPredictor, ModelFolderError> {
     let dir = model.map_or_else(default_model_dir, Path::to_path_buf);
     GranetPredictor::load(&dir, seed)

@@ -18,7 +18,7 @@ pub enum PredictorKind {
     Baseline,
     /// An external program per attempt (`--command`).
     Command,
-    /// GraNet from a model folder (`--model`, default models/granet-6k-whole-grid).
+    /// GraNet from a model folder (`--model`, default models/granet-6k-tuned).
     Granet,
     /// The scene's ground-truth labels where the objects are at each capture (label cache,
     /// best first, as `binpick eval --predictor ground-truth`): the ceiling of execution. Simulation only.

@@ -25,7 +25,7 @@ use crate::grasp::workspace::Workspace;
 
 /// Where `--predictor granet` looks for weights unless told (`models/` of the checkout).
 pub fn default_model_dir() -> PathBuf {
-    project_file("models/granet-6k-whole-grid")
+    project_file("models/granet-6k-tuned")
 }
 
 /// GraNet on the CPU, from a model folder.

@@ -56,7 +56,7 @@ pub struct CellOptions {
     pub predictor: PredictorKind,
     /// With `--predictor command`: the command line (see `binpick trials --help`).
     pub command: Option<String>,
-    /// With `--predictor granet`: the model folder (default: models/granet-6k-whole-grid).
+    /// With `--predictor granet`: the model folder (default: models/granet-6k-tuned).
     pub model: Option<PathBuf>,
     /// The scene's name in the log.
     pub scene: String,

@@ -122,7 +122,7 @@ pub struct RunOptions {
     /// With `--predictor command`: the command line, run by `sh -c` with `{cloud}` (a PLY to
     /// read) and `{grasps}` (a .json or .npy to write) replaced by paths.
     pub command: Option<String>,
-    /// With `--predictor granet`: the model folder (default: models/granet-6k-whole-grid).
+    /// With `--predictor granet`: the model folder (default: models/granet-6k-tuned).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<PathBuf>,
     /// Runs of every scene; round r > 0 drops the scene's objects again with seed + r.

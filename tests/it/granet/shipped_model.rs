@@ -11,13 +11,12 @@ use binpick::granet::modules::Formulation;
 use binpick::granet::predictor::default_model_dir;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
-use binpick::granet::{GraNetConfig, GranetModel, GranetPredictor, Guide, SceneInput};
+use binpick::granet::{GraNetConfig, GraNetOutput, GranetModel, GranetPredictor, Guide, SceneInput};
 
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml
-/// --predictor granet --limit 3` measured with the shipped folder (13.96 with the 12 grasps per
-/// point of its config.json; 12.10 with one, as training's last epoch measured it), less a fifth
-/// for float differences between machines and thread counts.
-const AP_FLOOR: f64 = 11.2;
+/// --predictor granet --limit 3` measured with the shipped folder (21.17), less a fifth for
+/// float differences between machines and thread counts.
+const AP_FLOOR: f64 = 16.9;
 
 #[test]
 fn the_shipped_model_loads_and_keeps_its_ap_on_three_seen_scenes() {
@@ -61,15 +60,39 @@ fn the_shipped_model_gives_the_same_outputs_in_both_formulations() {
     let (fast, reference) = (run(Formulation::Fast), run(Formulation::Reference));
     assert_eq!(fast.gfe_rows, reference.gfe_rows);
     assert_eq!(fast.object_mask, reference.object_mask);
-    assert_eq!(fast.grasp_rows, reference.grasp_rows);
-    assert_eq!(fast.grasp_views, reference.grasp_views);
+    // The grasp points are the top nodes by predicted value: two values equal to float rounding
+    // may come in either order, so the per-grasp-point outputs are compared node by node.
+    let by_node = |out: &GraNetOutput| {
+        let mut order: Vec<usize> = (0..out.grasp_gfe_index.len()).collect();
+        order.sort_by_key(|&j| out.grasp_gfe_index[j]);
+        order
+    };
+    let (fast_order, reference_order) = (by_node(&fast), by_node(&reference));
+    let pick = |values: &[u32], order: &[usize]| order.iter().map(|&j| values[j]).collect::<Vec<_>>();
+    assert_eq!(pick(&fast.grasp_gfe_index, &fast_order), pick(&reference.grasp_gfe_index, &reference_order));
+    assert_eq!(pick(&fast.grasp_rows, &fast_order), pick(&reference.grasp_rows, &reference_order));
+    assert_eq!(pick(&fast.grasp_views, &fast_order), pick(&reference.grasp_views, &reference_order));
+    // A per-grasp-point tensor's rows in node order.
+    let rows = |values: Vec<f32>, order: &[usize]| {
+        let width = values.len() / order.len();
+        order.iter().flat_map(|&j| values[j * width..(j + 1) * width].to_vec()).collect::<Vec<_>>()
+    };
+    let per_point = |f: &GraNetOutput, r: &GraNetOutput, pick: fn(&GraNetOutput) -> Vec<f32>| {
+        (rows(pick(f), &fast_order), rows(pick(r), &reference_order))
+    };
+    let (views, scores, angles, widths) = (
+        per_point(&fast, &reference, |o| to_vec(o.view_scores.clone()).unwrap()),
+        per_point(&fast, &reference, |o| to_vec(o.operation.scores.clone()).unwrap()),
+        per_point(&fast, &reference, |o| to_vec(o.operation.angle_logits.clone()).unwrap()),
+        per_point(&fast, &reference, |o| to_vec(o.operation.widths.clone()).unwrap()),
+    );
     let pairs = [
         ("objectness", to_vec(fast.objectness).unwrap(), to_vec(reference.objectness).unwrap()),
         ("value", to_vec(fast.value_logits).unwrap(), to_vec(reference.value_logits).unwrap()),
-        ("views", to_vec(fast.view_scores).unwrap(), to_vec(reference.view_scores).unwrap()),
-        ("scores", to_vec(fast.operation.scores).unwrap(), to_vec(reference.operation.scores).unwrap()),
-        ("angles", to_vec(fast.operation.angle_logits).unwrap(), to_vec(reference.operation.angle_logits).unwrap()),
-        ("widths", to_vec(fast.operation.widths).unwrap(), to_vec(reference.operation.widths).unwrap()),
+        ("views", views.0, views.1),
+        ("scores", scores.0, scores.1),
+        ("angles", angles.0, angles.1),
+        ("widths", widths.0, widths.1),
     ];
     for (what, a, b) in pairs {
         assert_eq!(a.len(), b.len(), "{what}");
