@@ -64,34 +64,6 @@ pub fn best_view(scores: &[f32], allowed: Option<&AllowedViews>) -> usize {
     }
 }
 
-/// Up to `count` views of falling score, the first `best_view`'s, each further one at least
-/// `min_degrees` from every view taken (nearer ones would give the same grasp after NMS).
-pub fn distinct_views(
-    scores: &[f32],
-    allowed: Option<&AllowedViews>,
-    directions: &[nalgebra::Vector3<f64>],
-    count: usize,
-    min_degrees: f64,
-) -> Vec<usize> {
-    let first = best_view(scores, allowed);
-    let mut taken = vec![first];
-    if count <= 1 {
-        return taken;
-    }
-    let cos = min_degrees.to_radians().cos();
-    let mut order: Vec<usize> = (0..scores.len()).filter(|&v| allowed.is_none_or(|a| a.contains(v))).collect();
-    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
-    for v in order {
-        if taken.len() == count {
-            break;
-        }
-        if taken.iter().all(|&t| directions[t].dot(&directions[v]) < cos) {
-            taken.push(v);
-        }
-    }
-    taken
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -109,14 +109,11 @@ pub struct DecodeConfig {
     /// adds, after it, the other in-plane angles with the highest scores, each at its
     /// best-scoring depth. At most `angles`.
     pub grasps_per_point: usize,
-    /// Approach views per grasp point at inference: 1 is the paper's (the best view); more
-    /// crops the point again along its next best views at least 30 deg from those taken.
-    pub views_per_point: usize,
 }
 
 impl Default for DecodeConfig {
     fn default() -> Self {
-        Self { grasps_per_point: 1, views_per_point: 1 }
+        Self { grasps_per_point: 1 }
     }
 }
 
@@ -297,7 +294,6 @@ impl ConfigFile for GraNetConfig {
         widths("widths.crop", &w.crop)?;
         widths("widths.operation", &w.operation)?;
         count("decode.grasps_per_point", self.decode.grasps_per_point, 1, self.angles)?;
-        count("decode.views_per_point", self.decode.views_per_point, 1, 8)?;
         if let Some(tilt) = self.approach.max_tilt_deg {
             if !(tilt.is_finite() && tilt > 0.0 && tilt <= 180.0) {
                 return Err(Invalid::new("approach.max_tilt_deg", tilt, "must be in (0, 180] degrees, or null"));

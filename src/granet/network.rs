@@ -22,7 +22,7 @@ use burn::tensor::activation::softmax;
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::approach::{AllowedViews, best_view, distinct_views};
+use super::approach::{AllowedViews, best_view};
 use super::crop::cylinder_crop;
 use super::input::SceneInput;
 use super::modules::{
@@ -226,30 +226,6 @@ impl GraNet {
             .collect();
         clock.lap()?;
         let directions = views::grasp_views(config.views);
-        // At inference, `decode.views_per_point` crops each grasp point along more views: the
-        // grasp points repeat, one entry per (point, view), the first views first.
-        let (grasp_rows, grasp_gfe_index, grasp_points, grasp_views) = match (guide, config.decode.views_per_point) {
-            (Guide::Predicted, m) if m > 1 => {
-                let scores = to_vec(view_scores.clone())?;
-                let per_point: Vec<Vec<usize>> = scores
-                    .chunks_exact(config.views)
-                    .map(|s| distinct_views(s, allowed.as_ref(), &directions, m, 30.0))
-                    .collect();
-                let (mut rows, mut gfe, mut points, mut chosen) = (vec![], vec![], vec![], vec![]);
-                for round in 0..m {
-                    for (j, views) in per_point.iter().enumerate() {
-                        if let Some(&v) = views.get(round) {
-                            rows.push(grasp_rows[j]);
-                            gfe.push(grasp_gfe_index[j]);
-                            points.push(grasp_points[j]);
-                            chosen.push(v as u32);
-                        }
-                    }
-                }
-                (rows, gfe, points, chosen)
-            }
-            _ => (grasp_rows, grasp_gfe_index, grasp_points, grasp_views),
-        };
         // A view points from the grasp point to the gripper: the approach is its opposite.
         let approaches: Vec<Vector3<f32>> =
             grasp_views.iter().map(|&v| -directions[v as usize].cast::<f32>()).collect();
