@@ -77,8 +77,8 @@ fn the_shipped_model_gives_the_same_outputs_in_both_formulations() {
         let width = values.len() / order.len();
         order.iter().flat_map(|&j| values[j * width..(j + 1) * width].to_vec()).collect::<Vec<_>>()
     };
-    let per_point = |f: &GraNetOutput, r: &GraNetOutput, pick: fn(&GraNetOutput) -> Vec<f32>| {
-        (rows(pick(f), &fast_order), rows(pick(r), &reference_order))
+    let per_point = |f: &GraNetOutput, r: &GraNetOutput, tensor: fn(&GraNetOutput) -> Vec<f32>| {
+        (rows(tensor(f), &fast_order), rows(tensor(r), &reference_order))
     };
     let (views, scores, angles, widths) = (
         per_point(&fast, &reference, |o| to_vec(o.view_scores.clone()).unwrap()),
