@@ -23,6 +23,8 @@ use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::support::max_abs_diff;
+
 /// burn's flex RNG (parameter init, dropout) is one global: tests that seed it and draw from
 /// it must not interleave.
 static RNG: Mutex<()> = Mutex::new(());
@@ -37,11 +39,6 @@ fn random_rows(rng: &mut ChaCha8Rng, rows: usize, width: usize) -> Vec<f32> {
 
 fn random_knn(rng: &mut ChaCha8Rng, nodes: usize, k: usize) -> Vec<u32> {
     (0..nodes * k).map(|_| rng.random_range(0..nodes as u32)).collect()
-}
-
-fn max_abs_diff(a: &[f32], b: &[f32]) -> f32 {
-    assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
 }
 
 #[test]

@@ -13,6 +13,8 @@ use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
 use binpick::granet::{GraNetConfig, GraNetOutput, GranetModel, GranetPredictor, Guide, SceneInput};
 
+use crate::support::max_abs_diff;
+
 /// AP (percent, mean over the friction levels) that `binpick eval --scenes scenes/seen.yaml
 /// --predictor granet --limit 3` measured with the shipped folder (21.17), less a fifth for
 /// float differences between machines and thread counts.
@@ -97,7 +99,7 @@ fn the_shipped_model_gives_the_same_outputs_in_both_formulations() {
     for (what, a, b) in pairs {
         assert_eq!(a.len(), b.len(), "{what}");
         let scale = b.iter().fold(0.0f32, |m, v| m.max(v.abs())).max(1.0);
-        let diff = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+        let diff = max_abs_diff(&a, &b);
         assert!(diff <= 1e-4 * scale, "{what}: differs by {diff} (largest value {scale})");
     }
 }

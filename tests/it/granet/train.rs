@@ -14,6 +14,8 @@ use binpick::granet::train::{EpochRecord, TrainError, TrainOptions};
 use binpick::granet::{GraNetConfig, Guide, SceneInput};
 use nalgebra::Point3;
 
+use crate::support::max_abs_diff;
+
 /// burn's flex RNG is one global: training runs must not interleave.
 static RNG: Mutex<()> = Mutex::new(());
 
@@ -142,12 +144,6 @@ fn bad_options_and_other_runs_are_clear_errors() {
     assert_eq!(GranetModel::load(&dir.path().join("m"), &cpu_device()).unwrap().config, decoded);
 }
 
-/// The largest difference between two output vectors.
-fn max_difference(a: &[f32], b: &[f32]) -> f32 {
-    assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
-}
-
 #[test]
 fn a_fine_tune_starts_from_the_given_folders_weights() {
     let _g = lock();
@@ -167,8 +163,8 @@ fn a_fine_tune_starts_from_the_given_folders_weights() {
     let provenance = GranetModel::load(&dir.path().join("tuned"), &cpu_device()).unwrap().provenance;
     assert_eq!(provenance["init_from"], dir.path().join("start").display().to_string());
     let start = final_outputs(dir.path(), "start");
-    let near = max_difference(&final_outputs(dir.path(), "tuned"), &start);
-    let far = max_difference(&final_outputs(dir.path(), "fresh"), &start);
+    let near = max_abs_diff(&final_outputs(dir.path(), "tuned"), &start);
+    let far = max_abs_diff(&final_outputs(dir.path(), "fresh"), &start);
     assert!(near < 1e-3 && far > 100.0 * near, "from the folder {near}, from seeded weights {far}");
     // Another network, or no model there: clear errors before any training.
     let other = dir.path().join("other.yaml");
