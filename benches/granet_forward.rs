@@ -1,6 +1,6 @@
 //! GraNet's whole forward pass on the flex CPU device (inference, `Guide::Predicted`): the
-//! shipped CPU-sized model (`--model`'s default, `granet::predictor::default_model_dir`, budget 150 ms, docs/performance.md) and a
-//! freshly initialised paper-sized one, on a synthetic pile and, for the shipped model, on 4096
+//! shipped CPU-sized model (`--model`'s default, `granet::predictor::default_model_dir`; budget
+//! 150 ms, docs/performance.md) and a freshly initialised paper-sized one, on a synthetic pile and, for the shipped model, on 4096
 //! points of a scanned bin. Each runs in `Formulation::Fast` and, side by side in the same run,
 //! `Formulation::Reference` (burn's batch norm, the crop MLP over every slot), so the speed-up
 //! is a ratio measured under the same load. Criterion times the scene preparation

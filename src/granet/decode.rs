@@ -45,22 +45,19 @@ pub fn decode_grasps(
         let slot = |d: usize, a: usize| (j * depths + d) * angles + a;
         // The paper's (score, depth, angle): per depth the angle of the largest logit, the
         // depth of the best score there.
-        let paper = (0..depths)
-            .map(|d| {
+        let paper = best_scored(
+            (0..depths).map(|d| {
                 let a = argmax(&logits[slot(d, 0)..slot(d, angles)]);
                 (scores[slot(d, a)], d, a)
-            })
-            .fold((f32::NEG_INFINITY, 0, 0), |best, c| if c.0 > best.0 { c } else { best });
+            }),
+            (0, 0),
+        );
         let mut chosen = vec![paper];
         if per_point > 1 {
             // Every other angle at its best-scoring depth, best score first.
-            let mut others: Vec<(f32, usize, usize)> = (0..angles)
+            let mut others: Vec<Scored> = (0..angles)
                 .filter(|&a| a != paper.2)
-                .map(|a| {
-                    (0..depths)
-                        .map(|d| (scores[slot(d, a)], d, a))
-                        .fold((f32::NEG_INFINITY, 0, a), |best, c| if c.0 > best.0 { c } else { best })
-                })
+                .map(|a| best_scored((0..depths).map(|d| (scores[slot(d, a)], d, a)), (0, a)))
                 .collect();
             others.sort_by(|x, y| y.0.total_cmp(&x.0));
             chosen.extend(others.into_iter().take(per_point - 1));
@@ -81,4 +78,13 @@ pub fn decode_grasps(
         }
     }
     Ok(grasps)
+}
+
+/// A candidate grasp of one point: (score, depth index, angle index).
+type Scored = (f32, usize, usize);
+
+/// The candidate of largest score, the first of equal ones; (depth, angle) `fallback` with score
+/// -inf when none beats -inf (all NaN).
+fn best_scored(candidates: impl Iterator<Item = Scored>, fallback: (usize, usize)) -> Scored {
+    candidates.fold((f32::NEG_INFINITY, fallback.0, fallback.1), |best, c| if c.0 > best.0 { c } else { best })
 }
