@@ -45,6 +45,10 @@ training:
 approach:
   max_tilt_deg: null          # null: every view (the paper); e.g. 90.0: approaches within 90 deg of straight down only
 # Decoding (inference only; docs/granet.md, 'Decoding'): the paper's grasp per grasp point, then
-# the other angles by score. 12 was chosen on scenes/validation.yaml (1: the paper's).
+# the other angles by score, each at the best-scoring of `depths`; the opening is the predicted
+# contact width x width_margin. All three were chosen on scenes/validation.yaml (the paper's:
+# 1, every depth, 1.2).
 decode:
   grasps_per_point: 12        # 1..=angles
+  width_margin: 1.3           # 1..=2
+  depths: [0.02, 0.03]        # some of crop.depths; null: every one

@@ -102,23 +102,43 @@ impl ApproachConfig {
 }
 
 /// How grasps are decoded from the operation head (docs/granet.md, 'Decoding').
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DecodeConfig {
     /// Grasps per grasp point: 1 is the paper's (the angle of the largest angle logit); more
     /// adds, after it, the other in-plane angles with the highest scores, each at its
     /// best-scoring depth. At most `angles`.
     pub grasps_per_point: usize,
+    /// The opening is the predicted contact width times this (then clipped to 0.1 m): 1.2 is
+    /// graspnet-baseline's. The labels' widths are bare contact widths, so the margin is what
+    /// keeps a finger clear of the object when the width head errs. In [1, 2].
+    pub width_margin: f64,
+    /// The depths (of `crop.depths`, metres) a grasp may take: each point's grasps take the
+    /// best-scoring one of these. `None` (the paper's): every depth.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depths: Option<Vec<f64>>,
 }
 
 impl Default for DecodeConfig {
     fn default() -> Self {
-        Self { grasps_per_point: 1 }
+        Self { grasps_per_point: 1, width_margin: PAPER_WIDTH_MARGIN, depths: None }
     }
 }
 
+/// graspnet-baseline's width margin: the predicted width is multiplied by it.
+pub const PAPER_WIDTH_MARGIN: f64 = 1.2;
+
 impl DecodeConfig {
-    /// Whether decoding is the paper's (one grasp per point).
+    /// The indices into `crop_depths` that decoding may choose, in order (every one unless
+    /// `depths` names some; names not among them are left out, as validation refuses them).
+    pub fn depth_indices(&self, crop_depths: &[f64]) -> Vec<usize> {
+        match &self.depths {
+            None => (0..crop_depths.len()).collect(),
+            Some(allowed) => (0..crop_depths.len()).filter(|&d| allowed.contains(&crop_depths[d])).collect(),
+        }
+    }
+
+    /// Whether decoding is the paper's (one grasp per point at its width x 1.2, any depth).
     pub fn is_paper(&self) -> bool {
         *self == Self::default()
     }
@@ -294,6 +314,19 @@ impl ConfigFile for GraNetConfig {
         widths("widths.crop", &w.crop)?;
         widths("widths.operation", &w.operation)?;
         count("decode.grasps_per_point", self.decode.grasps_per_point, 1, self.angles)?;
+        let margin = self.decode.width_margin;
+        if !(1.0..=2.0).contains(&margin) {
+            return Err(Invalid::new("decode.width_margin", margin, "must be in [1, 2]"));
+        }
+        if let Some(allowed) = &self.decode.depths {
+            if allowed.is_empty() || allowed.iter().any(|d| !c.depths.contains(d)) {
+                return Err(Invalid::new(
+                    "decode.depths",
+                    allowed,
+                    format!("must be some of crop.depths {:?}", c.depths),
+                ));
+            }
+        }
         if let Some(tilt) = self.approach.max_tilt_deg {
             if !(tilt.is_finite() && tilt > 0.0 && tilt <= 180.0) {
                 return Err(Invalid::new("approach.max_tilt_deg", tilt, "must be in (0, 180] degrees, or null"));

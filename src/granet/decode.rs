@@ -1,8 +1,9 @@
 //! Decoding GraNet's outputs into grasps (docs/granet.md, 'Decoding', as graspnet-baseline):
 //! per grasp point the crop's view, per depth the angle of the largest angle logit and the
-//! score and width there, the depth of the best score; width x 1.2 clipped to 0.1 m, height
-//! 0.02 m; grasp points predicted as background are dropped. With `decode.grasps_per_point` above
-//! 1, each point adds the other angles with the highest scores, each at its best-scoring depth.
+//! score and width there, the depth of the best score; width x `decode.width_margin` (the
+//! paper's 1.2) clipped to 0.1 m, height 0.02 m; grasp points predicted as background are
+//! dropped. With `decode.grasps_per_point` above 1, each point adds the other angles with the
+//! highest scores, each at its best-scoring depth; `decode.depths` limits the depths chosen.
 
 use nalgebra::{Isometry3, Translation3};
 
@@ -14,8 +15,6 @@ use super::{GraNetConfig, GranetError};
 use crate::grasp::Grasp;
 use crate::grasp::views::{grasp_angle, grasp_rotation, grasp_views};
 
-/// graspnet-baseline's width margin: the predicted width is multiplied by it.
-pub const WIDTH_MARGIN: f64 = 1.2;
 /// graspnet-baseline's width limit, metres: wider grasps are clipped to it.
 pub const MAX_WIDTH: f64 = 0.1;
 /// graspnet-baseline's finger height, metres, given to every decoded grasp.
@@ -35,6 +34,8 @@ pub fn decode_grasps(
         (to_vec(op.scores.clone())?, to_vec(op.angle_logits.clone())?, to_vec(op.widths.clone())?);
     let (depths, angles) = (config.crop.depths.len(), config.angles);
     let per_point = config.decode.grasps_per_point.clamp(1, angles);
+    let allowed = config.decode.depth_indices(&config.crop.depths);
+    let Some(&first_depth) = allowed.first() else { return Ok(Vec::new()) };
     let views = grasp_views(config.views);
     let mut grasps = Vec::with_capacity(output.grasp_rows.len() * per_point);
     for (j, &row) in output.grasp_rows.iter().enumerate() {
@@ -46,18 +47,18 @@ pub fn decode_grasps(
         // The paper's (score, depth, angle): per depth the angle of the largest logit, the
         // depth of the best score there.
         let paper = best_scored(
-            (0..depths).map(|d| {
+            allowed.iter().map(|&d| {
                 let a = argmax(&logits[slot(d, 0)..slot(d, angles)]);
                 (scores[slot(d, a)], d, a)
             }),
-            (0, 0),
+            (first_depth, 0),
         );
         let mut chosen = vec![paper];
         if per_point > 1 {
             // Every other angle at its best-scoring depth, best score first.
             let mut others: Vec<Scored> = (0..angles)
                 .filter(|&a| a != paper.2)
-                .map(|a| best_scored((0..depths).map(|d| (scores[slot(d, a)], d, a)), (0, a)))
+                .map(|a| best_scored(allowed.iter().map(|&d| (scores[slot(d, a)], d, a)), (first_depth, a)))
                 .collect();
             others.sort_by(|x, y| y.0.total_cmp(&x.0));
             chosen.extend(others.into_iter().take(per_point - 1));
@@ -65,7 +66,7 @@ pub fn decode_grasps(
         let centre = (input.points[row as usize].coords + input.centre).cast::<f64>();
         let view = &views[output.grasp_views[j] as usize];
         for (score, d, a) in chosen {
-            let width = f64::from(widths[slot(d, a)]) * WIDTH_MARGIN;
+            let width = f64::from(widths[slot(d, a)]) * config.decode.width_margin;
             let rotation = grasp_rotation(view, grasp_angle(a, angles));
             grasps.push(Grasp {
                 pose: Isometry3::from_parts(Translation3::from(centre), rotation.into()),

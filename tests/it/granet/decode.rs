@@ -9,12 +9,48 @@ use binpick::granet::decode::decode_grasps;
 use binpick::granet::model_folder::GranetModel;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
-use binpick::granet::{DecodeConfig, GraNetConfig, Guide, SceneInput};
+use binpick::granet::{DecodeConfig, GraNetConfig, GraNetOutput, Guide, SceneInput};
 use binpick::grasp::Grasp;
 use nalgebra::Vector3;
 
 fn per_point(config: &GraNetConfig, grasps_per_point: usize) -> GraNetConfig {
-    GraNetConfig { decode: DecodeConfig { grasps_per_point }, ..config.clone() }
+    GraNetConfig { decode: DecodeConfig { grasps_per_point, ..config.decode.clone() }, ..config.clone() }
+}
+
+/// A tiny untrained model's forward over a synthetic scene: its config, input and output.
+fn tiny_forward() -> (GraNetConfig, SceneInput, GraNetOutput) {
+    let config = GraNetConfig { dropout: 0.0, ..GraNetConfig::tiny() };
+    let model = GranetModel::new(config.clone(), &cpu_device(), 11).unwrap();
+    let (points, _) = synthetic_scene(&config, config.points, 6, 7);
+    let input = SceneInput::new(&points, &config, 0).unwrap();
+    let out = model.network.forward(&config, &input, Guide::Predicted).unwrap();
+    (config, input, out)
+}
+
+/// The grasp points decoding keeps (those predicted on an object), in order.
+fn on_objects(out: &GraNetOutput) -> Vec<usize> {
+    let objectness = to_vec(out.objectness.clone()).unwrap();
+    (0..out.grasp_rows.len())
+        .filter(|&j| {
+            let g = out.grasp_gfe_index[j] as usize;
+            objectness[2 * g + 1] > objectness[2 * g]
+        })
+        .collect()
+}
+
+/// `config/granet.yaml` as shipped with `key: shipped` set to `key: value`, parsed.
+fn shipped_with(key: &str, shipped: &str, value: &str) -> Result<GraNetConfig, ConfigError> {
+    let text = DEFAULT_GRANET_YAML.replace(&format!("{key}: {shipped}"), &format!("{key}: {value}"));
+    parse::<GraNetConfig>(&text, Path::new("granet.yaml"), Path::new("."))
+}
+
+/// Every one of `values` for the shipped `key: shipped` is refused as `decode.<key>`.
+fn assert_refused(key: &str, shipped: &str, values: &[&str]) {
+    for bad in values {
+        let e = shipped_with(key, shipped, bad).unwrap_err();
+        let field = format!("decode.{key}");
+        assert!(matches!(&e, ConfigError::Invalid { field: f, .. } if *f == field), "{bad}: {e}");
+    }
 }
 
 /// The angle between two grasps' in-plane axes (grasp y) about their shared approach, degrees.
@@ -25,11 +61,7 @@ fn in_plane_degrees(a: &Grasp, b: &Grasp) -> f64 {
 
 #[test]
 fn each_point_adds_its_next_best_angles_after_the_papers_grasp() {
-    let config = GraNetConfig { dropout: 0.0, ..GraNetConfig::tiny() };
-    let model = GranetModel::new(config.clone(), &cpu_device(), 11).unwrap();
-    let (points, _) = synthetic_scene(&config, config.points, 6, 7);
-    let input = SceneInput::new(&points, &config, 0).unwrap();
-    let out = model.network.forward(&config, &input, Guide::Predicted).unwrap();
+    let (config, input, out) = tiny_forward();
     let paper = decode_grasps(&out, &input, &config).unwrap();
     assert!(paper.len() >= 4, "too few grasp points on objects to check: {}", paper.len());
     assert_eq!(decode_grasps(&out, &input, &per_point(&config, 1)).unwrap(), paper);
@@ -37,13 +69,7 @@ fn each_point_adds_its_next_best_angles_after_the_papers_grasp() {
     // The best score over depths of every angle of each decoded point, from the head's output.
     let (depths, angles) = (config.crop.depths.len(), config.angles);
     let scores = to_vec(out.operation.scores.clone()).unwrap();
-    let objectness = to_vec(out.objectness.clone()).unwrap();
-    let kept: Vec<usize> = (0..out.grasp_rows.len())
-        .filter(|&j| {
-            let g = out.grasp_gfe_index[j] as usize;
-            objectness[2 * g + 1] > objectness[2 * g]
-        })
-        .collect();
+    let kept = on_objects(&out);
     assert_eq!(kept.len(), paper.len());
     let best_of_angle = |j: usize, a: usize| {
         (0..depths).map(|d| scores[(j * depths + d) * angles + a]).fold(f32::NEG_INFINITY, f32::max)
@@ -78,19 +104,81 @@ fn each_point_adds_its_next_best_angles_after_the_papers_grasp() {
 
 #[test]
 fn grasps_per_point_is_validated_and_left_out_means_the_papers() {
-    let yaml = |value: &str| {
-        let text = DEFAULT_GRANET_YAML.replace("grasps_per_point: 12", &format!("grasps_per_point: {value}"));
-        parse::<GraNetConfig>(&text, Path::new("granet.yaml"), Path::new("."))
-    };
-    assert_eq!(yaml("12").unwrap().decode.grasps_per_point, 12, "the shipped file's");
-    for bad in ["0", "13"] {
-        let e = yaml(bad).unwrap_err();
-        assert!(matches!(&e, ConfigError::Invalid { field, .. } if field == "decode.grasps_per_point"), "{bad}: {e}");
-    }
+    assert_eq!(shipped_with("grasps_per_point", "12", "12").unwrap().decode.grasps_per_point, 12, "the shipped file's");
+    assert_refused("grasps_per_point", "12", &["0", "13"]);
     let old = DEFAULT_GRANET_YAML.split("\ndecode:").next().unwrap();
     let config = parse::<GraNetConfig>(old, Path::new("old.yaml"), Path::new(".")).unwrap();
     assert!(config.decode.is_paper());
     // Written only when not the paper's, so older folders' config.json read back unchanged.
     let json = serde_json::to_value(per_point(&config, 1)).unwrap();
     assert!(json.get("decode").is_none(), "{json}");
+}
+
+#[test]
+fn the_width_margin_scales_every_opening_and_nothing_else() {
+    let (config, input, out) = tiny_forward();
+    let with_margin = |width_margin: f64| {
+        let decode = DecodeConfig { width_margin, ..per_point(&config, 3).decode };
+        decode_grasps(&out, &input, &GraNetConfig { decode, ..config.clone() }).unwrap()
+    };
+    let (bare, wide) = (with_margin(1.0), with_margin(1.5));
+    assert!(!bare.is_empty());
+    assert_eq!(bare.len(), wide.len());
+    let mut unclipped = 0;
+    for (b, w) in bare.iter().zip(&wide) {
+        assert_eq!((b.pose, b.depth, b.score, b.height), (w.pose, w.depth, w.score, w.height));
+        // Clipped to graspnet's 0.1 m, else 1.5 times the bare width.
+        let expected = (b.width * 1.5).min(0.1);
+        assert!((w.width - expected).abs() < 1e-9, "{} from {}", w.width, b.width);
+        unclipped += usize::from(b.width * 1.5 < 0.1);
+    }
+    assert!(unclipped > 0, "every width clipped: the test checks nothing");
+}
+
+#[test]
+fn the_width_margin_is_validated_and_left_out_means_the_papers() {
+    assert_eq!(shipped_with("width_margin", "1.3", "1.3").unwrap().decode.width_margin, 1.3, "the shipped file's");
+    assert_refused("width_margin", "1.3", &["0.9", "2.5", ".nan", "-1.2"]);
+    let text = DEFAULT_GRANET_YAML.replace("  width_margin: 1.3", "");
+    let config = parse::<GraNetConfig>(&text, Path::new("granet.yaml"), Path::new(".")).unwrap();
+    assert_eq!(config.decode.width_margin, 1.2, "graspnet-baseline's when left out");
+}
+
+#[test]
+fn decoding_keeps_to_the_allowed_depths_and_takes_the_best_of_them() {
+    let (config, input, out) = tiny_forward();
+    let with_depths = |depths: Option<Vec<f64>>| {
+        let decode = DecodeConfig { depths, ..per_point(&config, 4).decode };
+        decode_grasps(&out, &input, &GraNetConfig { decode, ..config.clone() }).unwrap()
+    };
+    let every = with_depths(None);
+    assert_eq!(with_depths(Some(config.crop.depths.clone())), every, "naming every depth is the paper's");
+    assert!(every.iter().any(|g| g.depth < 0.015 || g.depth > 0.035), "nothing for the limit to change");
+    let allowed = vec![0.02, 0.03];
+    let limited = with_depths(Some(allowed.clone()));
+    assert_eq!(limited.len(), every.len(), "the limit drops no grasp");
+    assert!(limited.iter().all(|g| allowed.contains(&g.depth)), "a grasp outside {allowed:?}");
+    // Each added grasp's depth is the better-scoring allowed one for its angle.
+    let (depths, angles) = (config.crop.depths.len(), config.angles);
+    let scores = to_vec(out.operation.scores.clone()).unwrap();
+    let score = |j: usize, d: usize, a: usize| f64::from(scores[(j * depths + d) * angles + a]);
+    for (group, &j) in limited.chunks(4).zip(&on_objects(&out)) {
+        for g in &group[1..] {
+            let (d, other) = if g.depth == 0.02 { (1, 2) } else { (2, 1) };
+            let a = (0..angles).find(|&a| score(j, d, a) == g.score).expect("a score of no slot at its depth");
+            assert!(score(j, other, a) <= g.score, "the other allowed depth scores higher");
+        }
+    }
+}
+
+#[test]
+fn allowed_depths_must_be_crop_depths() {
+    let shipped = "[0.02, 0.03]";
+    assert_eq!(
+        shipped_with("depths", shipped, shipped).unwrap().decode.depths,
+        Some(vec![0.02, 0.03]),
+        "the shipped file's"
+    );
+    assert_eq!(shipped_with("depths", shipped, "null").unwrap().decode.depths, None);
+    assert_refused("depths", shipped, &["[]", "[0.025]", "[0.02, 0.05]"]);
 }

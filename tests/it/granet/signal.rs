@@ -85,7 +85,10 @@ fn an_old_config_json_loads_as_the_papers_and_a_new_one_records_its_options() {
     assert_eq!(cpu.training.value_classes_from, ValueClassesFrom::ObjectQuantiles);
     assert_eq!(cpu.training.score_targets, ScoreTargets::WholeGrid);
     assert!(model.config.decode.is_paper() && !cpu.decode.is_paper());
-    assert_eq!(model.config, GraNetConfig { training: model.config.training, decode: model.config.decode, ..cpu });
+    assert_eq!(
+        model.config,
+        GraNetConfig { training: model.config.training, decode: model.config.decode.clone(), ..cpu }
+    );
 
     // A paper config writes no option, so its config.json is as before; others are recorded.
     let dir = tempfile::tempdir().unwrap();

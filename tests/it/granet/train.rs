@@ -138,7 +138,8 @@ fn bad_options_and_other_runs_are_clear_errors() {
     // Decoding is not training: the run resumes with the file's decoding changed, and its
     // folder records the new one.
     let config = binpick::config::load::<GraNetConfig>(&yaml).unwrap();
-    let decoded = GraNetConfig { decode: binpick::granet::DecodeConfig { grasps_per_point: 3 }, ..config };
+    let decoded =
+        GraNetConfig { decode: binpick::granet::DecodeConfig { grasps_per_point: 3, ..Default::default() }, ..config };
     std::fs::write(&yaml, yaml_serde::to_string(&decoded).unwrap()).unwrap();
     assert_eq!(run(&options(dir.path(), &yaml, "m", 2)).unwrap().len(), 2);
     assert_eq!(GranetModel::load(&dir.path().join("m"), &cpu_device()).unwrap().config, decoded);
