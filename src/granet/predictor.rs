@@ -99,6 +99,12 @@ impl GraspPredictor for GranetPredictor {
     fn predict(&self, observation: &Observation) -> Result<Vec<Grasp>, PredictError> {
         Ok(self.run(observation)?.grasps)
     }
+
+    /// The network config (decoding included) and the weights' provenance.
+    fn settings(&self) -> Option<serde_json::Value> {
+        let config = serde_json::to_value(&self.model.config).ok()?;
+        Some(serde_json::json!({ "model": { "config": config, "provenance": self.model.provenance } }))
+    }
 }
 
 /// Indices of exactly `n` of `len` points: a random subset without repeats when there are

@@ -109,6 +109,12 @@ pub trait GraspPredictor: Send + Sync {
     fn name(&self) -> &str;
     /// Grasps in the cloud's frame, any order; scores comparable within one call.
     fn predict(&self, observation: &Observation) -> Result<Vec<Grasp>, PredictError>;
+    /// What decides this predictor's grasps besides the options and cell config that set it up
+    /// (GraNet: its model folder's config and provenance). A trial campaign records it and
+    /// refuses to resume with other settings. `None`: nothing beyond those.
+    fn settings(&self) -> Option<serde_json::Value> {
+        None
+    }
 }
 
 /// The checks every predictor starts with: points, channels, a finite viewpoint. Returns the

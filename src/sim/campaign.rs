@@ -211,6 +211,13 @@ impl LoopPredictor {
             LoopPredictor::Truth(kind, _) => kind.name(),
         }
     }
+
+    fn settings(&self) -> Option<serde_json::Value> {
+        match self {
+            LoopPredictor::Shared(p) => p.settings(),
+            LoopPredictor::Truth(..) => None,
+        }
+    }
 }
 
 fn make_predictor(
@@ -232,11 +239,14 @@ fn make_predictor(
     Ok(LoopPredictor::Truth(truth_kind, Arc::new(truth)))
 }
 
-/// What `campaign.json` holds: the options that decide the results, and the config used.
+/// What `campaign.json` holds: the options that decide the results, the config used, and the
+/// predictor's own settings (`GraspPredictor::settings`) where it has any.
 #[derive(Debug, Serialize)]
 struct CampaignRecord {
     options: RunOptions,
     config: CellConfig,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    predictor: Option<serde_json::Value>,
 }
 
 fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignError> {
@@ -255,6 +265,11 @@ fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignErr
             }
             if earlier["config"] != now["config"] {
                 return Err(CampaignError::Mismatch { dir: dir.into(), what: "another cell config".into() });
+            }
+            // The same `--model` folder may have been retrained or decode otherwise since.
+            if earlier["predictor"] != now["predictor"] {
+                let what = "other predictor settings (the GraNet folder's config.json changed: its network, decoding or weights' provenance)".into();
+                return Err(CampaignError::Mismatch { dir: dir.into(), what });
             }
             Ok(())
         }
@@ -277,7 +292,8 @@ fn run_campaign(
     let (shard, shards) = parse_shard(options.shard.as_deref())?;
     let library = ObjectLibrary::load(&cell.objects).map_err(CampaignError::setup)?;
     let predictor = make_predictor(options, &cell, predictors)?;
-    check_campaign(&options.out, &CampaignRecord { options: options.clone(), config: cell.clone() })?;
+    let record = CampaignRecord { options: options.clone(), config: cell.clone(), predictor: predictor.settings() };
+    check_campaign(&options.out, &record)?;
     let planned: Vec<Planned> =
         plan_campaign(options, &cell)?.into_iter().filter(|p| p.key.index % shards == shard).collect();
     let mut log = TrialLog::open(&options.out)?;

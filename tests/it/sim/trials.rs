@@ -286,7 +286,7 @@ fn a_killed_run_resumes_to_the_same_result_and_shards_merge_to_it() {
 }
 
 #[test]
-fn granet_runs_in_the_loop_from_a_model_folder_and_a_missing_one_is_named() {
+fn granet_runs_in_the_loop_from_a_model_folder_resumes_only_as_it_was_and_a_missing_one_is_named() {
     use binpick::granet::model_folder::GranetModel;
     use binpick::granet::tensor::cpu_device;
     let dir = tempfile::tempdir().unwrap();
@@ -302,9 +302,19 @@ fn granet_runs_in_the_loop_from_a_model_folder_and_a_missing_one_is_named() {
         model: Some(model),
         ..options(&dir.path().join(out), vec![set.clone()])
     };
-    trials(granet("run", model));
+    trials(granet("run", model.clone()));
     let log = attempts(&dir.path().join("run"));
     assert!(!log.is_empty() && log.iter().all(|a| a["predictor"] == "granet"), "{log:?}");
+    // The run resumes (with nothing left to do) as long as the folder is as it was; decoding
+    // otherwise since, the same options would mix two predictors in one log.
+    trials(granet("run", model.clone()));
+    assert_eq!(attempts(&dir.path().join("run")), log);
+    let mut changed = GranetModel::load(&model, &cpu_device()).unwrap();
+    changed.config.decode.width_margin = 1.5;
+    changed.save(&model).unwrap();
+    let e = run(&TrialsOptions { merge: None, run: granet("run", model) }).unwrap_err();
+    assert!(e.to_string().contains("other predictor settings"), "{e}");
+    assert_eq!(attempts(&dir.path().join("run")), log, "the log is kept as it was");
     let e = run(&TrialsOptions { merge: None, run: granet("none", dir.path().join("none")) }).unwrap_err();
     assert!(e.to_string().contains("binpick train"), "{e}");
     let e = run(&TrialsOptions {
