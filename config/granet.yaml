@@ -46,9 +46,11 @@ approach:
   max_tilt_deg: null          # null: every view (the paper); e.g. 90.0: approaches within 90 deg of straight down only
 # Decoding (inference only; docs/granet.md, 'Decoding'): the paper's grasp per grasp point, then
 # the other angles by score, each at the best-scoring of `depths`; the opening is the predicted
-# contact width x width_margin. All three were chosen on scenes/validation.yaml (the paper's:
-# 1, every depth, 1.2).
+# contact width x width_margin; `score: levels` multiplies each grasp's score by its point's
+# view score and value. All four were chosen on scenes/validation.yaml (the paper's: 1, 1.2,
+# every depth, operation).
 decode:
   grasps_per_point: 12        # 1..=angles
   width_margin: 1.3           # 1..=2
   depths: [0.02, 0.03]        # some of crop.depths; null: every one
+  score: levels               # operation: the operation head's score alone; levels: x view score x value

@@ -117,11 +117,26 @@ pub struct DecodeConfig {
     /// best-scoring one of these. `None` (the paper's): every depth.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub depths: Option<Vec<f64>>,
+    /// What a grasp's score (its rank in NMS, evaluation and the pick loop) is.
+    pub score: GraspScore,
+}
+
+/// The score decoding gives a grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GraspScore {
+    /// The operation head's score alone (the paper's).
+    #[default]
+    Operation,
+    /// The operation score times the grasp point's predicted view score (for the view it was
+    /// cropped along, negative read as 0) and its expected degree of value / (classes - 1): each
+    /// level's prediction (point, view, grasp) counted once.
+    Levels,
 }
 
 impl Default for DecodeConfig {
     fn default() -> Self {
-        Self { grasps_per_point: 1, width_margin: PAPER_WIDTH_MARGIN, depths: None }
+        Self { grasps_per_point: 1, width_margin: PAPER_WIDTH_MARGIN, depths: None, score: GraspScore::Operation }
     }
 }
 
@@ -138,7 +153,8 @@ impl DecodeConfig {
         }
     }
 
-    /// Whether decoding is the paper's (one grasp per point at its width x 1.2, any depth).
+    /// Whether decoding is the paper's (one grasp per point at its width x 1.2, any depth,
+    /// scored by the operation head).
     pub fn is_paper(&self) -> bool {
         *self == Self::default()
     }

@@ -3,12 +3,16 @@
 //! score and width there, the depth of the best score; width x `decode.width_margin` (the
 //! paper's 1.2) clipped to 0.1 m, height 0.02 m; grasp points predicted as background are
 //! dropped. With `decode.grasps_per_point` above 1, each point adds the other angles with the
-//! highest scores, each at its best-scoring depth; `decode.depths` limits the depths chosen.
+//! highest scores, each at its best-scoring depth; `decode.depths` limits the depths chosen, and
+//! `decode.score: levels` scores each grasp by its point's value and view as well.
+
+use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Translation3};
 
+use super::config::GraspScore;
 use super::input::SceneInput;
-use super::network::GraNetOutput;
+use super::network::{GraNetOutput, expected_class};
 use super::targets::argmax;
 use super::tensor::to_vec;
 use super::{GraNetConfig, GranetError};
@@ -37,6 +41,10 @@ pub fn decode_grasps(
     let allowed = config.decode.depth_indices(&config.crop.depths);
     let Some(&first_depth) = allowed.first() else { return Ok(Vec::new()) };
     let views = grasp_views(config.views);
+    let level_factors = match config.decode.score {
+        GraspScore::Operation => None,
+        GraspScore::Levels => Some(level_factors(output, config)?),
+    };
     let mut grasps = Vec::with_capacity(output.grasp_rows.len() * per_point);
     for (j, &row) in output.grasp_rows.iter().enumerate() {
         let g = output.grasp_gfe_index[j] as usize;
@@ -65,6 +73,7 @@ pub fn decode_grasps(
         }
         let centre = (input.points[row as usize].coords + input.centre).cast::<f64>();
         let view = &views[output.grasp_views[j] as usize];
+        let factor = level_factors.as_ref().map_or(1.0, |f| f[j]);
         for (score, d, a) in chosen {
             let width = f64::from(widths[slot(d, a)]) * config.decode.width_margin;
             let rotation = grasp_rotation(view, grasp_angle(a, angles));
@@ -73,12 +82,32 @@ pub fn decode_grasps(
                 width: width.clamp(0.0, MAX_WIDTH),
                 height: FINGER_HEIGHT,
                 depth: config.crop.depths[d],
-                score: f64::from(score),
+                score: f64::from(score * factor),
                 object: None,
             });
         }
     }
     Ok(grasps)
+}
+
+/// Per grasp point, its view score (the view it was cropped along, at least 0) times its
+/// expected degree of value over the largest class: `GraspScore::Levels`' factor.
+fn level_factors(output: &GraNetOutput, config: &GraNetConfig) -> Result<Vec<f32>, GranetError> {
+    let values = expected_class(output.value_logits.clone())?;
+    let object_node: HashMap<u32, usize> = output.object_rows.iter().enumerate().map(|(i, &r)| (r, i)).collect();
+    let view_scores = to_vec(output.view_scores.clone())?;
+    let top_class = (config.value_classes.max(2) - 1) as f32;
+    let views = config.views;
+    output
+        .grasp_rows
+        .iter()
+        .enumerate()
+        .map(|(j, row)| {
+            let value = object_node.get(row).map_or(0.0, |&i| values[i] / top_class);
+            let view = view_scores[j * views + output.grasp_views[j] as usize].max(0.0);
+            Ok(view * value)
+        })
+        .collect()
 }
 
 /// A candidate grasp of one point: (score, depth index, angle index).

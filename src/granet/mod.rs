@@ -26,7 +26,7 @@ pub mod train;
 pub mod value_classes;
 
 pub use approach::AllowedViews;
-pub use config::{ApproachConfig, CropConfig, DecodeConfig, GraNetConfig, TrainingConfig, WidthConfig};
+pub use config::{ApproachConfig, CropConfig, DecodeConfig, GraNetConfig, GraspScore, TrainingConfig, WidthConfig};
 pub use crop::{Crops, CylinderCrop, cylinder_crop};
 pub use dataset::{Augmentation, Dataset, DatasetError, Sample, augment, read_sample, write_sample};
 pub use error::GranetError;

@@ -1,5 +1,6 @@
-//! Decoding more than one grasp per grasp point (`decode.grasps_per_point`): the paper's grasp
-//! first, then the other in-plane angles by falling score, each at its best-scoring depth.
+//! The decoding options (`decode`): more than one grasp per grasp point (the paper's grasp
+//! first, then the other in-plane angles by falling score, each at its best-scoring depth), the
+//! width margin, the allowed depths and the levels score.
 
 use std::path::Path;
 
@@ -9,8 +10,9 @@ use binpick::granet::decode::decode_grasps;
 use binpick::granet::model_folder::GranetModel;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
-use binpick::granet::{DecodeConfig, GraNetConfig, GraNetOutput, Guide, SceneInput};
+use binpick::granet::{DecodeConfig, GraNetConfig, GraNetOutput, GraspScore, Guide, SceneInput};
 use binpick::grasp::Grasp;
+use burn::tensor::activation::softmax;
 use nalgebra::Vector3;
 
 fn per_point(config: &GraNetConfig, grasps_per_point: usize) -> GraNetConfig {
@@ -25,6 +27,11 @@ fn tiny_forward() -> (GraNetConfig, SceneInput, GraNetOutput) {
     let input = SceneInput::new(&points, &config, 0).unwrap();
     let out = model.network.forward(&config, &input, Guide::Predicted).unwrap();
     (config, input, out)
+}
+
+/// The grasps of `out` decoded with `decode` in place of `config`'s.
+fn decoded(config: &GraNetConfig, input: &SceneInput, out: &GraNetOutput, decode: DecodeConfig) -> Vec<Grasp> {
+    decode_grasps(out, input, &GraNetConfig { decode, ..config.clone() }).unwrap()
 }
 
 /// The grasp points decoding keeps (those predicted on an object), in order.
@@ -117,10 +124,8 @@ fn grasps_per_point_is_validated_and_left_out_means_the_papers() {
 #[test]
 fn the_width_margin_scales_every_opening_and_nothing_else() {
     let (config, input, out) = tiny_forward();
-    let with_margin = |width_margin: f64| {
-        let decode = DecodeConfig { width_margin, ..per_point(&config, 3).decode };
-        decode_grasps(&out, &input, &GraNetConfig { decode, ..config.clone() }).unwrap()
-    };
+    let with_margin =
+        |width_margin| decoded(&config, &input, &out, DecodeConfig { width_margin, ..per_point(&config, 3).decode });
     let (bare, wide) = (with_margin(1.0), with_margin(1.5));
     assert!(!bare.is_empty());
     assert_eq!(bare.len(), wide.len());
@@ -147,10 +152,7 @@ fn the_width_margin_is_validated_and_left_out_means_the_papers() {
 #[test]
 fn decoding_keeps_to_the_allowed_depths_and_takes_the_best_of_them() {
     let (config, input, out) = tiny_forward();
-    let with_depths = |depths: Option<Vec<f64>>| {
-        let decode = DecodeConfig { depths, ..per_point(&config, 4).decode };
-        decode_grasps(&out, &input, &GraNetConfig { decode, ..config.clone() }).unwrap()
-    };
+    let with_depths = |depths| decoded(&config, &input, &out, DecodeConfig { depths, ..per_point(&config, 4).decode });
     let every = with_depths(None);
     assert_eq!(with_depths(Some(config.crop.depths.clone())), every, "naming every depth is the paper's");
     assert!(every.iter().any(|g| g.depth < 0.015 || g.depth > 0.035), "nothing for the limit to change");
@@ -181,4 +183,34 @@ fn allowed_depths_must_be_crop_depths() {
     );
     assert_eq!(shipped_with("depths", shipped, "null").unwrap().decode.depths, None);
     assert_refused("depths", shipped, &["[]", "[0.025]", "[0.02, 0.05]"]);
+}
+
+#[test]
+fn the_levels_score_weighs_each_points_grasps_by_its_view_and_value_and_nothing_else() {
+    let (config, input, out) = tiny_forward();
+    let with_score = |score| decoded(&config, &input, &out, DecodeConfig { score, ..per_point(&config, 3).decode });
+    let (operation, levels) = (with_score(GraspScore::Operation), with_score(GraspScore::Levels));
+    assert_eq!(operation.len(), levels.len());
+    // The factor, from the heads: the chosen view's score (at least 0) times the expected class
+    // of the point's value over the largest class.
+    let view_scores = to_vec(out.view_scores.clone()).unwrap();
+    let value_probabilities = to_vec(softmax(out.value_logits.clone(), 1)).unwrap();
+    let classes = config.value_classes;
+    let mut weighed = 0;
+    for ((group_op, group_lv), &j) in operation.chunks(3).zip(levels.chunks(3)).zip(&on_objects(&out)) {
+        let node = out.object_rows.iter().position(|&r| r == out.grasp_rows[j]).unwrap();
+        let p = &value_probabilities[node * classes..(node + 1) * classes];
+        let value = p.iter().enumerate().map(|(c, &p)| c as f32 * p).sum::<f32>() / (classes - 1) as f32;
+        let view = view_scores[j * config.views + out.grasp_views[j] as usize].max(0.0);
+        for (o, l) in group_op.iter().zip(group_lv) {
+            assert_eq!((o.pose, o.width, o.depth), (l.pose, l.width, l.depth), "only the score changes");
+            let expected = o.score * f64::from(view * value);
+            assert!((l.score - expected).abs() <= 1e-6 * o.score.abs().max(1.0), "{} against {expected}", l.score);
+        }
+        weighed += usize::from(view > 0.0);
+    }
+    assert!(weighed > 0, "every view score at or below 0: the test checks nothing");
+    assert_eq!(DecodeConfig::default().score, GraspScore::Operation, "the paper's by default");
+    assert_eq!(shipped_with("score", "levels", "operation").unwrap().decode.score, GraspScore::Operation);
+    assert!(shipped_with("score", "levels", "views").is_err());
 }
