@@ -19,7 +19,7 @@ use crate::cell::predictors::{PredictorKind, check_options};
 use crate::config::{self, CellConfig};
 use crate::grasp::collision::CollisionFilter;
 use crate::grasp::eval::report::{
-    EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_rows,
+    EvalReport, ObjectRecord, SceneRecord, ViewRecord, markdown, scene_split, split_grasps, split_rows,
 };
 use crate::grasp::eval::truth::{SceneTruth, TruthObject};
 use crate::grasp::eval::{EvalConfig, EvalError, SceneModel, evaluate_scene};
@@ -193,10 +193,12 @@ fn run_with(
         tracing::warn!(scene = %r.scene, error = r.error.as_deref().unwrap_or_default(), "scene left out");
     }
     let predict_errors = records.iter().flat_map(|r| &r.views).filter(|v| v.predict_error.is_some()).count();
+    let rows = split_rows(&records, &ctx.config.friction);
     let report = EvalReport {
         predictor: ctx.source.name(),
         scene_sets: set_names,
-        rows: split_rows(&records, &ctx.config.friction),
+        grasps: split_grasps(&records, &rows),
+        rows,
         failed_scenes: records.iter().filter(|r| r.error.is_some()).map(|r| format!("{}/{}", r.set, r.scene)).collect(),
         predict_errors,
         config: ctx.config.clone(),

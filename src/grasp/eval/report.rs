@@ -1,6 +1,6 @@
 //! What `binpick eval` writes: one record per scene (JSON lines), the Table I style rows
-//! (seen / similar / novel) averaged over every view of the scenes of that split, and the
-//! table as Markdown and JSON.
+//! (seen / similar / novel) averaged over every view of the scenes of that split, where each
+//! split's grasps went (evaluated, collided, empty, closed), and the tables as Markdown and JSON.
 
 use serde::{Deserialize, Serialize};
 
@@ -70,8 +70,50 @@ pub struct EvalReport {
     pub failed_scenes: Vec<String>,
     /// Views whose prediction failed (they count as AP 0).
     pub predict_errors: usize,
+    /// Where each split's grasps went, in the order of `rows`.
+    #[serde(default)]
+    pub grasps: Vec<SplitGrasps>,
     /// The evaluation constants used.
     pub config: EvalConfig,
+}
+
+/// Where the grasps of one split's views went, summed over its views: why AP is what it is.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SplitGrasps {
+    /// The split, as in its row.
+    pub split: String,
+    /// Grasps the predictor gave (after the collision filter, when it ran).
+    pub given: usize,
+    /// Left after NMS.
+    pub after_nms: usize,
+    /// Evaluated: the protocol's best per object, what Precision@k counts.
+    pub evaluated: usize,
+    /// Evaluated grasps whose gripper holds a scene point in a finger or the bottom.
+    pub collided: usize,
+    /// Evaluated grasps with too few points between the fingers (and no collision).
+    pub empty: usize,
+    /// Evaluated grasps that close at some friction level (score above 0).
+    pub closed: usize,
+}
+
+/// [`SplitGrasps`] for every row of `rows`, from the same scenes.
+pub fn split_grasps(records: &[SceneRecord], rows: &[SplitRow]) -> Vec<SplitGrasps> {
+    rows.iter()
+        .map(|row| {
+            let mut sum = SplitGrasps { split: row.split.clone(), ..SplitGrasps::default() };
+            let views = records.iter().filter(|r| r.error.is_none() && r.split == row.split).flat_map(|r| &r.views);
+            for v in views {
+                let r = &v.result;
+                sum.given += r.input;
+                sum.after_nms += r.after_nms;
+                sum.evaluated += r.outcomes.len();
+                sum.collided += r.outcomes.iter().filter(|o| o.collided).count();
+                sum.empty += r.outcomes.iter().filter(|o| o.empty && !o.collided).count();
+                sum.closed += r.outcomes.iter().filter(|o| o.score > 0.0).count();
+            }
+            sum
+        })
+        .collect()
 }
 
 /// The split a scene's objects share, or [`MIXED`] (also for a scene with no objects).
@@ -126,6 +168,24 @@ pub fn markdown(report: &EvalReport) -> String {
             pct(s_.and_then(|x| x.ap_04)),
         ));
     }
+    if report.grasps.iter().any(|g| g.evaluated > 0) {
+        s.push_str("\nWhere the grasps went (summed over the views; shares of the evaluated ones):\n\n");
+        s.push_str("| split | given | after NMS | evaluated | collided | empty | closed |\n");
+        s.push_str("|---|---:|---:|---:|---:|---:|---:|\n");
+        for g in report.grasps.iter().filter(|g| g.evaluated > 0) {
+            let share = |n: usize| format!("{:.1} %", 100.0 * n as f64 / g.evaluated as f64);
+            s.push_str(&format!(
+                "| {} | {} | {} | {} | {} | {} | {} |\n",
+                g.split,
+                g.given,
+                g.after_nms,
+                g.evaluated,
+                share(g.collided),
+                share(g.empty),
+                share(g.closed)
+            ));
+        }
+    }
     if !report.failed_scenes.is_empty() {
         s.push_str(&format!("\nLeft out (could not be built or scanned): {}\n", report.failed_scenes.join(", ")));
     }
@@ -138,6 +198,7 @@ pub fn markdown(report: &EvalReport) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grasp::eval::GraspOutcome;
     use crate::grasp::eval::metrics::{ApSummary, precision_table};
 
     fn record(split: &str, scores: &[f64]) -> SceneRecord {
@@ -172,10 +233,74 @@ mod tests {
             rows,
             failed_scenes: vec!["bad".into()],
             predict_errors: 0,
+            grasps: Vec::new(),
             config: EvalConfig::default(),
         };
         let md = markdown(&report);
         assert!(md.contains("| novel | 2 | 2 | 50.00 | 50.00 | 50.00 |") && md.contains("bad"), "{md}");
+        assert!(!md.contains("Where the grasps went"), "no grasps evaluated, no table: {md}");
+    }
+
+    #[test]
+    fn each_splits_grasps_are_counted_where_they_went() {
+        let outcome = |collided: bool, empty: bool, score: f64| GraspOutcome {
+            grasp: crate::grasp::Grasp {
+                pose: nalgebra::Isometry3::identity(),
+                width: 0.05,
+                height: 0.02,
+                depth: 0.02,
+                score: 0.5,
+                object: None,
+            },
+            object: 1,
+            collided,
+            empty,
+            inner_points: 0,
+            min_friction: None,
+            score,
+        };
+        let mut seen = record("seen", &[0.2, -1.0, -1.0, -1.0]);
+        let r = &mut seen.views[0].result;
+        (r.input, r.after_nms) = (40, 9);
+        r.outcomes = vec![
+            outcome(false, false, 0.4),
+            outcome(true, false, -1.0),
+            outcome(true, true, -1.0),
+            outcome(false, true, -1.0),
+        ];
+        let mut other = seen.clone();
+        other.split = "novel".into();
+        other.error = Some("left out".into());
+        let records = [seen.clone(), seen, other];
+        let rows = split_rows(&records, &EvalConfig::default().friction);
+        let grasps = split_grasps(&records, &rows);
+        let expected = SplitGrasps {
+            split: "seen".into(),
+            given: 80,
+            after_nms: 18,
+            evaluated: 8,
+            collided: 4,
+            empty: 2,
+            closed: 2,
+        };
+        assert_eq!(grasps[0], expected);
+        assert_eq!(
+            grasps[2],
+            SplitGrasps { split: "novel".into(), ..SplitGrasps::default() },
+            "a left-out scene counts nowhere"
+        );
+        let report = EvalReport {
+            predictor: "p".into(),
+            scene_sets: vec!["s".into()],
+            rows,
+            failed_scenes: Vec::new(),
+            predict_errors: 0,
+            grasps,
+            config: EvalConfig::default(),
+        };
+        let md = markdown(&report);
+        assert!(md.contains("| seen | 80 | 18 | 8 | 50.0 % | 25.0 % | 25.0 % |"), "{md}");
+        assert!(!md.contains("| novel | 0 | 0 | 0 |"), "a split without evaluated grasps has no row: {md}");
     }
 
     #[test]
