@@ -6,8 +6,6 @@
 //! highest scores, each at its best-scoring depth; `decode.depths` limits the depths chosen, and
 //! `decode.score: levels` scores each grasp by its point's value and view as well.
 
-use std::collections::HashMap;
-
 use nalgebra::{Isometry3, Translation3};
 
 use super::config::GraspScore;
@@ -94,20 +92,13 @@ pub fn decode_grasps(
 /// expected degree of value over the largest class: `GraspScore::Levels`' factor.
 fn level_factors(output: &GraNetOutput, config: &GraNetConfig) -> Result<Vec<f32>, GranetError> {
     let values = expected_class(output.value_logits.clone())?;
-    let object_node: HashMap<u32, usize> = output.object_rows.iter().enumerate().map(|(i, &r)| (r, i)).collect();
     let view_scores = to_vec(output.view_scores.clone())?;
     let top_class = (config.value_classes.max(2) - 1) as f32;
-    let views = config.views;
-    output
-        .grasp_rows
-        .iter()
-        .enumerate()
-        .map(|(j, row)| {
-            let value = object_node.get(row).map_or(0.0, |&i| values[i] / top_class);
-            let view = view_scores[j * views + output.grasp_views[j] as usize].max(0.0);
-            Ok(view * value)
-        })
-        .collect()
+    let factors = output.grasp_object_index.iter().zip(&output.grasp_views).enumerate().map(|(j, (&node, &view))| {
+        let value = values[node as usize] / top_class;
+        view_scores[j * config.views + view as usize].max(0.0) * value
+    });
+    Ok(factors.collect())
 }
 
 /// A candidate grasp of one point: (score, depth index, angle index).

@@ -86,6 +86,8 @@ pub struct GraNetOutput {
     pub grasp_rows: Vec<u32>,
     /// Per grasp point, its position among the GFE nodes (its objectness row).
     pub grasp_gfe_index: Vec<u32>,
+    /// Per grasp point, its position among the object nodes (its value row).
+    pub grasp_object_index: Vec<u32>,
     /// Per grasp point, the view its crop was taken along (an allowed one under
     /// `approach.max_tilt_deg`).
     pub grasp_views: Vec<u32>,
@@ -242,6 +244,7 @@ impl GraNet {
             object_rows,
             grasp_rows,
             grasp_gfe_index,
+            grasp_object_index: grasp_index,
             grasp_views,
             timings: clock.timings,
         })
