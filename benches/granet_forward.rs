@@ -1,12 +1,12 @@
 //! GraNet's whole forward pass on the flex CPU device (inference, `Guide::Predicted`): the
 //! shipped CPU-sized model (`--model`'s default, `granet::predictor::default_model_dir`; budget
-//! 150 ms, docs/performance.md) and a freshly initialised paper-sized one, on a synthetic pile and, for the shipped model, on 4096
-//! points of a scanned bin. Each runs in `Formulation::Fast` and, side by side in the same run,
-//! `Formulation::Reference` (burn's batch norm, the crop MLP over every slot), so the speed-up
-//! is a ratio measured under the same load. Criterion times the scene preparation
-//! (`SceneInput`: kNN graph, SIGN hops) plus the forward; before that, a table of each stage's
-//! median time, its FLOPs (`granet::flops`) and the achieved GFLOP/s, and the CPU's name and
-//! SIMD flags. `BINPICK_GRANET_DEVICE=cuda` (in a build with `--features cuda`) runs it on a GPU.
+//! 150 ms, docs/performance.md) and a freshly initialised paper-sized one, on a synthetic pile
+//! and, for the shipped model, on 4096 points of a scanned bin. Each runs in `Formulation::Fast`
+//! and, side by side in the same run, `Formulation::Reference` (burn's batch norm, the crop MLP
+//! over every slot), so the speed-up is a ratio measured under the same load. Criterion times
+//! the scene preparation (`SceneInput`: kNN graph, SIGN hops) plus the forward; before that, a
+//! table of each stage's median time, its FLOPs (`granet::flops`) and the achieved GFLOP/s, and
+//! the CPU's name and SIMD flags. `BINPICK_GRANET_DEVICE=cuda` (in a build with `--features cuda`) runs it on a GPU.
 
 mod common;
 

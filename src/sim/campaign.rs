@@ -266,9 +266,9 @@ fn check_campaign(dir: &Path, record: &CampaignRecord) -> Result<(), CampaignErr
             if earlier["config"] != now["config"] {
                 return Err(CampaignError::Mismatch { dir: dir.into(), what: "another cell config".into() });
             }
-            // The same `--model` folder may have been retrained or decode otherwise since.
+            // The same options may name a predictor set up otherwise since (an edited model folder).
             if earlier["predictor"] != now["predictor"] {
-                let what = "other predictor settings (the GraNet folder's config.json changed: its network, decoding or weights' provenance)".into();
+                let what = format!("other predictor settings than {}'s then", record.options.predictor.name());
                 return Err(CampaignError::Mismatch { dir: dir.into(), what });
             }
             Ok(())

@@ -101,8 +101,7 @@ pub fn split_grasps(records: &[SceneRecord], rows: &[SplitRow]) -> Vec<SplitGras
     rows.iter()
         .map(|row| {
             let mut sum = SplitGrasps { split: row.split.clone(), ..SplitGrasps::default() };
-            let views = records.iter().filter(|r| r.error.is_none() && r.split == row.split).flat_map(|r| &r.views);
-            for v in views {
+            for v in split_scenes(records, &row.split).flat_map(|r| &r.views) {
                 let r = &v.result;
                 sum.given += r.input;
                 sum.after_nms += r.after_nms;
@@ -114,6 +113,11 @@ pub fn split_grasps(records: &[SceneRecord], rows: &[SplitRow]) -> Vec<SplitGras
             sum
         })
         .collect()
+}
+
+/// The scenes of `split` that were evaluated (not left out).
+fn split_scenes<'a>(records: &'a [SceneRecord], split: &'a str) -> impl Iterator<Item = &'a SceneRecord> {
+    records.iter().filter(move |r| r.error.is_none() && r.split == split)
 }
 
 /// The split a scene's objects share, or [`MIXED`] (also for a scene with no objects).
@@ -136,7 +140,7 @@ pub fn split_rows(records: &[SceneRecord], levels: &[f64]) -> Vec<SplitRow> {
         .map(|name| {
             let mut sum = TableSum::default();
             let mut scenes = 0;
-            for r in records.iter().filter(|r| r.error.is_none() && r.split == name) {
+            for r in split_scenes(records, name) {
                 scenes += 1;
                 for v in &r.views {
                     sum.add(&v.result.precision);
