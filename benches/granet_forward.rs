@@ -6,7 +6,8 @@
 //! over every slot), so the speed-up is a ratio measured under the same load. Criterion times
 //! the scene preparation (`SceneInput`: kNN graph, SIGN hops) plus the forward; before that, a
 //! table of each stage's median time, its FLOPs (`granet::flops`) and the achieved GFLOP/s, and
-//! the CPU's name and SIMD flags. `BINPICK_GRANET_DEVICE=cuda` (in a build with `--features cuda`) runs it on a GPU.
+//! the CPU's name and SIMD flags. `BINPICK_GRANET_DEVICE=cuda` (in a build with `--features
+//! cuda`) runs it on a GPU.
 
 mod common;
 
