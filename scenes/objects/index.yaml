@@ -3197,3 +3197,2723 @@ objects:
   convex: convex/rnd-188.ply
   pieces: 4
   triangles: 248
+- id: shape-000
+  name: 3-sided prism, ellipsoid and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 0'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.116298
+  - 0.0859098
+  - 0.095132
+  min_width: 0.0821971
+  volume: 0.000289696
+  density: 500.0
+  mass: 0.144848
+  mesh: mesh/shape-000.ply
+  convex: convex/shape-000.ply
+  pieces: 3
+  triangles: 236
+- id: shape-001
+  name: conical frustum and 6-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 1'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0877126
+  - 0.115629
+  - 0.113962
+  min_width: 0.0774665
+  volume: 0.000385577
+  density: 500.0
+  mass: 0.192789
+  mesh: mesh/shape-001.ply
+  convex: convex/shape-001.ply
+  pieces: 2
+  triangles: 80
+- id: shape-002
+  name: box and 6-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 2'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0841591
+  - 0.117398
+  - 0.153856
+  min_width: 0.0707644
+  volume: 0.000293208
+  density: 500.0
+  mass: 0.146604
+  mesh: mesh/shape-002.ply
+  convex: convex/shape-002.ply
+  pieces: 2
+  triangles: 32
+- id: shape-003
+  name: 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 3'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0439495
+  - 0.0441716
+  - 0.0862735
+  min_width: 0.0439495
+  volume: 0.0000637998
+  density: 500.0
+  mass: 0.0318999
+  mesh: mesh/shape-003.ply
+  convex: convex/shape-003.ply
+  pieces: 1
+  triangles: 12
+- id: shape-004
+  name: 4-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 4'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0873233
+  - 0.0924128
+  - 0.0822884
+  min_width: 0.0338733
+  volume: 0.0000731357
+  density: 500.0
+  mass: 0.0365679
+  mesh: mesh/shape-004.ply
+  convex: convex/shape-004.ply
+  pieces: 1
+  triangles: 12
+- id: shape-005
+  name: box and box
+  source: 'binpick: assets::shapes, seed 20261224, object 5'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.104085
+  - 0.0924771
+  - 0.0795656
+  min_width: 0.069247
+  volume: 0.000132115
+  density: 500.0
+  mass: 0.0660575
+  mesh: mesh/shape-005.ply
+  convex: convex/shape-005.ply
+  pieces: 2
+  triangles: 24
+- id: shape-006
+  name: box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 6'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.126597
+  - 0.134497
+  - 0.0794334
+  min_width: 0.0540173
+  volume: 0.000243923
+  density: 500.0
+  mass: 0.121962
+  mesh: mesh/shape-006.ply
+  convex: convex/shape-006.ply
+  pieces: 2
+  triangles: 180
+- id: shape-007
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 7'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.047098
+  - 0.0496841
+  - 0.0508937
+  min_width: 0.0403182
+  volume: 0.000057257
+  density: 500.0
+  mass: 0.0286285
+  mesh: mesh/shape-007.ply
+  convex: convex/shape-007.ply
+  pieces: 1
+  triangles: 168
+- id: shape-008
+  name: 8-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 8'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.112045
+  - 0.081616
+  - 0.113463
+  min_width: 0.07702
+  volume: 0.000357475
+  density: 500.0
+  mass: 0.178737
+  mesh: mesh/shape-008.ply
+  convex: convex/shape-008.ply
+  pieces: 1
+  triangles: 28
+- id: shape-009
+  name: cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 9'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0745749
+  - 0.0546379
+  - 0.0451038
+  min_width: 0.0272295
+  volume: 0.0000408304
+  density: 500.0
+  mass: 0.0204152
+  mesh: mesh/shape-009.ply
+  convex: convex/shape-009.ply
+  pieces: 1
+  triangles: 60
+- id: shape-010
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 10'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0842459
+  - 0.0713213
+  - 0.05774
+  min_width: 0.0570245
+  volume: 0.000175015
+  density: 500.0
+  mass: 0.0875075
+  mesh: mesh/shape-010.ply
+  convex: convex/shape-010.ply
+  pieces: 1
+  triangles: 60
+- id: shape-012
+  name: 6-sided pyramid, 4-sided pyramid and conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 12'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0923356
+  - 0.131166
+  - 0.112468
+  min_width: 0.0819765
+  volume: 0.000180848
+  density: 500.0
+  mass: 0.090424
+  mesh: mesh/shape-012.ply
+  convex: convex/shape-012.ply
+  pieces: 3
+  triangles: 76
+- id: shape-013
+  name: 6-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 13'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0963059
+  - 0.110936
+  - 0.0486972
+  min_width: 0.04313
+  volume: 0.0000967383
+  density: 500.0
+  mass: 0.0483691
+  mesh: mesh/shape-013.ply
+  convex: convex/shape-013.ply
+  pieces: 1
+  triangles: 20
+- id: shape-014
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 14'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0459674
+  - 0.043376
+  - 0.064207
+  min_width: 0.0269022
+  volume: 0.0000471911
+  density: 500.0
+  mass: 0.0235955
+  mesh: mesh/shape-014.ply
+  convex: convex/shape-014.ply
+  pieces: 1
+  triangles: 12
+- id: shape-015
+  name: cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 15'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0570351
+  - 0.0479476
+  - 0.0606542
+  min_width: 0.026716
+  volume: 0.0000325571
+  density: 500.0
+  mass: 0.0162785
+  mesh: mesh/shape-015.ply
+  convex: convex/shape-015.ply
+  pieces: 1
+  triangles: 60
+- id: shape-017
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 17'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.109896
+  - 0.105686
+  - 0.116966
+  min_width: 0.0588032
+  volume: 0.000316009
+  density: 500.0
+  mass: 0.158005
+  mesh: mesh/shape-017.ply
+  convex: convex/shape-017.ply
+  pieces: 1
+  triangles: 12
+- id: shape-018
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 18'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.102442
+  - 0.101431
+  - 0.0977999
+  min_width: 0.029771
+  volume: 0.000118014
+  density: 500.0
+  mass: 0.059007
+  mesh: mesh/shape-018.ply
+  convex: convex/shape-018.ply
+  pieces: 1
+  triangles: 12
+- id: shape-019
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 19'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.13818
+  - 0.101494
+  - 0.122994
+  min_width: 0.031904
+  volume: 0.000206953
+  density: 500.0
+  mass: 0.103476
+  mesh: mesh/shape-019.ply
+  convex: convex/shape-019.ply
+  pieces: 1
+  triangles: 12
+- id: shape-020
+  name: 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 20'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0762922
+  - 0.0923726
+  - 0.049671
+  min_width: 0.0284126
+  volume: 0.0000355198
+  density: 500.0
+  mass: 0.0177599
+  mesh: mesh/shape-020.ply
+  convex: convex/shape-020.ply
+  pieces: 1
+  triangles: 12
+- id: shape-021
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 21'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0415069
+  - 0.0663634
+  - 0.0360666
+  min_width: 0.0270646
+  volume: 0.0000420056
+  density: 500.0
+  mass: 0.0210028
+  mesh: mesh/shape-021.ply
+  convex: convex/shape-021.ply
+  pieces: 1
+  triangles: 168
+- id: shape-022
+  name: 6-sided prism, box and 6-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 22'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.127219
+  - 0.156411
+  - 0.18325
+  min_width: 0.0600538
+  volume: 0.000422054
+  density: 500.0
+  mass: 0.211027
+  mesh: mesh/shape-022.ply
+  convex: convex/shape-022.ply
+  pieces: 3
+  triangles: 52
+- id: shape-023
+  name: 6-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 23'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0658909
+  - 0.0984416
+  - 0.039466
+  min_width: 0.0357183
+  volume: 0.0000751985
+  density: 500.0
+  mass: 0.0375993
+  mesh: mesh/shape-023.ply
+  convex: convex/shape-023.ply
+  pieces: 1
+  triangles: 20
+- id: shape-024
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 24'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0326687
+  - 0.0414054
+  - 0.0416306
+  min_width: 0.0114914
+  volume: 0.0000193845
+  density: 500.0
+  mass: 0.00969225
+  mesh: mesh/shape-024.ply
+  convex: convex/shape-024.ply
+  pieces: 1
+  triangles: 12
+- id: shape-025
+  name: box, ellipsoid and 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 25'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0797682
+  - 0.0653248
+  - 0.102848
+  min_width: 0.0637077
+  volume: 0.000182824
+  density: 500.0
+  mass: 0.091412
+  mesh: mesh/shape-025.ply
+  convex: convex/shape-025.ply
+  pieces: 3
+  triangles: 192
+- id: shape-026
+  name: box and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 26'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.048208
+  - 0.070108
+  - 0.128648
+  min_width: 0.0358196
+  volume: 0.0000707948
+  density: 500.0
+  mass: 0.0353974
+  mesh: mesh/shape-026.ply
+  convex: convex/shape-026.ply
+  pieces: 2
+  triangles: 72
+- id: shape-027
+  name: cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 27'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0953099
+  - 0.0568043
+  - 0.0370983
+  min_width: 0.0176792
+  volume: 0.0000237746
+  density: 500.0
+  mass: 0.0118873
+  mesh: mesh/shape-027.ply
+  convex: convex/shape-027.ply
+  pieces: 1
+  triangles: 60
+- id: shape-029
+  name: 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 29'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0285959
+  - 0.0597278
+  - 0.104956
+  min_width: 0.0267597
+  volume: 0.0000558663
+  density: 500.0
+  mass: 0.0279332
+  mesh: mesh/shape-029.ply
+  convex: convex/shape-029.ply
+  pieces: 1
+  triangles: 12
+- id: shape-030
+  name: cylinder and conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 30'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0990851
+  - 0.0846159
+  - 0.115281
+  min_width: 0.0632468
+  volume: 0.000243203
+  density: 500.0
+  mass: 0.121602
+  mesh: mesh/shape-030.ply
+  convex: convex/shape-030.ply
+  pieces: 2
+  triangles: 120
+- id: shape-031
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 31'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0306624
+  - 0.0638649
+  - 0.0360167
+  min_width: 0.0238686
+  volume: 0.0000279161
+  density: 500.0
+  mass: 0.013958
+  mesh: mesh/shape-031.ply
+  convex: convex/shape-031.ply
+  pieces: 1
+  triangles: 168
+- id: shape-032
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 32'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.138303
+  - 0.12937
+  - 0.118429
+  min_width: 0.0645562
+  volume: 0.000571065
+  density: 500.0
+  mass: 0.285533
+  mesh: mesh/shape-032.ply
+  convex: convex/shape-032.ply
+  pieces: 1
+  triangles: 12
+- id: shape-033
+  name: ellipsoid, ellipsoid and box
+  source: 'binpick: assets::shapes, seed 20261224, object 33'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0814506
+  - 0.138009
+  - 0.151645
+  min_width: 0.0658064
+  volume: 0.00048533
+  density: 500.0
+  mass: 0.242665
+  mesh: mesh/shape-033.ply
+  convex: convex/shape-033.ply
+  pieces: 3
+  triangles: 348
+- id: shape-034
+  name: cylinder and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 34'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0786742
+  - 0.0870405
+  - 0.0962389
+  min_width: 0.0720215
+  volume: 0.000229337
+  density: 500.0
+  mass: 0.114669
+  mesh: mesh/shape-034.ply
+  convex: convex/shape-034.ply
+  pieces: 2
+  triangles: 228
+- id: shape-037
+  name: ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 37'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0684426
+  - 0.0666841
+  - 0.102072
+  min_width: 0.0590206
+  volume: 0.000190788
+  density: 500.0
+  mass: 0.095394
+  mesh: mesh/shape-037.ply
+  convex: convex/shape-037.ply
+  pieces: 2
+  triangles: 336
+- id: shape-038
+  name: 6-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 38'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.123037
+  - 0.0556979
+  - 0.070756
+  min_width: 0.0494634
+  volume: 0.000104132
+  density: 500.0
+  mass: 0.052066
+  mesh: mesh/shape-038.ply
+  convex: convex/shape-038.ply
+  pieces: 1
+  triangles: 20
+- id: shape-039
+  name: 6-sided prism and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 39'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0943674
+  - 0.0872702
+  - 0.0820864
+  min_width: 0.0564853
+  volume: 0.000239822
+  density: 500.0
+  mass: 0.119911
+  mesh: mesh/shape-039.ply
+  convex: convex/shape-039.ply
+  pieces: 2
+  triangles: 188
+- id: shape-041
+  name: ellipsoid and 6-sided pyramid
+  source: 'binpick: assets::shapes, seed 20261224, object 41'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0775737
+  - 0.110672
+  - 0.0588252
+  min_width: 0.0365284
+  volume: 0.0000891459
+  density: 500.0
+  mass: 0.044573
+  mesh: mesh/shape-041.ply
+  convex: convex/shape-041.ply
+  pieces: 2
+  triangles: 178
+- id: shape-042
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 42'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0673276
+  - 0.0664204
+  - 0.0612986
+  min_width: 0.0585356
+  volume: 0.000133386
+  density: 500.0
+  mass: 0.066693
+  mesh: mesh/shape-042.ply
+  convex: convex/shape-042.ply
+  pieces: 1
+  triangles: 168
+- id: shape-043
+  name: 6-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 43'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.095982
+  - 0.0485259
+  - 0.0773305
+  min_width: 0.0459465
+  volume: 0.0000782426
+  density: 500.0
+  mass: 0.0391213
+  mesh: mesh/shape-043.ply
+  convex: convex/shape-043.ply
+  pieces: 1
+  triangles: 20
+- id: shape-044
+  name: 4-sided prism, 6-sided prism and 5-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 44'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0971883
+  - 0.100327
+  - 0.103786
+  min_width: 0.0732445
+  volume: 0.000235494
+  density: 500.0
+  mass: 0.117747
+  mesh: mesh/shape-044.ply
+  convex: convex/shape-044.ply
+  pieces: 3
+  triangles: 48
+- id: shape-045
+  name: 4-sided pyramid, box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 45'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0741008
+  - 0.0693865
+  - 0.0992496
+  min_width: 0.0652773
+  volume: 0.000166332
+  density: 500.0
+  mass: 0.083166
+  mesh: mesh/shape-045.ply
+  convex: convex/shape-045.ply
+  pieces: 3
+  triangles: 186
+- id: shape-046
+  name: 4-sided pyramid
+  source: 'binpick: assets::shapes, seed 20261224, object 46'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.057343
+  - 0.0522411
+  - 0.0557848
+  min_width: 0.0471478
+  volume: 0.0000290866
+  density: 500.0
+  mass: 0.0145433
+  mesh: mesh/shape-046.ply
+  convex: convex/shape-046.ply
+  pieces: 1
+  triangles: 6
+- id: shape-047
+  name: box and box
+  source: 'binpick: assets::shapes, seed 20261224, object 47'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.109112
+  - 0.101022
+  - 0.0838976
+  min_width: 0.0393636
+  volume: 0.000150917
+  density: 500.0
+  mass: 0.0754585
+  mesh: mesh/shape-047.ply
+  convex: convex/shape-047.ply
+  pieces: 2
+  triangles: 24
+- id: shape-048
+  name: 3-sided prism and cone
+  source: 'binpick: assets::shapes, seed 20261224, object 48'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.150436
+  - 0.0531175
+  - 0.0715625
+  min_width: 0.0473321
+  volume: 0.0000515065
+  density: 500.0
+  mass: 0.0257532
+  mesh: mesh/shape-048.ply
+  convex: convex/shape-048.ply
+  pieces: 2
+  triangles: 38
+- id: shape-050
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 50'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0820542
+  - 0.0801381
+  - 0.0816896
+  min_width: 0.0783909
+  volume: 0.000272251
+  density: 500.0
+  mass: 0.136125
+  mesh: mesh/shape-050.ply
+  convex: convex/shape-050.ply
+  pieces: 1
+  triangles: 168
+- id: shape-051
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 51'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0912063
+  - 0.124699
+  - 0.104131
+  min_width: 0.0145293
+  volume: 0.000112163
+  density: 500.0
+  mass: 0.0560815
+  mesh: mesh/shape-051.ply
+  convex: convex/shape-051.ply
+  pieces: 1
+  triangles: 12
+- id: shape-052
+  name: box and conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 52'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0943136
+  - 0.105354
+  - 0.127925
+  min_width: 0.0539233
+  volume: 0.000158038
+  density: 500.0
+  mass: 0.079019
+  mesh: mesh/shape-052.ply
+  convex: convex/shape-052.ply
+  pieces: 2
+  triangles: 72
+- id: shape-053
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 53'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0777636
+  - 0.0624855
+  - 0.0851471
+  min_width: 0.0217262
+  volume: 0.000112597
+  density: 500.0
+  mass: 0.0562985
+  mesh: mesh/shape-053.ply
+  convex: convex/shape-053.ply
+  pieces: 1
+  triangles: 12
+- id: shape-054
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 54'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0939221
+  - 0.118658
+  - 0.0849392
+  min_width: 0.0562562
+  volume: 0.000189268
+  density: 500.0
+  mass: 0.094634
+  mesh: mesh/shape-054.ply
+  convex: convex/shape-054.ply
+  pieces: 1
+  triangles: 60
+- id: shape-055
+  name: 8-sided prism and 6-sided pyramid
+  source: 'binpick: assets::shapes, seed 20261224, object 55'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0653653
+  - 0.0553391
+  - 0.0956571
+  min_width: 0.0445865
+  volume: 0.000102002
+  density: 500.0
+  mass: 0.051001
+  mesh: mesh/shape-055.ply
+  convex: convex/shape-055.ply
+  pieces: 2
+  triangles: 38
+- id: shape-056
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 56'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0718991
+  - 0.0741189
+  - 0.072887
+  min_width: 0.0499038
+  volume: 0.000162556
+  density: 500.0
+  mass: 0.081278
+  mesh: mesh/shape-056.ply
+  convex: convex/shape-056.ply
+  pieces: 1
+  triangles: 168
+- id: shape-057
+  name: 6-sided prism and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 57'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0792547
+  - 0.133129
+  - 0.161016
+  min_width: 0.0615955
+  volume: 0.000445155
+  density: 500.0
+  mass: 0.222577
+  mesh: mesh/shape-057.ply
+  convex: convex/shape-057.ply
+  pieces: 2
+  triangles: 188
+- id: shape-058
+  name: 4-sided prism, 4-sided prism and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 58'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.122232
+  - 0.107411
+  - 0.0835505
+  min_width: 0.0759318
+  volume: 0.000361553
+  density: 500.0
+  mass: 0.180777
+  mesh: mesh/shape-058.ply
+  convex: convex/shape-058.ply
+  pieces: 3
+  triangles: 192
+- id: shape-059
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 59'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.143244
+  - 0.105403
+  - 0.143314
+  min_width: 0.0427093
+  volume: 0.000444611
+  density: 500.0
+  mass: 0.222305
+  mesh: mesh/shape-059.ply
+  convex: convex/shape-059.ply
+  pieces: 1
+  triangles: 12
+- id: shape-060
+  name: 4-sided frustum, cone and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 60'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.087397
+  - 0.0704685
+  - 0.0832221
+  min_width: 0.0640512
+  volume: 0.000284235
+  density: 500.0
+  mass: 0.142117
+  mesh: mesh/shape-060.ply
+  convex: convex/shape-060.ply
+  pieces: 3
+  triangles: 210
+- id: shape-062
+  name: cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 62'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0658109
+  - 0.06956
+  - 0.0736431
+  min_width: 0.0478724
+  volume: 0.000100167
+  density: 500.0
+  mass: 0.0500835
+  mesh: mesh/shape-062.ply
+  convex: convex/shape-062.ply
+  pieces: 1
+  triangles: 60
+- id: shape-063
+  name: 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 63'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0652436
+  - 0.0774084
+  - 0.0702939
+  min_width: 0.0535469
+  volume: 0.0000847217
+  density: 500.0
+  mass: 0.0423608
+  mesh: mesh/shape-063.ply
+  convex: convex/shape-063.ply
+  pieces: 1
+  triangles: 12
+- id: shape-064
+  name: ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 64'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0546608
+  - 0.0903323
+  - 0.051258
+  min_width: 0.0350196
+  volume: 0.0000945166
+  density: 500.0
+  mass: 0.0472583
+  mesh: mesh/shape-064.ply
+  convex: convex/shape-064.ply
+  pieces: 2
+  triangles: 336
+- id: shape-065
+  name: ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 65'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0767917
+  - 0.102385
+  - 0.0875151
+  min_width: 0.0486505
+  volume: 0.000190303
+  density: 500.0
+  mass: 0.0951515
+  mesh: mesh/shape-065.ply
+  convex: convex/shape-065.ply
+  pieces: 2
+  triangles: 336
+- id: shape-066
+  name: ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 66'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.104014
+  - 0.0935681
+  - 0.0768335
+  min_width: 0.0479074
+  volume: 0.000215765
+  density: 500.0
+  mass: 0.107883
+  mesh: mesh/shape-066.ply
+  convex: convex/shape-066.ply
+  pieces: 2
+  triangles: 336
+- id: shape-067
+  name: box and 5-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 67'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.153437
+  - 0.152424
+  - 0.128498
+  min_width: 0.0778619
+  volume: 0.000316885
+  density: 500.0
+  mass: 0.158442
+  mesh: mesh/shape-067.ply
+  convex: convex/shape-067.ply
+  pieces: 2
+  triangles: 28
+- id: shape-068
+  name: 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 68'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0504429
+  - 0.0255251
+  - 0.0432877
+  min_width: 0.0243578
+  volume: 0.0000113163
+  density: 500.0
+  mass: 0.00565815
+  mesh: mesh/shape-068.ply
+  convex: convex/shape-068.ply
+  pieces: 1
+  triangles: 12
+- id: shape-069
+  name: cylinder and 4-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 69'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.100758
+  - 0.0870823
+  - 0.0853844
+  min_width: 0.0785932
+  volume: 0.000245903
+  density: 500.0
+  mass: 0.122952
+  mesh: mesh/shape-069.ply
+  convex: convex/shape-069.ply
+  pieces: 2
+  triangles: 72
+- id: shape-070
+  name: ellipsoid and 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 70'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0797478
+  - 0.0928232
+  - 0.069374
+  min_width: 0.0587084
+  volume: 0.000195602
+  density: 500.0
+  mass: 0.097801
+  mesh: mesh/shape-070.ply
+  convex: convex/shape-070.ply
+  pieces: 2
+  triangles: 180
+- id: shape-071
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 71'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0288123
+  - 0.0939479
+  - 0.132302
+  min_width: 0.0142011
+  volume: 0.0000401749
+  density: 500.0
+  mass: 0.0200874
+  mesh: mesh/shape-071.ply
+  convex: convex/shape-071.ply
+  pieces: 1
+  triangles: 12
+- id: shape-072
+  name: box, cylinder and box
+  source: 'binpick: assets::shapes, seed 20261224, object 72'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.144914
+  - 0.0747715
+  - 0.136307
+  min_width: 0.0707482
+  volume: 0.000364213
+  density: 500.0
+  mass: 0.182107
+  mesh: mesh/shape-072.ply
+  convex: convex/shape-072.ply
+  pieces: 3
+  triangles: 84
+- id: shape-073
+  name: 4-sided pyramid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 73'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0474671
+  - 0.0525869
+  - 0.0775676
+  min_width: 0.0474671
+  volume: 0.0000669599
+  density: 500.0
+  mass: 0.03348
+  mesh: mesh/shape-073.ply
+  convex: convex/shape-073.ply
+  pieces: 2
+  triangles: 174
+- id: shape-074
+  name: box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 74'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0752314
+  - 0.117422
+  - 0.0602294
+  min_width: 0.0550234
+  volume: 0.000206255
+  density: 500.0
+  mass: 0.103127
+  mesh: mesh/shape-074.ply
+  convex: convex/shape-074.ply
+  pieces: 2
+  triangles: 180
+- id: shape-075
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 75'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0488769
+  - 0.116209
+  - 0.0872898
+  min_width: 0.0377731
+  volume: 0.000108391
+  density: 500.0
+  mass: 0.0541955
+  mesh: mesh/shape-075.ply
+  convex: convex/shape-075.ply
+  pieces: 1
+  triangles: 60
+- id: shape-076
+  name: 4-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 76'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0879437
+  - 0.085993
+  - 0.0650037
+  min_width: 0.061484
+  volume: 0.000150086
+  density: 500.0
+  mass: 0.075043
+  mesh: mesh/shape-076.ply
+  convex: convex/shape-076.ply
+  pieces: 1
+  triangles: 12
+- id: shape-077
+  name: ellipsoid and 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 77'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0520039
+  - 0.0772431
+  - 0.0543741
+  min_width: 0.0455501
+  volume: 0.0000777747
+  density: 500.0
+  mass: 0.0388874
+  mesh: mesh/shape-077.ply
+  convex: convex/shape-077.ply
+  pieces: 2
+  triangles: 180
+- id: shape-078
+  name: cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 78'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.134908
+  - 0.118742
+  - 0.103073
+  min_width: 0.0621676
+  volume: 0.000370299
+  density: 500.0
+  mass: 0.185149
+  mesh: mesh/shape-078.ply
+  convex: convex/shape-078.ply
+  pieces: 1
+  triangles: 60
+- id: shape-080
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 80'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0696749
+  - 0.0614611
+  - 0.0585825
+  min_width: 0.0211988
+  volume: 0.0000595289
+  density: 500.0
+  mass: 0.0297644
+  mesh: mesh/shape-080.ply
+  convex: convex/shape-080.ply
+  pieces: 1
+  triangles: 168
+- id: shape-081
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 81'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.13669
+  - 0.166574
+  - 0.104346
+  min_width: 0.0631082
+  volume: 0.000711596
+  density: 500.0
+  mass: 0.355798
+  mesh: mesh/shape-081.ply
+  convex: convex/shape-081.ply
+  pieces: 1
+  triangles: 12
+- id: shape-083
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 83'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0615831
+  - 0.0883971
+  - 0.0468027
+  min_width: 0.0376533
+  volume: 0.0000997091
+  density: 500.0
+  mass: 0.0498545
+  mesh: mesh/shape-083.ply
+  convex: convex/shape-083.ply
+  pieces: 1
+  triangles: 168
+- id: shape-085
+  name: 4-sided pyramid and box
+  source: 'binpick: assets::shapes, seed 20261224, object 85'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.129634
+  - 0.107551
+  - 0.143713
+  min_width: 0.0597321
+  volume: 0.000313024
+  density: 500.0
+  mass: 0.156512
+  mesh: mesh/shape-085.ply
+  convex: convex/shape-085.ply
+  pieces: 2
+  triangles: 18
+- id: shape-086
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 86'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0313998
+  - 0.0690232
+  - 0.0650879
+  min_width: 0.0176198
+  volume: 0.000035879
+  density: 500.0
+  mass: 0.0179395
+  mesh: mesh/shape-086.ply
+  convex: convex/shape-086.ply
+  pieces: 1
+  triangles: 12
+- id: shape-087
+  name: 8-sided prism, 4-sided frustum and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 87'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.136216
+  - 0.144269
+  - 0.0970951
+  min_width: 0.076252
+  volume: 0.000416274
+  density: 500.0
+  mass: 0.208137
+  mesh: mesh/shape-087.ply
+  convex: convex/shape-087.ply
+  pieces: 3
+  triangles: 100
+- id: shape-088
+  name: box, box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 88'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.122196
+  - 0.12627
+  - 0.107088
+  min_width: 0.0781949
+  volume: 0.00048686
+  density: 500.0
+  mass: 0.24343
+  mesh: mesh/shape-088.ply
+  convex: convex/shape-088.ply
+  pieces: 3
+  triangles: 192
+- id: shape-089
+  name: box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 89'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.125819
+  - 0.126542
+  - 0.112493
+  min_width: 0.0689933
+  volume: 0.000436012
+  density: 500.0
+  mass: 0.218006
+  mesh: mesh/shape-089.ply
+  convex: convex/shape-089.ply
+  pieces: 2
+  triangles: 180
+- id: shape-090
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 90'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.140342
+  - 0.140988
+  - 0.0717749
+  min_width: 0.0344056
+  volume: 0.000287406
+  density: 500.0
+  mass: 0.143703
+  mesh: mesh/shape-090.ply
+  convex: convex/shape-090.ply
+  pieces: 1
+  triangles: 12
+- id: shape-092
+  name: ellipsoid and 6-sided pyramid
+  source: 'binpick: assets::shapes, seed 20261224, object 92'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0776346
+  - 0.121114
+  - 0.113979
+  min_width: 0.0725053
+  volume: 0.0003084
+  density: 500.0
+  mass: 0.1542
+  mesh: mesh/shape-092.ply
+  convex: convex/shape-092.ply
+  pieces: 2
+  triangles: 178
+- id: shape-093
+  name: 4-sided prism and 4-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 93'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.120033
+  - 0.184384
+  - 0.122356
+  min_width: 0.0744613
+  volume: 0.000279197
+  density: 500.0
+  mass: 0.139599
+  mesh: mesh/shape-093.ply
+  convex: convex/shape-093.ply
+  pieces: 2
+  triangles: 24
+- id: shape-094
+  name: ellipsoid and box
+  source: 'binpick: assets::shapes, seed 20261224, object 94'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.103934
+  - 0.106931
+  - 0.137802
+  min_width: 0.0599491
+  volume: 0.000562177
+  density: 500.0
+  mass: 0.281088
+  mesh: mesh/shape-094.ply
+  convex: convex/shape-094.ply
+  pieces: 2
+  triangles: 180
+- id: shape-095
+  name: box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 95'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0872157
+  - 0.0691123
+  - 0.0562664
+  min_width: 0.03487
+  volume: 0.0000762603
+  density: 500.0
+  mass: 0.0381302
+  mesh: mesh/shape-095.ply
+  convex: convex/shape-095.ply
+  pieces: 2
+  triangles: 180
+- id: shape-097
+  name: 6-sided pyramid
+  source: 'binpick: assets::shapes, seed 20261224, object 97'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0458718
+  - 0.0542918
+  - 0.0558122
+  min_width: 0.0235681
+  volume: 0.0000100835
+  density: 500.0
+  mass: 0.00504175
+  mesh: mesh/shape-097.ply
+  convex: convex/shape-097.ply
+  pieces: 1
+  triangles: 10
+- id: shape-098
+  name: 4-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 98'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0584296
+  - 0.0578123
+  - 0.0331791
+  min_width: 0.0331791
+  volume: 0.0000375238
+  density: 500.0
+  mass: 0.0187619
+  mesh: mesh/shape-098.ply
+  convex: convex/shape-098.ply
+  pieces: 1
+  triangles: 12
+- id: shape-099
+  name: cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 99'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0734132
+  - 0.0779152
+  - 0.06026
+  min_width: 0.0600098
+  volume: 0.000182088
+  density: 500.0
+  mass: 0.091044
+  mesh: mesh/shape-099.ply
+  convex: convex/shape-099.ply
+  pieces: 1
+  triangles: 60
+- id: shape-100
+  name: 3-sided prism and 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 100'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.081625
+  - 0.0697325
+  - 0.110224
+  min_width: 0.0697325
+  volume: 0.000181574
+  density: 500.0
+  mass: 0.090787
+  mesh: mesh/shape-100.ply
+  convex: convex/shape-100.ply
+  pieces: 2
+  triangles: 20
+- id: shape-101
+  name: 8-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 101'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0487035
+  - 0.0669271
+  - 0.143388
+  min_width: 0.0481223
+  volume: 0.000232091
+  density: 500.0
+  mass: 0.116045
+  mesh: mesh/shape-101.ply
+  convex: convex/shape-101.ply
+  pieces: 1
+  triangles: 28
+- id: shape-102
+  name: box and box
+  source: 'binpick: assets::shapes, seed 20261224, object 102'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.12536
+  - 0.0610574
+  - 0.0839312
+  min_width: 0.0583647
+  volume: 0.000213503
+  density: 500.0
+  mass: 0.106751
+  mesh: mesh/shape-102.ply
+  convex: convex/shape-102.ply
+  pieces: 2
+  triangles: 24
+- id: shape-103
+  name: box and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 103'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0719227
+  - 0.100358
+  - 0.102514
+  min_width: 0.0347111
+  volume: 0.00013967
+  density: 500.0
+  mass: 0.069835
+  mesh: mesh/shape-103.ply
+  convex: convex/shape-103.ply
+  pieces: 2
+  triangles: 72
+- id: shape-104
+  name: conical frustum and box
+  source: 'binpick: assets::shapes, seed 20261224, object 104'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.05572
+  - 0.0579394
+  - 0.091476
+  min_width: 0.05572
+  volume: 0.000110506
+  density: 500.0
+  mass: 0.055253
+  mesh: mesh/shape-104.ply
+  convex: convex/shape-104.ply
+  pieces: 2
+  triangles: 72
+- id: shape-105
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 105'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.106471
+  - 0.10838
+  - 0.114841
+  min_width: 0.0629112
+  volume: 0.00031077
+  density: 500.0
+  mass: 0.155385
+  mesh: mesh/shape-105.ply
+  convex: convex/shape-105.ply
+  pieces: 1
+  triangles: 12
+- id: shape-106
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 106'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0593953
+  - 0.0708273
+  - 0.0750447
+  min_width: 0.0544029
+  volume: 0.000153081
+  density: 500.0
+  mass: 0.0765405
+  mesh: mesh/shape-106.ply
+  convex: convex/shape-106.ply
+  pieces: 1
+  triangles: 168
+- id: shape-107
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 107'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.045412
+  - 0.0925174
+  - 0.0589034
+  min_width: 0.045412
+  volume: 0.000089598
+  density: 500.0
+  mass: 0.044799
+  mesh: mesh/shape-107.ply
+  convex: convex/shape-107.ply
+  pieces: 1
+  triangles: 60
+- id: shape-108
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 108'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.112447
+  - 0.121049
+  - 0.112187
+  min_width: 0.0665941
+  volume: 0.000414567
+  density: 500.0
+  mass: 0.207284
+  mesh: mesh/shape-108.ply
+  convex: convex/shape-108.ply
+  pieces: 1
+  triangles: 12
+- id: shape-109
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 109'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0443719
+  - 0.110636
+  - 0.042725
+  min_width: 0.010184
+  volume: 0.0000156967
+  density: 500.0
+  mass: 0.00784835
+  mesh: mesh/shape-109.ply
+  convex: convex/shape-109.ply
+  pieces: 1
+  triangles: 12
+- id: shape-110
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 110'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0753845
+  - 0.0343969
+  - 0.0335801
+  min_width: 0.0332212
+  volume: 0.0000517955
+  density: 500.0
+  mass: 0.0258978
+  mesh: mesh/shape-110.ply
+  convex: convex/shape-110.ply
+  pieces: 1
+  triangles: 60
+- id: shape-111
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 111'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0538078
+  - 0.0607751
+  - 0.062669
+  min_width: 0.0423814
+  volume: 0.0000859599
+  density: 500.0
+  mass: 0.04298
+  mesh: mesh/shape-111.ply
+  convex: convex/shape-111.ply
+  pieces: 1
+  triangles: 60
+- id: shape-112
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 112'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.107203
+  - 0.174136
+  - 0.157822
+  min_width: 0.0416938
+  volume: 0.000504848
+  density: 500.0
+  mass: 0.252424
+  mesh: mesh/shape-112.ply
+  convex: convex/shape-112.ply
+  pieces: 1
+  triangles: 12
+- id: shape-113
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 113'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0365838
+  - 0.066869
+  - 0.0741493
+  min_width: 0.0100405
+  volume: 0.0000164581
+  density: 500.0
+  mass: 0.00822905
+  mesh: mesh/shape-113.ply
+  convex: convex/shape-113.ply
+  pieces: 1
+  triangles: 12
+- id: shape-114
+  name: cylinder and 8-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 114'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.108588
+  - 0.132608
+  - 0.120962
+  min_width: 0.0589242
+  volume: 0.000445533
+  density: 500.0
+  mass: 0.222767
+  mesh: mesh/shape-114.ply
+  convex: convex/shape-114.ply
+  pieces: 2
+  triangles: 88
+- id: shape-115
+  name: 5-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 115'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0655138
+  - 0.11779
+  - 0.0933372
+  min_width: 0.0590745
+  volume: 0.000244434
+  density: 500.0
+  mass: 0.122217
+  mesh: mesh/shape-115.ply
+  convex: convex/shape-115.ply
+  pieces: 1
+  triangles: 16
+- id: shape-116
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 116'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0593597
+  - 0.123565
+  - 0.094886
+  min_width: 0.0127371
+  volume: 0.0000831778
+  density: 500.0
+  mass: 0.0415889
+  mesh: mesh/shape-116.ply
+  convex: convex/shape-116.ply
+  pieces: 1
+  triangles: 12
+- id: shape-117
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 117'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0620756
+  - 0.105852
+  - 0.0907652
+  min_width: 0.0409851
+  volume: 0.000208298
+  density: 500.0
+  mass: 0.104149
+  mesh: mesh/shape-117.ply
+  convex: convex/shape-117.ply
+  pieces: 1
+  triangles: 168
+- id: shape-118
+  name: ellipsoid and box
+  source: 'binpick: assets::shapes, seed 20261224, object 118'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.101914
+  - 0.0842569
+  - 0.102027
+  min_width: 0.0663114
+  volume: 0.000204629
+  density: 500.0
+  mass: 0.102315
+  mesh: mesh/shape-118.ply
+  convex: convex/shape-118.ply
+  pieces: 2
+  triangles: 180
+- id: shape-119
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 119'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.133026
+  - 0.130206
+  - 0.14144
+  min_width: 0.0205555
+  volume: 0.000231251
+  density: 500.0
+  mass: 0.115626
+  mesh: mesh/shape-119.ply
+  convex: convex/shape-119.ply
+  pieces: 1
+  triangles: 12
+- id: shape-121
+  name: 3-sided prism, 4-sided frustum and box
+  source: 'binpick: assets::shapes, seed 20261224, object 121'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0905613
+  - 0.0912167
+  - 0.112381
+  min_width: 0.074542
+  volume: 0.00022735
+  density: 500.0
+  mass: 0.113675
+  mesh: mesh/shape-121.ply
+  convex: convex/shape-121.ply
+  pieces: 3
+  triangles: 32
+- id: shape-122
+  name: ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 122'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0411555
+  - 0.0422624
+  - 0.0434681
+  min_width: 0.0411555
+  volume: 0.0000385785
+  density: 500.0
+  mass: 0.0192892
+  mesh: mesh/shape-122.ply
+  convex: convex/shape-122.ply
+  pieces: 2
+  triangles: 336
+- id: shape-123
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 123'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0700323
+  - 0.0959305
+  - 0.0608667
+  min_width: 0.0346012
+  volume: 0.000142831
+  density: 500.0
+  mass: 0.0714155
+  mesh: mesh/shape-123.ply
+  convex: convex/shape-123.ply
+  pieces: 1
+  triangles: 12
+- id: shape-124
+  name: 6-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 124'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0761706
+  - 0.0554173
+  - 0.0763325
+  min_width: 0.0391915
+  volume: 0.0000786025
+  density: 500.0
+  mass: 0.0393012
+  mesh: mesh/shape-124.ply
+  convex: convex/shape-124.ply
+  pieces: 1
+  triangles: 20
+- id: shape-125
+  name: box, ellipsoid and 6-sided pyramid
+  source: 'binpick: assets::shapes, seed 20261224, object 125'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.085871
+  - 0.143016
+  - 0.0999756
+  min_width: 0.0535908
+  volume: 0.000232917
+  density: 500.0
+  mass: 0.116458
+  mesh: mesh/shape-125.ply
+  convex: convex/shape-125.ply
+  pieces: 3
+  triangles: 190
+- id: shape-126
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 126'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0645983
+  - 0.0370798
+  - 0.0373133
+  min_width: 0.0368378
+  volume: 0.000043993
+  density: 500.0
+  mass: 0.0219965
+  mesh: mesh/shape-126.ply
+  convex: convex/shape-126.ply
+  pieces: 1
+  triangles: 168
+- id: shape-127
+  name: ellipsoid, box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 127'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.14108
+  - 0.125531
+  - 0.0856104
+  min_width: 0.0773194
+  volume: 0.000489043
+  density: 500.0
+  mass: 0.244522
+  mesh: mesh/shape-127.ply
+  convex: convex/shape-127.ply
+  pieces: 3
+  triangles: 348
+- id: shape-129
+  name: ellipsoid and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 129'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0699387
+  - 0.127126
+  - 0.149693
+  min_width: 0.0520992
+  volume: 0.000308143
+  density: 500.0
+  mass: 0.154072
+  mesh: mesh/shape-129.ply
+  convex: convex/shape-129.ply
+  pieces: 2
+  triangles: 228
+- id: shape-130
+  name: 4-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 130'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0866071
+  - 0.0866492
+  - 0.152242
+  min_width: 0.0444616
+  volume: 0.000151093
+  density: 500.0
+  mass: 0.0755465
+  mesh: mesh/shape-130.ply
+  convex: convex/shape-130.ply
+  pieces: 1
+  triangles: 12
+- id: shape-131
+  name: box and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 131'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0777714
+  - 0.060413
+  - 0.0879726
+  min_width: 0.0471089
+  volume: 0.0000661394
+  density: 500.0
+  mass: 0.0330697
+  mesh: mesh/shape-131.ply
+  convex: convex/shape-131.ply
+  pieces: 2
+  triangles: 72
+- id: shape-132
+  name: ellipsoid, 6-sided frustum and 8-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 132'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.116262
+  - 0.098728
+  - 0.0993563
+  min_width: 0.0750551
+  volume: 0.000436882
+  density: 500.0
+  mass: 0.218441
+  mesh: mesh/shape-132.ply
+  convex: convex/shape-132.ply
+  pieces: 3
+  triangles: 216
+- id: shape-133
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 133'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.088114
+  - 0.108495
+  - 0.119064
+  min_width: 0.0119784
+  volume: 0.0000829593
+  density: 500.0
+  mass: 0.0414796
+  mesh: mesh/shape-133.ply
+  convex: convex/shape-133.ply
+  pieces: 1
+  triangles: 12
+- id: shape-134
+  name: ellipsoid and 6-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 134'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0722876
+  - 0.102818
+  - 0.101206
+  min_width: 0.0595017
+  volume: 0.000261756
+  density: 500.0
+  mass: 0.130878
+  mesh: mesh/shape-134.ply
+  convex: convex/shape-134.ply
+  pieces: 2
+  triangles: 188
+- id: shape-135
+  name: cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 135'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0662996
+  - 0.10607
+  - 0.119417
+  min_width: 0.0457998
+  volume: 0.000191733
+  density: 500.0
+  mass: 0.0958665
+  mesh: mesh/shape-135.ply
+  convex: convex/shape-135.ply
+  pieces: 1
+  triangles: 60
+- id: shape-136
+  name: box and box
+  source: 'binpick: assets::shapes, seed 20261224, object 136'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.137645
+  - 0.14106
+  - 0.111522
+  min_width: 0.0641016
+  volume: 0.000268512
+  density: 500.0
+  mass: 0.134256
+  mesh: mesh/shape-136.ply
+  convex: convex/shape-136.ply
+  pieces: 2
+  triangles: 24
+- id: shape-137
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 137'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0887462
+  - 0.0410771
+  - 0.0434943
+  min_width: 0.010716
+  volume: 0.0000248064
+  density: 500.0
+  mass: 0.0124032
+  mesh: mesh/shape-137.ply
+  convex: convex/shape-137.ply
+  pieces: 1
+  triangles: 12
+- id: shape-139
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 139'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0242406
+  - 0.0757603
+  - 0.0403024
+  min_width: 0.0242406
+  volume: 0.0000363231
+  density: 500.0
+  mass: 0.0181615
+  mesh: mesh/shape-139.ply
+  convex: convex/shape-139.ply
+  pieces: 1
+  triangles: 168
+- id: shape-140
+  name: box, cylinder and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 140'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.101677
+  - 0.0615704
+  - 0.0538582
+  min_width: 0.0480977
+  volume: 0.000140919
+  density: 500.0
+  mass: 0.0704595
+  mesh: mesh/shape-140.ply
+  convex: convex/shape-140.ply
+  pieces: 3
+  triangles: 240
+- id: shape-141
+  name: cone
+  source: 'binpick: assets::shapes, seed 20261224, object 141'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0956126
+  - 0.0626876
+  - 0.0954818
+  min_width: 0.0626876
+  volume: 0.000106294
+  density: 500.0
+  mass: 0.053147
+  mesh: mesh/shape-141.ply
+  convex: convex/shape-141.ply
+  pieces: 1
+  triangles: 30
+- id: shape-142
+  name: conical frustum and 5-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 142'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0742067
+  - 0.147021
+  - 0.0672406
+  min_width: 0.0622476
+  volume: 0.0000952251
+  density: 500.0
+  mass: 0.0476126
+  mesh: mesh/shape-142.ply
+  convex: convex/shape-142.ply
+  pieces: 2
+  triangles: 76
+- id: shape-143
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 143'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.106769
+  - 0.148625
+  - 0.0248866
+  min_width: 0.0129494
+  volume: 0.0000916542
+  density: 500.0
+  mass: 0.0458271
+  mesh: mesh/shape-143.ply
+  convex: convex/shape-143.ply
+  pieces: 1
+  triangles: 12
+- id: shape-144
+  name: ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 144'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.088365
+  - 0.114433
+  - 0.111137
+  min_width: 0.0634932
+  volume: 0.000457507
+  density: 500.0
+  mass: 0.228753
+  mesh: mesh/shape-144.ply
+  convex: convex/shape-144.ply
+  pieces: 2
+  triangles: 336
+- id: shape-145
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 145'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.107557
+  - 0.0846423
+  - 0.0708081
+  min_width: 0.0708081
+  volume: 0.00031094
+  density: 500.0
+  mass: 0.15547
+  mesh: mesh/shape-145.ply
+  convex: convex/shape-145.ply
+  pieces: 1
+  triangles: 168
+- id: shape-146
+  name: box and conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 146'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.183314
+  - 0.113479
+  - 0.0840358
+  min_width: 0.0746993
+  volume: 0.000471337
+  density: 500.0
+  mass: 0.235669
+  mesh: mesh/shape-146.ply
+  convex: convex/shape-146.ply
+  pieces: 2
+  triangles: 72
+- id: shape-147
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 147'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.151152
+  - 0.124105
+  - 0.135114
+  min_width: 0.0823983
+  volume: 0.000671188
+  density: 500.0
+  mass: 0.335594
+  mesh: mesh/shape-147.ply
+  convex: convex/shape-147.ply
+  pieces: 1
+  triangles: 12
+- id: shape-148
+  name: 8-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 148'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0478962
+  - 0.0662933
+  - 0.0675803
+  min_width: 0.0359026
+  volume: 0.0000570868
+  density: 500.0
+  mass: 0.0285434
+  mesh: mesh/shape-148.ply
+  convex: convex/shape-148.ply
+  pieces: 1
+  triangles: 28
+- id: shape-149
+  name: box and 3-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 149'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0709614
+  - 0.107452
+  - 0.0711873
+  min_width: 0.0499532
+  volume: 0.0000889688
+  density: 500.0
+  mass: 0.0444844
+  mesh: mesh/shape-149.ply
+  convex: convex/shape-149.ply
+  pieces: 2
+  triangles: 20
+- id: shape-150
+  name: box, cone and box
+  source: 'binpick: assets::shapes, seed 20261224, object 150'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.188469
+  - 0.0996751
+  - 0.0991114
+  min_width: 0.0685301
+  volume: 0.000204406
+  density: 500.0
+  mass: 0.102203
+  mesh: mesh/shape-150.ply
+  convex: convex/shape-150.ply
+  pieces: 3
+  triangles: 54
+- id: shape-151
+  name: ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 151'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0533687
+  - 0.0833456
+  - 0.058766
+  min_width: 0.0523824
+  volume: 0.000142212
+  density: 500.0
+  mass: 0.071106
+  mesh: mesh/shape-151.ply
+  convex: convex/shape-151.ply
+  pieces: 2
+  triangles: 336
+- id: shape-152
+  name: ellipsoid and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 152'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.102152
+  - 0.125124
+  - 0.0765304
+  min_width: 0.0717624
+  volume: 0.000416989
+  density: 500.0
+  mass: 0.208494
+  mesh: mesh/shape-152.ply
+  convex: convex/shape-152.ply
+  pieces: 2
+  triangles: 228
+- id: shape-154
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 154'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.103897
+  - 0.10626
+  - 0.105758
+  min_width: 0.0565239
+  volume: 0.000352115
+  density: 500.0
+  mass: 0.176058
+  mesh: mesh/shape-154.ply
+  convex: convex/shape-154.ply
+  pieces: 1
+  triangles: 12
+- id: shape-155
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 155'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0796183
+  - 0.0633918
+  - 0.0323095
+  min_width: 0.0254873
+  volume: 0.000037184
+  density: 500.0
+  mass: 0.018592
+  mesh: mesh/shape-155.ply
+  convex: convex/shape-155.ply
+  pieces: 1
+  triangles: 60
+- id: shape-156
+  name: box and 8-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 156'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.111663
+  - 0.0925296
+  - 0.0826283
+  min_width: 0.0728998
+  volume: 0.0002244
+  density: 500.0
+  mass: 0.1122
+  mesh: mesh/shape-156.ply
+  convex: convex/shape-156.ply
+  pieces: 2
+  triangles: 40
+- id: shape-157
+  name: ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 157'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0478352
+  - 0.0732533
+  - 0.0446028
+  min_width: 0.0446028
+  volume: 0.000075541
+  density: 500.0
+  mass: 0.0377705
+  mesh: mesh/shape-157.ply
+  convex: convex/shape-157.ply
+  pieces: 1
+  triangles: 168
+- id: shape-158
+  name: box and conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 158'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.114192
+  - 0.107528
+  - 0.143457
+  min_width: 0.0443754
+  volume: 0.000252528
+  density: 500.0
+  mass: 0.126264
+  mesh: mesh/shape-158.ply
+  convex: convex/shape-158.ply
+  pieces: 2
+  triangles: 72
+- id: shape-160
+  name: 3-sided prism and cylinder
+  source: 'binpick: assets::shapes, seed 20261224, object 160'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0510781
+  - 0.155128
+  - 0.151413
+  min_width: 0.0408712
+  volume: 0.000103945
+  density: 500.0
+  mass: 0.0519725
+  mesh: mesh/shape-160.ply
+  convex: convex/shape-160.ply
+  pieces: 2
+  triangles: 68
+- id: shape-161
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 161'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.103298
+  - 0.065405
+  - 0.0802433
+  min_width: 0.0247318
+  volume: 0.000130271
+  density: 500.0
+  mass: 0.0651355
+  mesh: mesh/shape-161.ply
+  convex: convex/shape-161.ply
+  pieces: 1
+  triangles: 12
+- id: shape-162
+  name: box, ellipsoid and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 162'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.106425
+  - 0.0824778
+  - 0.0821509
+  min_width: 0.0705727
+  volume: 0.000327904
+  density: 500.0
+  mass: 0.163952
+  mesh: mesh/shape-162.ply
+  convex: convex/shape-162.ply
+  pieces: 3
+  triangles: 348
+- id: shape-163
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 163'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0875866
+  - 0.0876995
+  - 0.0742721
+  min_width: 0.0498447
+  volume: 0.000279829
+  density: 500.0
+  mass: 0.139914
+  mesh: mesh/shape-163.ply
+  convex: convex/shape-163.ply
+  pieces: 1
+  triangles: 12
+- id: shape-164
+  name: 4-sided prism and conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 164'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.144391
+  - 0.136843
+  - 0.108533
+  min_width: 0.0800651
+  volume: 0.000482788
+  density: 500.0
+  mass: 0.241394
+  mesh: mesh/shape-164.ply
+  convex: convex/shape-164.ply
+  pieces: 2
+  triangles: 72
+- id: shape-165
+  name: 3-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 165'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0767075
+  - 0.0635269
+  - 0.0551293
+  min_width: 0.0281361
+  volume: 0.0000326891
+  density: 500.0
+  mass: 0.0163445
+  mesh: mesh/shape-165.ply
+  convex: convex/shape-165.ply
+  pieces: 1
+  triangles: 8
+- id: shape-166
+  name: 8-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 166'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0759815
+  - 0.0977839
+  - 0.0863756
+  min_width: 0.0542892
+  volume: 0.000171765
+  density: 500.0
+  mass: 0.0858825
+  mesh: mesh/shape-166.ply
+  convex: convex/shape-166.ply
+  pieces: 1
+  triangles: 28
+- id: shape-167
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 167'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0494408
+  - 0.0759124
+  - 0.0887946
+  min_width: 0.0207638
+  volume: 0.0000814081
+  density: 500.0
+  mass: 0.040704
+  mesh: mesh/shape-167.ply
+  convex: convex/shape-167.ply
+  pieces: 1
+  triangles: 12
+- id: shape-168
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 168'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.107251
+  - 0.0977741
+  - 0.102965
+  min_width: 0.0520855
+  volume: 0.00023908
+  density: 500.0
+  mass: 0.11954
+  mesh: mesh/shape-168.ply
+  convex: convex/shape-168.ply
+  pieces: 1
+  triangles: 12
+- id: shape-169
+  name: conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 169'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0484388
+  - 0.0634182
+  - 0.0618188
+  min_width: 0.0335769
+  volume: 0.0000310449
+  density: 500.0
+  mass: 0.0155224
+  mesh: mesh/shape-169.ply
+  convex: convex/shape-169.ply
+  pieces: 1
+  triangles: 60
+- id: shape-170
+  name: ellipsoid, ellipsoid and conical frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 170'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0934727
+  - 0.110836
+  - 0.0893189
+  min_width: 0.0554043
+  volume: 0.000234128
+  density: 500.0
+  mass: 0.117064
+  mesh: mesh/shape-170.ply
+  convex: convex/shape-170.ply
+  pieces: 3
+  triangles: 396
+- id: shape-171
+  name: 4-sided prism, 3-sided prism and box
+  source: 'binpick: assets::shapes, seed 20261224, object 171'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.142626
+  - 0.123236
+  - 0.161992
+  min_width: 0.0791724
+  volume: 0.000397587
+  density: 500.0
+  mass: 0.198793
+  mesh: mesh/shape-171.ply
+  convex: convex/shape-171.ply
+  pieces: 3
+  triangles: 32
+- id: shape-172
+  name: cylinder, box and 4-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 172'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0699536
+  - 0.0466271
+  - 0.071826
+  min_width: 0.0434195
+  volume: 0.0000642723
+  density: 500.0
+  mass: 0.0321362
+  mesh: mesh/shape-172.ply
+  convex: convex/shape-172.ply
+  pieces: 3
+  triangles: 84
+- id: shape-173
+  name: ellipsoid and 6-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 173'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.116521
+  - 0.0876827
+  - 0.0955231
+  min_width: 0.0419889
+  volume: 0.000193777
+  density: 500.0
+  mass: 0.0968885
+  mesh: mesh/shape-173.ply
+  convex: convex/shape-173.ply
+  pieces: 2
+  triangles: 188
+- id: shape-175
+  name: 6-sided frustum, 4-sided prism and 6-sided frustum
+  source: 'binpick: assets::shapes, seed 20261224, object 175'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0919877
+  - 0.0894067
+  - 0.101016
+  min_width: 0.0782019
+  volume: 0.000228423
+  density: 500.0
+  mass: 0.114212
+  mesh: mesh/shape-175.ply
+  convex: convex/shape-175.ply
+  pieces: 3
+  triangles: 52
+- id: shape-177
+  name: ellipsoid and 5-sided prism
+  source: 'binpick: assets::shapes, seed 20261224, object 177'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.116009
+  - 0.0821858
+  - 0.0737906
+  min_width: 0.0641074
+  volume: 0.000216927
+  density: 500.0
+  mass: 0.108464
+  mesh: mesh/shape-177.ply
+  convex: convex/shape-177.ply
+  pieces: 2
+  triangles: 184
+- id: shape-178
+  name: box and ellipsoid
+  source: 'binpick: assets::shapes, seed 20261224, object 178'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.174159
+  - 0.0893469
+  - 0.100888
+  min_width: 0.079414
+  volume: 0.00040193
+  density: 500.0
+  mass: 0.200965
+  mesh: mesh/shape-178.ply
+  convex: convex/shape-178.ply
+  pieces: 2
+  triangles: 180
+- id: shape-179
+  name: box
+  source: 'binpick: assets::shapes, seed 20261224, object 179'
+  licence: MIT OR Apache-2.0
+  split: shapes
+  size:
+  - 0.0641788
+  - 0.119173
+  - 0.0836912
+  min_width: 0.0214672
+  volume: 0.000121278
+  density: 500.0
+  mass: 0.060639
+  mesh: mesh/shape-179.ply
+  convex: convex/shape-179.ply
+  pieces: 1
+  triangles: 12

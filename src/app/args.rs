@@ -58,6 +58,8 @@ pub enum SplitArg {
     Similar,
     /// pybullet's procedural objects, a family never seen in training.
     Novel,
+    /// binpick's generated primitive assemblies, for training only.
+    Shapes,
 }
 
 impl From<SplitArg> for Split {
@@ -66,6 +68,7 @@ impl From<SplitArg> for Split {
             SplitArg::Seen => Split::Seen,
             SplitArg::Similar => Split::Similar,
             SplitArg::Novel => Split::Novel,
+            SplitArg::Shapes => Split::Shapes,
         }
     }
 }

@@ -18,6 +18,9 @@ pub struct ImportArgs {
     /// How many procedural objects to take: the first valid ones in numeric order.
     #[arg(long, default_value_t = 120)]
     pub procedural: usize,
+    /// How many generated primitive assemblies to add (split `shapes`, for training only).
+    #[arg(long, default_value_t = 160)]
+    pub shapes: usize,
     /// Density for the mass, kg/m^3 (household objects are partly hollow: 500 is a compromise).
     #[arg(long, default_value_t = 500.0)]
     pub density: f64,
@@ -46,6 +49,7 @@ impl From<ImportArgs> for crate::assets::import::ImportOptions {
             pybullet: a.pybullet,
             out: a.out,
             procedural: a.procedural,
+            shapes: a.shapes,
             density: a.density,
             target_triangles: a.target_triangles,
             max_hull_vertices: a.max_hull_vertices,

@@ -19,10 +19,10 @@ pub struct TrainArgs {
     /// GraNet sizes (default: the embedded CPU-sized config/granet.yaml).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Dataset folder (`binpick dataset generate`). Not `--data`: that global flag names the
-    /// shipped data, and clap merges two arguments of one name.
-    #[arg(long, value_name = "DIR")]
-    pub dataset: PathBuf,
+    /// Dataset folder (`binpick dataset generate`); repeat to train on several as one. Not
+    /// `--data`: that global flag names the shipped data, and clap merges two arguments of one name.
+    #[arg(long, value_name = "DIR", required = true)]
+    pub dataset: Vec<PathBuf>,
     /// Output model folder.
     #[arg(long)]
     pub out: PathBuf,
@@ -75,10 +75,13 @@ pub struct TrainArgs {
 }
 
 impl From<TrainArgs> for TrainOptions {
-    fn from(a: TrainArgs) -> Self {
+    fn from(mut a: TrainArgs) -> Self {
+        // clap guarantees one at least (`required`).
+        let data = if a.dataset.is_empty() { PathBuf::new() } else { a.dataset.remove(0) };
         Self {
             config: a.config,
-            data: a.dataset,
+            data,
+            more_data: a.dataset,
             out: a.out,
             epochs: a.epochs,
             batch: a.batch,

@@ -39,7 +39,8 @@ pub enum AssetError {
     },
 }
 
-/// Which evaluation split an object belongs to (GraspNet-1Billion's seen / similar / novel).
+/// Which split an object belongs to: GraspNet-1Billion's seen / similar / novel for
+/// evaluation, and binpick's generated training shapes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Split {
@@ -49,6 +50,9 @@ pub enum Split {
     Similar,
     /// Objects unlike any seen in training.
     Novel,
+    /// Generated assemblies of primitive solids (`assets::shapes`), for training only: no
+    /// evaluation scene holds one.
+    Shapes,
 }
 
 impl std::fmt::Display for Split {
@@ -57,6 +61,7 @@ impl std::fmt::Display for Split {
             Split::Seen => "seen",
             Split::Similar => "similar",
             Split::Novel => "novel",
+            Split::Shapes => "shapes",
         })
     }
 }

@@ -6,6 +6,7 @@ pub mod import;
 pub mod library;
 pub mod meshio;
 pub mod meshops;
+pub mod shapes;
 pub mod ycb_masses;
 
 pub use library::{AssetError, LIBRARY_VERSION, ObjectInfo, ObjectLibrary, ObjectModel, Split};

@@ -1,4 +1,5 @@
-//! Procedural meshes (boxes, ellipsoids, tori) for tests, benchmarks and synthetic scenes.
+//! Procedural meshes (boxes, ellipsoids, frusta, tori) for tests, benchmarks, synthetic scenes
+//! and the generated training objects of `assets::shapes`.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -90,6 +91,43 @@ pub fn ellipsoid(radii: [f32; 3], slices: u32, stacks: u32) -> TriMesh {
     TriMesh::new(vertices, triangles)
 }
 
+/// A closed frustum along z centred at the origin: a regular `sides`-gon of circumradius
+/// `bottom` at `z = -half_height` and of `top` at `+half_height` (equal radii: a prism or,
+/// with many sides, a cylinder; `top` 0: a pyramid or cone). `4 sides - 4` triangles.
+pub fn frustum(bottom: f32, top: f32, half_height: f32, sides: u32) -> TriMesh {
+    let sides = sides.max(3);
+    let ring = |r: f32, z: f32| {
+        (0..sides).map(move |j| {
+            let (s, c) = (std::f32::consts::TAU * j as f32 / sides as f32).sin_cos();
+            Point3::new(r * c, r * s, z)
+        })
+    };
+    let apex = top <= 0.0;
+    let mut vertices: Vec<Point3<f32>> = ring(bottom, -half_height).collect();
+    if apex {
+        vertices.push(Point3::new(0.0, 0.0, half_height));
+    } else {
+        vertices.extend(ring(top, half_height));
+    }
+    let mut triangles = Vec::new();
+    for j in 0..sides {
+        let k = (j + 1) % sides;
+        if apex {
+            triangles.push([j, k, sides]);
+        } else {
+            triangles.extend([[j, k, sides + k], [j, sides + k, sides + j]]);
+        }
+    }
+    // Caps as fans: the bottom faces -z, the top +z.
+    for j in 1..sides - 1 {
+        triangles.push([0, j + 1, j]);
+        if !apex {
+            triangles.push([sides, sides + j, sides + j + 1]);
+        }
+    }
+    TriMesh::new(vertices, triangles)
+}
+
 /// A torus (tube radius `r` around a circle of radius `big_r` in the xy plane) with `2 u v`
 /// triangles as an unwelded soup, the way STL files store meshes.
 pub fn torus_soup(big_r: f32, r: f32, u: u32, v: u32) -> TriMesh {
@@ -124,6 +162,14 @@ mod tests {
         assert!((v - 0.048).abs() < 1e-6, "{v}");
         let exact = 4.0 / 3.0 * std::f64::consts::PI * 0.04 * 0.03 * 0.02;
         let v = ellipsoid([0.04, 0.03, 0.02], 64, 32).signed_volume();
+        assert!((v / exact - 1.0).abs() < 0.01, "{v} vs {exact}");
+        // A cube as a 4-sided prism (circumradius h sqrt 2), a square pyramid, a 128-gon cone.
+        let v = frustum(0.02 * 2f32.sqrt(), 0.02 * 2f32.sqrt(), 0.02, 4).signed_volume();
+        assert!((v - 6.4e-5).abs() < 1e-9, "{v}");
+        let v = frustum(0.02 * 2f32.sqrt(), 0.0, 0.02, 4).signed_volume();
+        assert!((v - 0.04f64.powi(3) / 3.0).abs() < 1e-9, "{v}");
+        let exact = std::f64::consts::PI / 3.0 * 0.04 * (0.03f64.powi(2) + 0.03 * 0.01 + 0.01f64.powi(2));
+        let v = frustum(0.03, 0.01, 0.02, 128).signed_volume();
         assert!((v / exact - 1.0).abs() < 0.01, "{v} vs {exact}");
         let exact = 2.0 * std::f64::consts::PI.powi(2) * 0.05 * 0.02f64.powi(2);
         let v = torus_soup(0.05, 0.02, 128, 64).signed_volume();

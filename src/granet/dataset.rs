@@ -417,6 +417,34 @@ impl Dataset {
         Ok(Dataset { dir: dir.into(), paths, names, info })
     }
 
+    /// The samples of several folders as one dataset (each opened as [`Dataset::open`] does),
+    /// sorted by name; the first folder's `dataset.json` is [`Dataset::info`]. A sample name
+    /// in two folders is an error: a scene would be trained on twice, or on both sides of the
+    /// validation split.
+    pub fn open_all(dirs: &[PathBuf]) -> Result<Dataset, DatasetError> {
+        let (first, rest) = dirs
+            .split_first()
+            .ok_or_else(|| DatasetError::Folder { dir: PathBuf::new(), reason: "no dataset folder given".into() })?;
+        let mut dataset = Dataset::open(first)?;
+        if rest.is_empty() {
+            return Ok(dataset);
+        }
+        let mut samples: Vec<(String, PathBuf)> = dataset.names.drain(..).zip(dataset.paths.drain(..)).collect();
+        for dir in rest {
+            let more = Dataset::open(dir)?;
+            samples.extend(more.names.into_iter().zip(more.paths));
+        }
+        samples.sort();
+        if let Some(pair) = samples.windows(2).find(|w| w[0].0 == w[1].0) {
+            return Err(DatasetError::Folder {
+                dir: pair[1].1.parent().unwrap_or(Path::new("")).into(),
+                reason: format!("sample {} is also in {}", pair[0].0, pair[0].1.display()),
+            });
+        }
+        (dataset.names, dataset.paths) = samples.into_iter().unzip();
+        Ok(dataset)
+    }
+
     /// The dataset folder.
     pub fn dir(&self) -> &Path {
         &self.dir

@@ -48,6 +48,10 @@ pub struct TrainOptions {
     pub config: Option<PathBuf>,
     /// Dataset folder (`binpick dataset generate`).
     pub data: PathBuf,
+    /// More dataset folders trained on beside `data`, as one dataset. Written to `train.json`
+    /// only when given, so older runs still resume.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub more_data: Vec<PathBuf>,
     /// Output model folder.
     #[serde(skip)]
     pub out: PathBuf,
@@ -212,7 +216,8 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
         Some(path) => config::load(path)?,
         None => GraNetConfig::cpu()?,
     };
-    let dataset = Dataset::open(&options.data)?;
+    let folders: Vec<PathBuf> = std::iter::once(&options.data).chain(&options.more_data).cloned().collect();
+    let dataset = Dataset::open_all(&folders)?;
     let (mut train, held_out) = dataset.split(options.validation);
     if let Some(limit) = options.limit {
         train.truncate(limit);
@@ -306,6 +311,7 @@ pub fn train(options: &TrainOptions, hooks: &mut dyn EpochHooks) -> Result<Vec<E
         let mut finished = snapshot;
         finished.provenance = serde_json::json!({
             "dataset": options.data.display().to_string(),
+            "more_datasets": options.more_data,
             "samples": train.len(),
             "validation_samples": held_out.len(),
             "seed": options.seed,

@@ -156,6 +156,7 @@ fn options(ycb: &Path, pybullet: &Path, out: &Path) -> ImportOptions {
         pybullet: Some(pybullet.into()),
         out: out.into(),
         procedural: 2,
+        shapes: 3,
         density: 500.0,
         target_triangles: 1500,
         max_hull_vertices: 32,
@@ -201,11 +202,19 @@ fn import_of_a_small_source_tree_writes_a_library_that_loads() {
     let out = tempfile::tempdir().unwrap();
     let summary = import::run(&options(&ycb, &pybullet, out.path())).unwrap();
     let ids: Vec<&str> = summary.objects.iter().map(|o| o.id.as_str()).collect();
-    assert_eq!(ids, ["ycb-001_l_block", "ycb-003_other_l", "ycb-004_fourth_l", "rnd-000", "rnd-002"]);
+    assert_eq!(ids[..5], ["ycb-001_l_block", "ycb-003_other_l", "ycb-004_fourth_l", "rnd-000", "rnd-002"]);
     let splits: Vec<Split> = summary.objects.iter().map(|o| o.split).collect();
-    assert_eq!(splits, [Split::Seen, Split::Seen, Split::Similar, Split::Novel, Split::Novel]);
+    assert_eq!(splits[..5], [Split::Seen, Split::Seen, Split::Similar, Split::Novel, Split::Novel]);
+    // Three generated shapes, each one convex piece per primitive, within the gripper's limits.
+    assert_eq!(splits[5..], [Split::Shapes; 3]);
+    for shape in &summary.objects[5..] {
+        assert!(shape.id.starts_with("shape-") && shape.licence == "MIT OR Apache-2.0", "{shape:?}");
+        assert_eq!(shape.pieces, shape.name.matches(" and ").count() + shape.name.matches(", ").count() + 1);
+        assert!(shape.min_width <= 0.08 && (shape.mass / (500.0 * shape.volume) - 1.0).abs() < 1e-5, "{shape:?}");
+    }
     let skipped: Vec<&str> = summary.skipped.iter().map(|(id, _)| id.as_str()).collect();
-    assert_eq!(skipped, ["ycb-002_big_l", "rnd-001"]);
+    assert_eq!(skipped[..2], ["ycb-002_big_l", "rnd-001"]);
+    assert!(skipped[2..].iter().all(|id| id.starts_with("shape-")), "{skipped:?}");
     assert!(summary.skipped[1].1.contains("001.obj") && summary.skipped[1].1.contains("not finite"));
 
     let library = ObjectLibrary::load(out.path()).unwrap();
@@ -247,6 +256,7 @@ fn committed_library_loads_and_is_plausible() {
     let count = |s| library.ids_in(s).len();
     assert!(count(Split::Novel) >= 100, "{} novel objects", count(Split::Novel));
     assert!(count(Split::Seen) >= 30 && count(Split::Similar) >= 15);
+    assert!(count(Split::Shapes) >= 100, "{} generated shapes", count(Split::Shapes));
     let ratio = count(Split::Seen) as f64 / count(Split::Similar) as f64;
     assert!((1.7..2.3).contains(&ratio), "seen : similar = {ratio}");
     let mut bytes = std::fs::metadata(root.join("index.yaml")).unwrap().len();
@@ -256,7 +266,11 @@ fn committed_library_loads_and_is_plausible() {
         assert_eq!(model.convex_pieces.len(), info.pieces, "{id}");
         assert_eq!(model.mesh.triangles.len(), info.triangles, "{id}");
         // VHACD is capped at 16 pieces; pybullet's own decompositions go up to ~100.
-        let max_pieces = if info.split == Split::Novel { 128 } else { 16 };
+        let max_pieces = match info.split {
+            Split::Novel => 128,
+            Split::Shapes => 3,
+            _ => 16,
+        };
         assert!((1..=max_pieces).contains(&info.pieces), "{id}: {} pieces", info.pieces);
         assert!(info.triangles <= 3000, "{id}: {} triangles", info.triangles);
         assert!((0.0005..2.0).contains(&info.mass), "{id}: mass {} kg", info.mass);
@@ -277,6 +291,7 @@ fn committed_library_loads_and_is_plausible() {
         }
         let expected_id = match info.split {
             Split::Novel => id.starts_with("rnd-") && info.licence == "zlib",
+            Split::Shapes => id.starts_with("shape-") && info.licence == "MIT OR Apache-2.0",
             _ => id.starts_with("ycb-") && info.licence == "CC BY 4.0",
         };
         assert!(expected_id, "{id}: split {} licence {}", info.split, info.licence);

@@ -8,7 +8,7 @@ use tracing::{info, warn};
 use super::sources::Candidate;
 use super::{ImportError, ImportRejection};
 use crate::assets::convex::{self, Decomposition, VhacdOptions};
-use crate::assets::meshio::{self, SourceMesh};
+use crate::assets::meshio::SourceMesh;
 use crate::assets::meshops;
 use crate::geometry::TriMesh;
 
@@ -152,14 +152,37 @@ pub(super) fn import_all(
     candidates
         .par_iter()
         .map(|c| {
-            let result = meshio::read(&c.path, c.scale).map_err(ImportError::from).and_then(|source| {
+            let result = c.mesh().and_then(|source| {
                 process(source, c.pieces, params)
-                    .map_err(|reason| ImportError::Rejected { path: c.path.clone(), reason })
+                    .map_err(|reason| ImportError::Rejected { path: c.origin_path(), reason })
             });
             bar.inc(1);
             result
         })
         .collect()
+}
+
+/// The first `wanted` candidates that import, in order: rejected ones are replaced by the next.
+pub(super) fn take_first_valid(
+    candidates: &[Candidate],
+    wanted: usize,
+    params: &ProcessParams,
+    skipped: &mut Vec<(String, String)>,
+    bar: &ProgressBar,
+) -> Vec<(Candidate, ProcessedObject)> {
+    let wanted = wanted.min(candidates.len());
+    let mut kept = Vec::new();
+    let mut next = 0;
+    while kept.len() < wanted && next < candidates.len() {
+        let batch = &candidates[next..(next + wanted - kept.len()).min(candidates.len())];
+        next += batch.len();
+        let before = kept.len();
+        let results = import_all(batch, params, bar);
+        kept.extend(keep_valid(batch, results, skipped, bar));
+        // Rejected candidates are replaced by the next ones: keep the bar's total true.
+        bar.inc_length((batch.len() - (kept.len() - before)).min(candidates.len() - next) as u64);
+    }
+    kept
 }
 
 /// Pairs candidates with their processed objects, logging and recording the rejected ones.

@@ -220,6 +220,25 @@ fn the_split_keeps_scenes_whole_and_epoch_orders_are_seeded_permutations() {
 }
 
 #[test]
+fn several_folders_open_as_one_dataset_sorted_and_a_sample_in_two_is_refused() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    for (dir, prefix) in [(a.path(), "train-pile"), (b.path(), "shapes-pile")] {
+        for scene in 0..2 {
+            let name = Sample::name_of(&format!("{prefix}-{scene:03}"), 0);
+            write_sample(&sample_path(dir, &name), &synthetic(&name, 60, scene)).unwrap();
+        }
+    }
+    let both = Dataset::open_all(&[a.path().into(), b.path().into()]).unwrap();
+    assert_eq!(both.names(), ["shapes-pile-000-v0", "shapes-pile-001-v0", "train-pile-000-v0", "train-pile-001-v0"]);
+    assert_eq!(both.load(0).unwrap().name, "shapes-pile-000-v0");
+    assert_eq!(both.load(3).unwrap().name, "train-pile-001-v0");
+    assert_eq!(Dataset::open_all(&[a.path().into()]).unwrap().names(), Dataset::open(a.path()).unwrap().names());
+    let message = Dataset::open_all(&[a.path().into(), a.path().into()]).unwrap_err().to_string();
+    assert!(message.contains("train-pile-000-v0 is also in"), "{message}");
+    assert!(Dataset::open_all(&[]).unwrap_err().to_string().contains("no dataset folder"));
+}
+
+#[test]
 fn rotation_remaps_views_to_the_rotated_best_view_and_keeps_per_point_targets() {
     let sample = synthetic("aug-v0", 3000, 5);
     let views = grasp_views(sample.targets.views);
@@ -491,4 +510,28 @@ fn the_shipped_training_spec_asks_for_5000_samples_of_1000_pile_and_packed_scene
     seeds.sort();
     seeds.dedup();
     assert_eq!(seeds.len(), scenes.len(), "distinct scenes: one seed each");
+}
+
+/// The second training set piles only generated shapes, and no evaluation scene set holds one.
+#[test]
+fn the_shapes_training_spec_piles_generated_shapes_that_no_evaluation_set_samples() {
+    use binpick::assets::Split;
+    let spec: binpick::app::dataset::DatasetSpecFile =
+        binpick::config::load(&binpick::config::project_file("config/dataset-train-shapes.yaml")).unwrap();
+    let set = binpick::scene::SceneSet::load(&spec.scene_set).unwrap();
+    let cell = binpick::config::load_cell(None).unwrap();
+    let scenes: Vec<_> = set.expand(cell.seeds.scenes).into_iter().take(spec.scenes).collect();
+    assert_eq!(scenes.len(), spec.scenes, "the set has the scenes the spec asks for");
+    assert!(scenes.iter().all(|s| s.sample.is_some_and(|r| r.split == Split::Shapes)));
+    let train = binpick::scene::SceneSet::load(&binpick::config::project_file("scenes/train.yaml")).unwrap();
+    let train_seeds: std::collections::HashSet<_> = train.expand(cell.seeds.scenes).iter().map(|s| s.seed).collect();
+    assert!(scenes.iter().all(|s| !train_seeds.contains(&s.seed)), "seeds apart from scenes/train.yaml's");
+    for name in ["seen", "similar", "novel", "validation", "paper-novel"] {
+        let eval =
+            binpick::scene::SceneSet::load(&binpick::config::project_file(&format!("scenes/{name}.yaml"))).unwrap();
+        for scene in eval.expand(cell.seeds.scenes) {
+            assert!(scene.sample.is_none_or(|r| r.split != Split::Shapes), "{name}: {}", scene.name);
+            assert!(scene.objects.iter().all(|id| !id.starts_with("shape-")), "{name}: {}", scene.name);
+        }
+    }
 }

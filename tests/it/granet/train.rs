@@ -43,6 +43,7 @@ fn options(dir: &Path, yaml: &Path, out: &str, epochs: usize) -> TrainOptions {
     TrainOptions {
         config: Some(yaml.to_path_buf()),
         data: dir.join("data"),
+        more_data: Vec::new(),
         out: dir.join(out),
         epochs,
         batch: 1,
@@ -90,6 +91,33 @@ fn a_short_run_lowers_the_loss_and_leaves_a_loadable_model() {
     assert_eq!(kept, ["epoch-004"], "only the latest checkpoint is kept");
     let model = GranetModel::load(&out, &cpu_device()).unwrap();
     assert_eq!(model.provenance["epochs"], 4);
+}
+
+/// Two dataset folders train as one: half the scenes moved to a second folder give the run of
+/// the whole folder, step for step.
+#[test]
+fn a_second_dataset_folder_trains_as_part_of_one_dataset() {
+    let _g = lock();
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = tiny_dataset(dir.path(), 6);
+    let whole = run(&options(dir.path(), &yaml, "whole", 1)).unwrap();
+    let more = dir.path().join("more");
+    std::fs::create_dir_all(&more).unwrap();
+    for s in 3..6 {
+        let file = format!("{}.bpds", Sample::name_of(&format!("synthetic-{s:03}"), 0));
+        std::fs::rename(dir.path().join("data").join(&file), more.join(&file)).unwrap();
+    }
+    let split = TrainOptions { more_data: vec![more.clone()], ..options(dir.path(), &yaml, "split", 1) };
+    let parts = run(&split).unwrap();
+    let steps = whole[0].steps;
+    assert_eq!(without_times(parts), without_times(whole), "the same samples, order and losses");
+    let model = GranetModel::load(&dir.path().join("split"), &cpu_device()).unwrap();
+    assert_eq!(model.provenance["samples"], steps, "one sample per step");
+    assert_eq!(model.provenance["more_datasets"][0], more.display().to_string());
+    let train_json = std::fs::read_to_string(dir.path().join("split/train.json")).unwrap();
+    assert!(train_json.contains("more_data"), "{train_json}");
+    let alone = run(&options(dir.path(), &yaml, "half", 1)).unwrap();
+    assert!(alone[0].steps < steps, "without the second folder, fewer samples");
 }
 
 fn final_outputs(dir: &Path, out: &str) -> Vec<f32> {
