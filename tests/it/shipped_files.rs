@@ -52,7 +52,7 @@ fn every_shipped_yaml_file_loads_with_the_loader_for_its_kind() {
                     .map_err(|e| e.to_string()),
                 "config/ur5_cell.yaml" => RealCell::load(&path).map(drop).map_err(|e| e.to_string()),
                 "config/granet.yaml" => config::load::<GraNetConfig>(&path).map(drop).map_err(|e| e.to_string()),
-                "config/dataset-train.yaml" => {
+                "config/dataset-train.yaml" | "config/dataset-train-shapes.yaml" => {
                     config::load::<binpick::app::dataset::DatasetSpecFile>(&path).map(drop).map_err(|e| e.to_string())
                 }
                 "config/calibration.yaml" => {

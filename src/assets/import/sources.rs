@@ -131,8 +131,8 @@ pub(super) fn pybullet_candidates(pybullet_data: &Path, package: &str) -> Result
     Ok(out)
 }
 
-/// Objects `0..count` of the generated shapes of `seed` (`assets::shapes`), each one convex
-/// piece per primitive; the importer's size limits drop some, so ask for more than needed.
+/// Objects `0..count` of the generated shapes of `seed` (`assets::shapes`), their pieces the
+/// primitives; the importer's size limits drop some, so ask for more than needed.
 pub(super) fn shape_candidates(seed: u64, count: u64) -> Vec<Candidate> {
     (0..count)
         .map(|index| Candidate {
@@ -147,7 +147,7 @@ pub(super) fn shape_candidates(seed: u64, count: u64) -> Vec<Candidate> {
 }
 
 /// The generated shapes are binpick's own, under its licence.
-pub(crate) const SHAPES_LICENCE: &str = "MIT OR Apache-2.0";
+const SHAPES_LICENCE: &str = "MIT OR Apache-2.0";
 
 /// The uniform `scale="s s s"` of the URDF's mesh: these URDFs have one link and one mesh,
 /// so a text search is enough and avoids a URDF parser here.
