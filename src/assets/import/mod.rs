@@ -9,7 +9,7 @@
 
 use std::path::PathBuf;
 
-use tracing::{info, warn};
+use tracing::info;
 
 use super::convex::VhacdOptions;
 use super::library::{AssetError, ObjectInfo, ObjectLibrary, Split};
@@ -241,16 +241,10 @@ pub fn run(options: &ImportOptions) -> Result<ImportSummary, ImportError> {
     }
 
     bar.set_prefix("procedural");
-    let kept = take_first_valid(&procedural, wanted, &params, &mut skipped, &bar);
-    if kept.len() < wanted {
-        warn!("only {} valid procedural objects of the {wanted} asked for", kept.len());
-    }
+    let kept = take_first_valid("procedural objects", &procedural, wanted, &params, &mut skipped, &bar);
     accepted.extend(kept.into_iter().map(|(c, p)| (c, p, Split::Novel)));
     bar.set_prefix("shapes");
-    let kept = take_first_valid(&shapes, options.shapes, &params, &mut skipped, &bar);
-    if kept.len() < options.shapes {
-        warn!("only {} valid shapes of the {} asked for", kept.len(), options.shapes);
-    }
+    let kept = take_first_valid("shapes", &shapes, options.shapes, &params, &mut skipped, &bar);
     accepted.extend(kept.into_iter().map(|(c, p)| (c, p, Split::Shapes)));
     bar.finish_and_clear();
 

@@ -163,7 +163,9 @@ pub(super) fn import_all(
 }
 
 /// The first `wanted` candidates that import, in order: rejected ones are replaced by the next.
+/// Warns, naming `what`, when fewer are valid.
 pub(super) fn take_first_valid(
+    what: &str,
     candidates: &[Candidate],
     wanted: usize,
     params: &ProcessParams,
@@ -181,6 +183,9 @@ pub(super) fn take_first_valid(
         kept.extend(keep_valid(batch, results, skipped, bar));
         // Rejected candidates are replaced by the next ones: keep the bar's total true.
         bar.inc_length((batch.len() - (kept.len() - before)).min(candidates.len() - next) as u64);
+    }
+    if kept.len() < wanted {
+        bar.suspend(|| warn!("only {} valid {what} of the {wanted} asked for", kept.len()));
     }
     kept
 }

@@ -495,13 +495,23 @@ fn a_dataset_regenerates_byte_for_byte_from_its_dataset_json_on_one_thread_after
     }
 }
 
+/// A shipped dataset spec and the scenes it generates (the first `scenes` of its set).
+fn shipped_spec(file: &str) -> (binpick::app::dataset::DatasetSpecFile, Vec<binpick::scene::SceneSpec>) {
+    let spec: binpick::app::dataset::DatasetSpecFile =
+        binpick::config::load(&binpick::config::project_file(file)).unwrap();
+    let scenes = scenes_of(&spec.scene_set).into_iter().take(spec.scenes).collect();
+    (spec, scenes)
+}
+
+/// Every scene of the scene set file `path`, seeded as the embedded cell config seeds them.
+fn scenes_of(path: &Path) -> Vec<binpick::scene::SceneSpec> {
+    let set = binpick::scene::SceneSet::load(path).unwrap();
+    set.expand(binpick::config::load_cell(None).unwrap().seeds.scenes)
+}
+
 #[test]
 fn the_shipped_training_spec_asks_for_5000_samples_of_1000_pile_and_packed_scenes() {
-    let spec: binpick::app::dataset::DatasetSpecFile =
-        binpick::config::load(&binpick::config::project_file("config/dataset-train.yaml")).unwrap();
-    let set = binpick::scene::SceneSet::load(&spec.scene_set).unwrap();
-    let cell = binpick::config::load_cell(None).unwrap();
-    let scenes: Vec<_> = set.expand(cell.seeds.scenes).into_iter().take(spec.scenes).collect();
+    let (spec, scenes) = shipped_spec("config/dataset-train.yaml");
     assert!(scenes.len() >= 1000 && scenes.len() * spec.views >= 5000 && spec.views >= 3, "{spec:?}");
     let packed = scenes.iter().filter(|s| s.layout == binpick::scene::Layout::Packed).count();
     assert!(packed >= 100 && packed < scenes.len() - 100, "{packed} packed of {}", scenes.len());
@@ -516,20 +526,14 @@ fn the_shipped_training_spec_asks_for_5000_samples_of_1000_pile_and_packed_scene
 #[test]
 fn the_shapes_training_spec_piles_generated_shapes_that_no_evaluation_set_samples() {
     use binpick::assets::Split;
-    let spec: binpick::app::dataset::DatasetSpecFile =
-        binpick::config::load(&binpick::config::project_file("config/dataset-train-shapes.yaml")).unwrap();
-    let set = binpick::scene::SceneSet::load(&spec.scene_set).unwrap();
-    let cell = binpick::config::load_cell(None).unwrap();
-    let scenes: Vec<_> = set.expand(cell.seeds.scenes).into_iter().take(spec.scenes).collect();
+    let (spec, scenes) = shipped_spec("config/dataset-train-shapes.yaml");
     assert_eq!(scenes.len(), spec.scenes, "the set has the scenes the spec asks for");
     assert!(scenes.iter().all(|s| s.sample.is_some_and(|r| r.split == Split::Shapes)));
-    let train = binpick::scene::SceneSet::load(&binpick::config::project_file("scenes/train.yaml")).unwrap();
-    let train_seeds: std::collections::HashSet<_> = train.expand(cell.seeds.scenes).iter().map(|s| s.seed).collect();
+    let train = scenes_of(&binpick::config::project_file("scenes/train.yaml"));
+    let train_seeds: std::collections::HashSet<_> = train.iter().map(|s| s.seed).collect();
     assert!(scenes.iter().all(|s| !train_seeds.contains(&s.seed)), "seeds apart from scenes/train.yaml's");
     for name in ["seen", "similar", "novel", "validation", "paper-novel"] {
-        let eval =
-            binpick::scene::SceneSet::load(&binpick::config::project_file(&format!("scenes/{name}.yaml"))).unwrap();
-        for scene in eval.expand(cell.seeds.scenes) {
+        for scene in scenes_of(&binpick::config::project_file(&format!("scenes/{name}.yaml"))) {
             assert!(scene.sample.is_none_or(|r| r.split != Split::Shapes), "{name}: {}", scene.name);
             assert!(scene.objects.iter().all(|id| !id.starts_with("shape-")), "{name}: {}", scene.name);
         }
