@@ -54,3 +54,4 @@ decode:
   width_margin: 1.3           # 1..=2
   depths: [0.02, 0.03]        # some of crop.depths; null: every one
   score: levels               # operation: the operation head's score alone; levels: x view score x value
+  # refine: { range_deg: 15.0, centre: true }  # turn / centre on the cloud; off: docs/granet.md

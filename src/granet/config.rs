@@ -119,6 +119,10 @@ pub struct DecodeConfig {
     pub depths: Option<Vec<f64>>,
     /// What a grasp's score (its rank in NMS, evaluation and the pick loop) is.
     pub score: GraspScore,
+    /// Each decoded grasp turned about its approach to the narrowest cut of the cloud and
+    /// optionally centred on it (`grasp::refine`). `None` (the paper's): grasps as decoded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refine: Option<crate::grasp::refine::Refinement>,
 }
 
 /// The score decoding gives a grasp.
@@ -136,7 +140,13 @@ pub enum GraspScore {
 
 impl Default for DecodeConfig {
     fn default() -> Self {
-        Self { grasps_per_point: 1, width_margin: PAPER_WIDTH_MARGIN, depths: None, score: GraspScore::Operation }
+        Self {
+            grasps_per_point: 1,
+            width_margin: PAPER_WIDTH_MARGIN,
+            depths: None,
+            score: GraspScore::Operation,
+            refine: None,
+        }
     }
 }
 
@@ -333,6 +343,14 @@ impl ConfigFile for GraNetConfig {
         let margin = self.decode.width_margin;
         if !(1.0..=2.0).contains(&margin) {
             return Err(Invalid::new("decode.width_margin", margin, "must be in [1, 2]"));
+        }
+        if let Some(how) = self.decode.refine {
+            if !(0.0..=90.0).contains(&how.range_deg) {
+                return Err(Invalid::new("decode.refine.range_deg", how.range_deg, "must be in [0, 90]"));
+            }
+            if how.tip_clearance.is_some_and(|c| !(0.0..=0.05).contains(&c)) {
+                return Err(Invalid::new("decode.refine.tip_clearance", how.tip_clearance, "must be in [0, 0.05] m"));
+            }
         }
         if let Some(allowed) = &self.decode.depths {
             if allowed.is_empty() || allowed.iter().any(|d| !c.depths.contains(d)) {

@@ -1,7 +1,8 @@
 //! `GranetPredictor`: GraNet behind the `GraspPredictor` port — the cloud cropped to the
 //! bin's workspace as the pick loop crops it (GraNet trains on such crops; optional, and a
 //! no-op on a cloud the loop cropped already), sampled to the network's N points, one
-//! forward pass on the CPU, and the decoded grasps; `run` also returns the intermediate
+//! forward pass on the CPU, and the decoded grasps (turned and centred on the cropped cloud
+//! when `decode.refine` asks, `grasp::refine`); `run` also returns the intermediate
 //! outputs (object mask, values, grasp points) for pictures.
 
 use std::path::{Path, PathBuf};
@@ -21,6 +22,7 @@ use crate::config::{BinConfig, project_file};
 use crate::geometry::PointCloud;
 use crate::grasp::Grasp;
 use crate::grasp::predictor::{GraspPredictor, Observation, PredictError, check_observation};
+use crate::grasp::refine::refine;
 use crate::grasp::workspace::Workspace;
 
 /// Where `--predictor granet` looks for weights unless told (`models/` of the checkout).
@@ -86,7 +88,10 @@ impl GranetPredictor {
             sample_indices(finite.len(), config.points, self.seed).into_iter().map(|i| finite[i]).collect();
         let input = SceneInput::new(&points, config, self.seed).map_err(|e| fail(e.to_string()))?;
         let output = self.model.forward(&input, Guide::Predicted).map_err(|e| fail(e.to_string()))?;
-        let grasps = decode_grasps(&output, &input, config).map_err(|e| fail(e.to_string()))?;
+        let mut grasps = decode_grasps(&output, &input, config).map_err(|e| fail(e.to_string()))?;
+        if let Some(how) = config.decode.refine {
+            grasps = refine(&grasps, &finite, how);
+        }
         Ok(GranetRun { input, output, grasps })
     }
 }

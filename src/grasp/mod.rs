@@ -12,6 +12,7 @@ pub mod graspnet;
 pub mod gripper;
 pub mod nms;
 pub mod predictor;
+pub mod refine;
 pub mod views;
 pub mod workspace;
 

@@ -214,3 +214,51 @@ fn the_levels_score_weighs_each_points_grasps_by_its_view_and_value_and_nothing_
     assert_eq!(shipped_with("score", "levels", "operation").unwrap().decode.score, GraspScore::Operation);
     assert!(shipped_with("score", "levels", "views").is_err());
 }
+
+#[test]
+fn the_cloud_refinement_is_off_unless_asked_and_its_values_are_validated() {
+    use binpick::grasp::refine::Refinement;
+    assert_eq!(shipped_with("score", "levels", "levels").unwrap().decode.refine, None, "the shipped file's");
+    // After the decode section's last key (the file's other `score` keys are not decoding's).
+    let last = "score: levels               #";
+    let with = |refine: &str| {
+        let text = DEFAULT_GRANET_YAML.replace(last, &format!("score: levels\n  refine: {refine} #"));
+        parse::<GraNetConfig>(&text, Path::new("granet.yaml"), Path::new("."))
+    };
+    let asked = with("{ range_deg: 15.0, centre: true }").unwrap().decode.refine;
+    assert_eq!(asked, Some(Refinement { range_deg: 15.0, centre: true, tip_clearance: None }));
+    let bad = [
+        ("{ range_deg: 100.0, centre: true }", "decode.refine.range_deg"),
+        ("{ range_deg: .nan, centre: false }", "decode.refine.range_deg"),
+        ("{ range_deg: 15.0, centre: true, tip_clearance: 0.2 }", "decode.refine.tip_clearance"),
+        ("{ range_deg: 15.0, centre: true, tip_clearance: -0.01 }", "decode.refine.tip_clearance"),
+    ];
+    for (refine, field) in bad {
+        let e = with(refine).unwrap_err();
+        assert!(matches!(&e, ConfigError::Invalid { field: f, .. } if f == field), "{refine}: {e}");
+    }
+    assert!(with("{ range_deg: 15.0 }").is_err(), "centre is required");
+}
+
+#[test]
+fn the_predictor_refines_its_decoded_grasps_on_the_cloud_it_was_given() {
+    use binpick::geometry::PointCloud;
+    use binpick::granet::GranetPredictor;
+    use binpick::grasp::predictor::Observation;
+    use binpick::grasp::refine::{Refinement, refine};
+    let config = GraNetConfig { dropout: 0.0, ..GraNetConfig::tiny() };
+    let (points, _) = synthetic_scene(&config, config.points, 6, 7);
+    let cloud = PointCloud::from_points(points.clone());
+    let how = Refinement { range_deg: 15.0, centre: true, tip_clearance: Some(0.005) };
+    let model = GranetModel::new(config, &cpu_device(), 11).unwrap();
+    let run = |refine: Option<Refinement>| {
+        let mut model = model.clone();
+        model.config.decode.refine = refine;
+        let observation = Observation::new(&cloud, nalgebra::Point3::new(0.0, 0.0, 1.0));
+        GranetPredictor::new(model, 0).run(&observation).unwrap().grasps
+    };
+    let (plain, refined) = (run(None), run(Some(how)));
+    assert!(!plain.is_empty());
+    assert_eq!(refined, refine(&plain, &points, how));
+    assert_ne!(refined, plain, "nothing refined: the check above could not tell the step missing");
+}
