@@ -1,19 +1,22 @@
 //! The decoding options (`decode`): more than one grasp per grasp point (the paper's grasp
 //! first, then the other in-plane angles by falling score, each at its best-scoring depth), the
-//! width margin, the allowed depths and the levels score.
+//! width margin, the allowed depths, the levels score and the refinement on the cloud.
 
 use std::path::Path;
 
 use binpick::config::{ConfigError, parse};
+use binpick::geometry::PointCloud;
 use binpick::granet::config::DEFAULT_GRANET_YAML;
 use binpick::granet::decode::decode_grasps;
 use binpick::granet::model_folder::GranetModel;
 use binpick::granet::synthetic::synthetic_scene;
 use binpick::granet::tensor::{cpu_device, to_vec};
-use binpick::granet::{DecodeConfig, GraNetConfig, GraNetOutput, GraspScore, Guide, SceneInput};
+use binpick::granet::{DecodeConfig, GraNetConfig, GraNetOutput, GranetPredictor, GraspScore, Guide, SceneInput};
 use binpick::grasp::Grasp;
+use binpick::grasp::predictor::Observation;
+use binpick::grasp::refine::{Refinement, refine};
 use burn::tensor::activation::softmax;
-use nalgebra::Vector3;
+use nalgebra::{Point3, Vector3};
 
 fn per_point(config: &GraNetConfig, grasps_per_point: usize) -> GraNetConfig {
     GraNetConfig { decode: DecodeConfig { grasps_per_point, ..config.decode.clone() }, ..config.clone() }
@@ -217,7 +220,6 @@ fn the_levels_score_weighs_each_points_grasps_by_its_view_and_value_and_nothing_
 
 #[test]
 fn the_cloud_refinement_is_off_unless_asked_and_its_values_are_validated() {
-    use binpick::grasp::refine::Refinement;
     assert_eq!(shipped_with("score", "levels", "levels").unwrap().decode.refine, None, "the shipped file's");
     // After the decode section's last key (the file's other `score` keys are not decoding's).
     let last = "score: levels               #";
@@ -242,10 +244,6 @@ fn the_cloud_refinement_is_off_unless_asked_and_its_values_are_validated() {
 
 #[test]
 fn the_predictor_refines_its_decoded_grasps_on_the_cloud_it_was_given() {
-    use binpick::geometry::PointCloud;
-    use binpick::granet::GranetPredictor;
-    use binpick::grasp::predictor::Observation;
-    use binpick::grasp::refine::{Refinement, refine};
     let config = GraNetConfig { dropout: 0.0, ..GraNetConfig::tiny() };
     let (points, _) = synthetic_scene(&config, config.points, 6, 7);
     let cloud = PointCloud::from_points(points.clone());
@@ -254,7 +252,7 @@ fn the_predictor_refines_its_decoded_grasps_on_the_cloud_it_was_given() {
     let run = |refine: Option<Refinement>| {
         let mut model = model.clone();
         model.config.decode.refine = refine;
-        let observation = Observation::new(&cloud, nalgebra::Point3::new(0.0, 0.0, 1.0));
+        let observation = Observation::new(&cloud, Point3::new(0.0, 0.0, 1.0));
         GranetPredictor::new(model, 0).run(&observation).unwrap().grasps
     };
     let (plain, refined) = (run(None), run(Some(how)));
