@@ -11,10 +11,11 @@
 //! and optionally moved along its closing axis to the middle of that cut; a tip clearance also
 //! cuts the depth back where the open fingers would come down on a lower surface (the floor).
 
-use nalgebra::{Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use super::Grasp;
+use super::gripper::JawGripper;
 use crate::geometry::knn::KnnIndex;
 
 /// Largest gap between neighbouring points along the cut that still counts as one surface, metres.
@@ -28,8 +29,6 @@ const BEHIND: f64 = 0.01;
 /// How far beyond the grasp point the band reaches, metres: the surface at the grasp point,
 /// not the floor below a low object.
 const CUT_DEPTH: f64 = 0.01;
-/// graspnetAPI's finger width, metres: the columns the fingertips come down in.
-const FINGER: f64 = 0.01;
 /// The shallowest depth a clearance cuts back to, metres.
 const MIN_DEPTH: f64 = 0.005;
 
@@ -88,8 +87,9 @@ fn cut(
 }
 
 /// `grasp` turned and centred by `how` on the points near it (`local`: points minus the grasp
-/// point, in the cloud's frame).
-fn refine_one(grasp: &Grasp, local: &[Vector3<f64>], how: Refinement, reach: f64) -> Grasp {
+/// point, in the cloud's frame), with fingers `finger` thick.
+fn refine_one(grasp: &Grasp, local: &[Vector3<f64>], how: Refinement, finger: f64) -> Grasp {
+    let reach = grasp.width / 2.0 + finger;
     let rotation = grasp.pose.rotation.to_rotation_matrix();
     let (approach, closing, height) = (rotation * Vector3::x(), rotation * Vector3::y(), rotation * Vector3::z());
     let half_height = grasp.height / 2.0;
@@ -104,18 +104,19 @@ fn refine_one(grasp: &Grasp, local: &[Vector3<f64>], how: Refinement, reach: f64
         cut(local, &approach, &y, &z, half_height, grasp.depth.min(CUT_DEPTH), reach)
     };
     let Some(own) = width_at(0) else { return *grasp };
-    let mut best = (0, own, own.1 - own.0);
+    let span = |(low, high): (f64, f64)| high - low;
+    let mut best = (0, own);
     for k in (-steps..=steps).filter(|&k| k != 0) {
         if let Some(extent) = width_at(k) {
-            let width = extent.1 - extent.0;
-            if width < best.2 - MIN_GAIN || (best.0 != 0 && width < best.2) {
-                best = (k, extent, width);
+            let margin = if best.0 == 0 { MIN_GAIN } else { 0.0 };
+            if span(extent) < span(best.1) - margin {
+                best = (k, extent);
             }
         }
     }
     let (angle, y, z) = turned(best.0);
-    let turn = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(approach), angle);
     let mut pose = grasp.pose;
+    let turn = Rotation3::from_axis_angle(&Unit::new_normalize(approach), angle);
     pose.rotation = UnitQuaternion::from_rotation_matrix(&(turn * rotation));
     let (low, high) = best.1;
     let middle = if how.centre { (low + high) / 2.0 } else { 0.0 };
@@ -130,7 +131,7 @@ fn refine_one(grasp: &Grasp, local: &[Vector3<f64>], how: Refinement, reach: f64
                 .filter(|q| q.dot(&z).abs() < half_height)
                 .filter(|q| {
                     let off = (q.dot(&y) - middle).abs();
-                    off > inner && off < inner + FINGER
+                    off > inner && off < inner + finger
                 })
                 .map(|q| q.dot(&approach))
                 .filter(|&a| a > 0.0)
@@ -144,11 +145,13 @@ fn refine_one(grasp: &Grasp, local: &[Vector3<f64>], how: Refinement, reach: f64
 /// Every grasp of `grasps` refined by `how` against `cloud` (finite points, the grasps' frame).
 pub fn refine(grasps: &[Grasp], cloud: &[Point3<f32>], how: Refinement) -> Vec<Grasp> {
     let Ok(index) = KnnIndex::new(cloud) else { return grasps.to_vec() };
+    // The fingers graspnet-baseline's filter and graspnetAPI's evaluation test.
+    let finger = JawGripper::graspnet().finger_thickness;
     grasps
         .par_iter()
         .map(|g| {
-            let reach = g.width / 2.0 + FINGER;
-            let radius = (reach * reach + (g.depth + BEHIND).powi(2) + g.height * g.height).sqrt() + FINGER;
+            let reach = g.width / 2.0 + finger;
+            let radius = (reach * reach + (g.depth + BEHIND).powi(2) + g.height * g.height).sqrt() + finger;
             let centre = g.pose.translation.vector;
             let query = Point3::from(centre.cast::<f32>());
             let local: Vec<Vector3<f64>> = index
@@ -156,7 +159,7 @@ pub fn refine(grasps: &[Grasp], cloud: &[Point3<f32>], how: Refinement) -> Vec<G
                 .into_iter()
                 .map(|i| cloud[i].coords.cast::<f64>() - centre)
                 .collect();
-            refine_one(g, &local, how, reach)
+            refine_one(g, &local, how, finger)
         })
         .collect()
 }

@@ -221,12 +221,8 @@ fn the_levels_score_weighs_each_points_grasps_by_its_view_and_value_and_nothing_
 #[test]
 fn the_cloud_refinement_is_off_unless_asked_and_its_values_are_validated() {
     assert_eq!(shipped_with("score", "levels", "levels").unwrap().decode.refine, None, "the shipped file's");
-    // After the decode section's last key (the file's other `score` keys are not decoding's).
-    let last = "score: levels               #";
-    let with = |refine: &str| {
-        let text = DEFAULT_GRANET_YAML.replace(last, &format!("score: levels\n  refine: {refine} #"));
-        parse::<GraNetConfig>(&text, Path::new("granet.yaml"), Path::new("."))
-    };
+    // After the decode section's last key (its comment sets it apart from the file's prose).
+    let with = |refine: &str| shipped_with("score", "levels               #", &format!("levels\n  refine: {refine} #"));
     let asked = with("{ range_deg: 15.0, centre: true }").unwrap().decode.refine;
     assert_eq!(asked, Some(Refinement { range_deg: 15.0, centre: true, tip_clearance: None }));
     let bad = [
